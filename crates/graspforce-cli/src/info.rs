@@ -1,0 +1,153 @@
+//! `graspforce info`: the offline table of a grasp, summarized.
+
+use crate::Failure;
+use graspforce::{Error, ForceTable, Grasp};
+use serde_json::{Value, json};
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// The grasp file (TOML, or JSON with the same fields).
+    grasp: PathBuf,
+    /// Print JSON instead of a readable summary.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn run(args: &Args) -> Result<(), Failure> {
+    let grasp = Grasp::load(&args.grasp)?;
+    let k = grasp.len() * grasp.friction_sides;
+    let table = match ForceTable::build(&grasp) {
+        Ok(t) => t,
+        Err(e @ Error::NotForceClosure { .. }) => {
+            if args.json {
+                let unresisted = match &e {
+                    Error::NotForceClosure { unresisted, .. } => *unresisted,
+                    _ => None,
+                };
+                let v = json!({
+                    "contacts": grasp.len(),
+                    "friction_sides": grasp.friction_sides,
+                    "primitive_wrenches": k,
+                    "force_closure": false,
+                    "unresisted_wrench": unresisted,
+                    "vertices": Value::Null,
+                });
+                println!(
+                    "{}",
+                    serde_json::to_string_pretty(&v).expect("JSON of plain values")
+                );
+            }
+            return Err(Failure::about(&args.grasp, e));
+        }
+        Err(e) => return Err(Failure::about(&args.grasp, e)),
+    };
+    let summary = Summary::of(&table);
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&summary.json()).expect("JSON of plain values")
+        );
+    } else {
+        summary.print(&args.grasp);
+    }
+    Ok(())
+}
+
+struct Summary {
+    contacts: usize,
+    sides: usize,
+    wrenches: usize,
+    vertices: usize,
+    degenerate: usize,
+    bases: usize,
+    histogram: BTreeMap<usize, usize>,
+    unmatched: usize,
+    offline_ms: f64,
+}
+
+impl Summary {
+    fn of(t: &ForceTable) -> Summary {
+        let p = t.polytope();
+        let mut histogram = BTreeMap::new();
+        for l in 0..p.len() {
+            *histogram.entry(t.neighbours(l).len()).or_insert(0) += 1;
+        }
+        Summary {
+            contacts: t.contacts(),
+            sides: t.grasp().friction_sides,
+            wrenches: t.wrenches().len(),
+            vertices: p.len(),
+            degenerate: (0..p.len()).filter(|&l| t.incident(l).len() > 6).count(),
+            bases: p.bases.len(),
+            histogram,
+            unmatched: p.unmatched_faces + p.unmatched_ridges,
+            offline_ms: t.offline_time().as_secs_f64() * 1e3,
+        }
+    }
+
+    fn max_adjacency(&self) -> usize {
+        self.histogram.keys().copied().max().unwrap_or(0)
+    }
+
+    fn json(&self) -> Value {
+        let hist: serde_json::Map<String, Value> = self
+            .histogram
+            .iter()
+            .map(|(k, v)| (k.to_string(), json!(v)))
+            .collect();
+        json!({
+            "contacts": self.contacts,
+            "friction_sides": self.sides,
+            "primitive_wrenches": self.wrenches,
+            "vertices": self.vertices,
+            "max_adjacency": self.max_adjacency(),
+            "adjacency_histogram": hist,
+            "force_closure": true,
+            "offline_ms": self.offline_ms,
+            "degenerate_vertices": self.degenerate,
+            "bases": self.bases,
+            "unmatched_faces": self.unmatched,
+        })
+    }
+
+    fn print(&self, path: &std::path::Path) {
+        let hist: Vec<String> = self
+            .histogram
+            .iter()
+            .map(|(k, v)| format!("{v} with {k}"))
+            .collect();
+        let rows = [
+            ("grasp", path.display().to_string()),
+            ("contacts", self.contacts.to_string()),
+            ("friction cone sides", self.sides.to_string()),
+            ("primitive wrenches", self.wrenches.to_string()),
+            ("force closure", "yes".to_owned()),
+            (
+                "vertices",
+                format!(
+                    "{} ({} degenerate: more than six incident wrenches)",
+                    self.vertices, self.degenerate
+                ),
+            ),
+            (
+                "adjacency",
+                format!("at most {}; {}", self.max_adjacency(), hist.join(", ")),
+            ),
+            ("simplicial bases", self.bases.to_string()),
+            ("offline phase", format!("{:.2} ms", self.offline_ms)),
+        ];
+        let width = rows.iter().map(|(k, _)| k.len()).max().unwrap_or(0);
+        for (k, v) in rows {
+            println!("{k:<width$}  {v}");
+        }
+        if self.unmatched > 0 {
+            println!(
+                "warning: {} faces of the triangulation found no neighbour; the walk falls back \
+                 to eq. 17 there",
+                self.unmatched
+            );
+        }
+    }
+}

@@ -1,0 +1,86 @@
+//! `graspforce`: inspect a grasp, solve wrench streams, compare methods.
+//!
+//! A thin layer over the library: it parses arguments, calls the library and prints.
+//! Exit codes: 0 success, 1 bad input or an infeasible request, 2 bad usage.
+
+mod info;
+mod solve;
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "graspforce",
+    version,
+    about = "Optimal contact forces for multifingered grasps (two-phase polar-polytope method)",
+    long_about = None
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Build the offline table of a grasp and summarize it.
+    Info(info::Args),
+    /// Solve a wrench stream: sigma, solution vertex and contact forces per instant (CSV).
+    Solve(solve::Args),
+}
+
+/// Where a wrench stream comes from.
+#[derive(clap::Args, Debug, Clone)]
+#[group(required = true, multiple = false)]
+pub struct WrenchSource {
+    /// A built-in trajectory: `teapot` (the paper's Section V, 1000 instants of 5 ms).
+    #[arg(long, value_name = "NAME")]
+    pub trajectory: Option<String>,
+    /// A CSV file with header `t,fx,fy,fz,tx,ty,tz` (the external wrench).
+    #[arg(long, value_name = "CSV")]
+    pub wrenches: Option<PathBuf>,
+}
+
+impl WrenchSource {
+    /// The samples.
+    pub fn load(&self) -> graspforce::Result<Vec<graspforce::WrenchSample>> {
+        match (&self.trajectory, &self.wrenches) {
+            (Some(name), _) => graspforce::trajectory::named(name),
+            (None, Some(path)) => graspforce::trajectory::read_csv(path),
+            (None, None) => unreachable!("clap requires one source"),
+        }
+    }
+}
+
+/// A failure to report: the message, printed after `error: `, and exit code 1.
+#[derive(Debug)]
+pub struct Failure(pub String);
+
+impl From<graspforce::Error> for Failure {
+    fn from(e: graspforce::Error) -> Self {
+        Failure(e.to_string())
+    }
+}
+
+impl Failure {
+    /// A library error about one file.
+    pub fn about(path: &std::path::Path, e: graspforce::Error) -> Failure {
+        Failure(format!("{}: {e}", path.display()))
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Info(args) => info::run(args),
+        Command::Solve(args) => solve::run(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure(message)) => {
+            eprintln!("error: {message}");
+            ExitCode::from(1)
+        }
+    }
+}

@@ -1,0 +1,158 @@
+//! `graspforce solve`: contact forces for every instant of a wrench stream.
+
+use crate::{Failure, WrenchSource};
+use graspforce::{ForceTable, Grasp, MethodKind, Solution, WrenchSample};
+use std::io::Write;
+use std::path::PathBuf;
+use std::time::Instant;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// The grasp file (TOML, or JSON with the same fields).
+    grasp: PathBuf,
+    #[command(flatten)]
+    source: WrenchSource,
+    /// The online method: paper (Section IV as published), all-vertices (eq. 17),
+    /// simplex (an LP per instant).
+    #[arg(long, default_value = "paper", value_parser = parse_method)]
+    method: MethodKind,
+    /// Write the CSV here instead of standard output.
+    #[arg(long, short, value_name = "CSV")]
+    out: Option<PathBuf>,
+}
+
+fn parse_method(s: &str) -> Result<MethodKind, String> {
+    s.parse().map_err(|e: graspforce::Error| e.to_string())
+}
+
+pub fn run(args: &Args) -> Result<(), Failure> {
+    let grasp = Grasp::load(&args.grasp)?;
+    let samples = args.source.load()?;
+    let table = ForceTable::build(&grasp).map_err(|e| Failure::about(&args.grasp, e))?;
+    let mut solver = args.method.solver(&table);
+    let mut sol = Solution::new(&table);
+    let mut rows = Vec::with_capacity(samples.len());
+    let mut stats = Stats::default();
+    let start = Instant::now();
+    for s in &samples {
+        solver
+            .solve(&s.w_ext, &mut sol)
+            .map_err(|e| Failure(format!("at t = {}: {e}", s.t)))?;
+        stats.add(&table, s, &sol);
+        rows.push(csv_row(s.t, &sol));
+    }
+    let elapsed = start.elapsed();
+    write_csv(args, &table, &rows)?;
+    stats.report(args.method, samples.len(), elapsed);
+    Ok(())
+}
+
+fn header(m: usize) -> String {
+    let mut h = String::from("t,sigma,vertex");
+    for i in 1..=m {
+        for c in ["n", "o", "t", "x", "y", "z"] {
+            h.push_str(&format!(",f{i}_{c}"));
+        }
+    }
+    h
+}
+
+fn csv_row(t: f64, sol: &Solution) -> String {
+    let mut r = format!("{t},{},{}", sol.sigma, sol.vertex);
+    for f in &sol.forces {
+        for x in f.local.iter().chain(&f.object) {
+            r.push(',');
+            r.push_str(&x.to_string());
+        }
+    }
+    r
+}
+
+fn write_csv(args: &Args, table: &ForceTable, rows: &[String]) -> Result<(), Failure> {
+    let mut text = header(table.contacts());
+    text.push('\n');
+    for r in rows {
+        text.push_str(r);
+        text.push('\n');
+    }
+    match &args.out {
+        Some(path) => std::fs::write(path, text)
+            .map_err(|e| Failure(format!("{}: cannot write the CSV: {e}", path.display()))),
+        None => match std::io::stdout().write_all(text.as_bytes()) {
+            // A reader that stops early (`| head`) is not an error.
+            Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+                Err(Failure(format!("cannot write to standard output: {e}")))
+            }
+            _ => Ok(()),
+        },
+    }
+}
+
+/// What `solve` reports on standard error when it is done.
+#[derive(Default)]
+struct Stats {
+    sigma_min: Option<f64>,
+    sigma_max: f64,
+    changes: usize,
+    last_vertex: Option<u32>,
+    residual: f64,
+    violation: f64,
+    outside: usize,
+    fallbacks: usize,
+}
+
+impl Stats {
+    fn add(&mut self, table: &ForceTable, s: &WrenchSample, sol: &Solution) {
+        self.sigma_min = Some(self.sigma_min.map_or(sol.sigma, |m| m.min(sol.sigma)));
+        self.sigma_max = self.sigma_max.max(sol.sigma);
+        if self.last_vertex.is_some_and(|v| v != sol.vertex) {
+            self.changes += 1;
+        }
+        self.last_vertex = Some(sol.vertex);
+        let r = sol.resultant(table);
+        let scale = s
+            .w_ext
+            .iter()
+            .map(|x| x * x)
+            .sum::<f64>()
+            .sqrt()
+            .max(1e-300);
+        let res = r
+            .iter()
+            .zip(&s.w_ext)
+            .map(|(a, b)| (a + b) * (a + b))
+            .sum::<f64>()
+            .sqrt()
+            / scale;
+        self.residual = self.residual.max(res);
+        let (v, _) = sol.cone_violation(table);
+        self.violation = self.violation.max(v);
+        if v > 1e-9 {
+            self.outside += 1;
+        }
+        if sol.fallback {
+            self.fallbacks += 1;
+        }
+    }
+
+    fn report(&self, method: MethodKind, n: usize, elapsed: std::time::Duration) {
+        eprintln!(
+            "{n} instants by {method} in {:.3} ms: sigma {:.6} to {:.6}, {} vertex changes",
+            elapsed.as_secs_f64() * 1e3,
+            self.sigma_min.unwrap_or(0.0),
+            self.sigma_max,
+            self.changes,
+        );
+        eprintln!(
+            "equilibrium residual at most {:.1e} (relative); {} instants put a force outside its \
+             linearized friction cone (worst {:.1e} of f_max)",
+            self.residual, self.outside, self.violation
+        );
+        if self.fallbacks > 0 {
+            eprintln!(
+                "{} instants hit the walk's step bound and were answered by the exact fallback",
+                self.fallbacks
+            );
+        }
+    }
+}

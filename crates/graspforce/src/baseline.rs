@@ -1,0 +1,214 @@
+//! Methods to compare against: the paper's walk as published (Section IV-B with eq. 11),
+//! the maximum over every vertex (eq. 17), and a linear program per instant (eq. 14 by
+//! the simplex method, the paper's method 1).
+
+use crate::error::{Error, Result};
+use crate::linalg::{Vec6, dot6, mat_vec6};
+use crate::solution::{ContactForce, Method, NO_BASIS, Solution, hand_wrench};
+use crate::table::ForceTable;
+use microlp::{ComparisonOp, OptimizationDirection, Problem, SolveOptions};
+use nalgebra::{DMatrix, DVector};
+
+/// Section IV-B as published: from the previous solution vertex, move to the first
+/// neighbour with a larger `w·u_l` until none is larger; then `f_i = D_{i,l} w` (eq. 11).
+/// At a degenerate vertex eq. 11 is the least-norm split, which can leave a friction cone.
+#[derive(Debug, Clone)]
+pub struct PaperWalk<'t> {
+    table: &'t ForceTable,
+    current: u32,
+}
+
+impl<'t> PaperWalk<'t> {
+    /// Starts at vertex 0 (step 4 allows any).
+    pub fn new(table: &'t ForceTable) -> Self {
+        PaperWalk { table, current: 0 }
+    }
+}
+
+impl Method for PaperWalk<'_> {
+    fn name(&self) -> &'static str {
+        "paper"
+    }
+
+    fn solve(&mut self, w_ext: &Vec6, out: &mut Solution) -> Result<()> {
+        let w = hand_wrench(w_ext)?;
+        let t = self.table;
+        let vertices = t.vertices();
+        let mut l1 = self.current as usize;
+        let mut v1 = dot6(&w, &vertices[l1]);
+        let mut steps = 0;
+        'walk: loop {
+            for &l2 in t.neighbours(l1) {
+                let v2 = dot6(&w, &vertices[l2 as usize]);
+                if v2 > v1 {
+                    l1 = l2 as usize;
+                    v1 = v2;
+                    steps += 1;
+                    continue 'walk;
+                }
+            }
+            break;
+        }
+        self.current = l1 as u32;
+        write_mapped(t, l1, &w, v1, steps, out);
+        Ok(())
+    }
+
+    fn reset(&mut self) {
+        self.current = 0;
+    }
+}
+
+/// Eq. 17: `p(w) = max_l w·u_l` over every vertex, then `f_i = D_{i,l} w` (eq. 11).
+#[derive(Debug, Clone)]
+pub struct AllVertices<'t> {
+    table: &'t ForceTable,
+}
+
+impl<'t> AllVertices<'t> {
+    /// The method over `table`.
+    pub fn new(table: &'t ForceTable) -> Self {
+        AllVertices { table }
+    }
+}
+
+impl Method for AllVertices<'_> {
+    fn name(&self) -> &'static str {
+        "all-vertices"
+    }
+
+    fn solve(&mut self, w_ext: &Vec6, out: &mut Solution) -> Result<()> {
+        let w = hand_wrench(w_ext)?;
+        let (l, sigma) = self.table.best_vertex(&w);
+        write_mapped(self.table, l as usize, &w, sigma, 0, out);
+        Ok(())
+    }
+
+    fn reset(&mut self) {}
+}
+
+/// Forces by the precomputed maps of vertex `l`: `f_i = D_{i,l} w` (eq. 11).
+#[inline]
+fn write_mapped(t: &ForceTable, l: usize, w: &Vec6, sigma: f64, steps: u32, out: &mut Solution) {
+    for ((f, d), c) in out
+        .forces
+        .iter_mut()
+        .zip(t.force_maps(l))
+        .zip(&t.grasp().contacts)
+    {
+        let local = [dot6(&d[0], w), dot6(&d[1], w), dot6(&d[2], w)];
+        *f = ContactForce {
+            local,
+            object: c.to_object(&local),
+        };
+    }
+    out.sigma = sigma;
+    out.vertex = l as u32;
+    out.basis = NO_BASIS;
+    out.steps = steps;
+    out.fallback = false;
+}
+
+/// A linear program per instant, solved from scratch by the simplex method (microlp):
+/// minimize `Σ λ_k` subject to `Σ λ_k w_k = w`, `λ >= 0` (eq. 7–8), in whitened
+/// coordinates so that its coefficients are well scaled.
+#[derive(Debug, Clone)]
+pub struct Simplex<'t> {
+    table: &'t ForceTable,
+}
+
+impl<'t> Simplex<'t> {
+    /// The method over `table`.
+    pub fn new(table: &'t ForceTable) -> Self {
+        Simplex { table }
+    }
+
+    /// The optimal `λ` for the hand wrench `w`, one entry per primitive wrench.
+    pub fn coefficients(&self, w: &Vec6) -> Result<Vec<f64>> {
+        let p = self.table.polytope();
+        let wi = mat_vec6(&p.whitening, w);
+        let mut lp = Problem::new(OptimizationDirection::Minimize);
+        let vars: Vec<_> = p
+            .internal
+            .iter()
+            .map(|_| lp.add_var(1.0, (0.0, f64::INFINITY)))
+            .collect();
+        for (r, &rhs) in wi.iter().enumerate() {
+            let row = vars.iter().zip(&p.internal).map(|(&v, wk)| (v, wk[r]));
+            lp.add_constraint(row, ComparisonOp::Eq, rhs);
+        }
+        let mut options = SolveOptions::default();
+        options.tolerances.feasibility = 1e-10;
+        let solution = lp
+            .solve_with(options)
+            .map_err(|e| Error::Solver {
+                method: "simplex",
+                message: e.to_string(),
+            })?
+            .into_solution()
+            .map_err(|e| Error::Solver {
+                method: "simplex",
+                message: format!("{:?}", e.termination_reason()),
+            })?;
+        let mut lambda: Vec<f64> = vars.iter().map(|&v| solution.var_value(v)).collect();
+        polish(&p.internal, &wi, &mut lambda);
+        Ok(lambda)
+    }
+}
+
+/// The simplex method's last step: recompute the basic solution from its basis in full
+/// precision (microlp holds each constraint only to its feasibility tolerance). The basis
+/// is the support of `λ`; the result is kept only if it stays nonnegative.
+fn polish(w: &[Vec6], rhs: &Vec6, lambda: &mut [f64]) {
+    let scale: f64 = lambda.iter().sum::<f64>().max(f64::MIN_POSITIVE);
+    let support: Vec<usize> = (0..lambda.len())
+        .filter(|&k| lambda[k] > 1e-9 * scale)
+        .collect();
+    if support.is_empty() || support.len() > 6 {
+        return;
+    }
+    let a = DMatrix::from_fn(6, support.len(), |r, c| w[support[c]][r]);
+    let b = DVector::from_column_slice(rhs);
+    let Ok(x) = a.svd(true, true).solve(&b, 1e-14) else {
+        return;
+    };
+    if x.iter().all(|&v| v >= 0.0) {
+        for x in lambda.iter_mut() {
+            *x = 0.0;
+        }
+        for (&k, &v) in support.iter().zip(x.iter()) {
+            lambda[k] = v;
+        }
+    }
+}
+
+impl Method for Simplex<'_> {
+    fn name(&self) -> &'static str {
+        "simplex"
+    }
+
+    fn solve(&mut self, w_ext: &Vec6, out: &mut Solution) -> Result<()> {
+        let w = hand_wrench(w_ext)?;
+        let lambda = self.coefficients(&w)?;
+        let t = self.table;
+        out.forces.fill(ContactForce::default());
+        let mut sigma = 0.0;
+        for (l, e) in lambda.iter().zip(t.edges()) {
+            let f = &mut out.forces[e.contact as usize];
+            for a in 0..3 {
+                f.local[a] += l * e.local[a];
+                f.object[a] += l * e.object[a];
+            }
+            sigma += l;
+        }
+        out.sigma = sigma;
+        // The LP does not name a vertex; locate one that attains p(w) (eq. 17).
+        out.vertex = t.best_vertex(&w).0;
+        out.basis = NO_BASIS;
+        out.steps = 0;
+        out.fallback = false;
+        Ok(())
+    }
+
+    fn reset(&mut self) {}
+}

@@ -1,0 +1,58 @@
+//! Compressed sparse rows: one contiguous array of items and the offsets of each row.
+
+/// Rows of `u32` items stored contiguously (adjacency lists, incidence sets).
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct Csr {
+    offsets: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl Csr {
+    /// An empty table with no rows.
+    pub fn new() -> Csr {
+        Csr {
+            offsets: vec![0],
+            items: Vec::new(),
+        }
+    }
+
+    /// Builds from offsets (`rows + 1` entries, starting at 0, non-decreasing) and items.
+    pub fn from_parts(offsets: Vec<u32>, items: Vec<u32>) -> Option<Csr> {
+        let ok = offsets.first() == Some(&0)
+            && offsets.windows(2).all(|w| w[0] <= w[1])
+            && offsets.last().map(|&l| l as usize) == Some(items.len());
+        ok.then_some(Csr { offsets, items })
+    }
+
+    /// Appends a row.
+    pub fn push_row(&mut self, row: &[u32]) {
+        if self.offsets.is_empty() {
+            self.offsets.push(0);
+        }
+        self.items.extend_from_slice(row);
+        self.offsets.push(self.items.len() as u32);
+    }
+
+    /// Number of rows.
+    pub fn rows(&self) -> usize {
+        self.offsets.len().saturating_sub(1)
+    }
+
+    /// Row `i`.
+    #[inline]
+    pub fn row(&self, i: usize) -> &[u32] {
+        let a = self.offsets[i] as usize;
+        let b = self.offsets[i + 1] as usize;
+        &self.items[a..b]
+    }
+
+    /// The offsets (`rows + 1` entries).
+    pub fn offsets(&self) -> &[u32] {
+        &self.offsets
+    }
+
+    /// All items, row after row.
+    pub fn items(&self) -> &[u32] {
+        &self.items
+    }
+}

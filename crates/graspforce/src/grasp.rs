@@ -1,0 +1,464 @@
+//! Contacts, grasps, tangent frames and primitive wrenches (paper Section II, eq. 1–9).
+//!
+//! This room knows nothing of polytopes: it turns a grasp description into the `K = m n`
+//! primitive wrenches `w_ij = G_i s_ij` that the offline phase works on.
+
+use crate::cone;
+use crate::error::{Error, Result};
+use crate::linalg::{Vec6, cross3, dot3, norm3, normalize3};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// One contact as written in a grasp file (TOML or JSON).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContactSpec {
+    /// Contact point `r_i` in the object frame.
+    pub position: [f64; 3],
+    /// Inward normal `n_i` (normalized on load; zero is an error).
+    pub normal: [f64; 3],
+    /// Coulomb friction coefficient `mu_i >= 0`.
+    pub friction: f64,
+    /// Force bound `f_i^U > 0`, the normal force that counts as one unit of sigma (eq. 3).
+    pub max_force: f64,
+    /// Optional first tangent `o_i`; projected onto the tangent plane and normalized.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tangent: Option<[f64; 3]>,
+}
+
+/// A grasp file: the number of cone sides and the contacts.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GraspSpec {
+    /// `n >= 3`, the sides of each linearized friction cone (eq. 5).
+    pub friction_sides: usize,
+    /// The contacts, numbered from 1 in messages.
+    pub contacts: Vec<ContactSpec>,
+}
+
+/// A validated contact with its orthonormal frame `{n_i, o_i, t_i}`, `n_i = o_i × t_i`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Contact {
+    /// Contact point `r_i`.
+    pub position: [f64; 3],
+    /// Unit inward normal `n_i`.
+    pub normal: [f64; 3],
+    /// Unit tangent `o_i`.
+    pub tangent: [f64; 3],
+    /// Unit tangent `t_i = n_i × o_i`.
+    pub bitangent: [f64; 3],
+    /// `mu_i`.
+    pub friction: f64,
+    /// `f_i^U`.
+    pub max_force: f64,
+}
+
+impl Contact {
+    /// A local force `[f_n, f_o, f_t]` (eq. 1) expressed in the object frame.
+    #[inline]
+    pub fn to_object(&self, f: &[f64; 3]) -> [f64; 3] {
+        let (n, o, t) = (&self.normal, &self.tangent, &self.bitangent);
+        [
+            n[0] * f[0] + o[0] * f[1] + t[0] * f[2],
+            n[1] * f[0] + o[1] * f[1] + t[1] * f[2],
+            n[2] * f[0] + o[2] * f[1] + t[2] * f[2],
+        ]
+    }
+
+    /// The wrench `G_i f` (Section II) of an object-frame force applied at this contact.
+    #[inline]
+    pub fn wrench_of(&self, f_object: &[f64; 3]) -> Vec6 {
+        let tau = cross3(&self.position, f_object);
+        [
+            f_object[0],
+            f_object[1],
+            f_object[2],
+            tau[0],
+            tau[1],
+            tau[2],
+        ]
+    }
+}
+
+/// A validated grasp.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Grasp {
+    /// The contacts, in file order.
+    pub contacts: Vec<Contact>,
+    /// `n`, sides of each linearized cone.
+    pub friction_sides: usize,
+}
+
+/// The `K = m n` primitive wrenches of a grasp, indexed `k = i n + (j - 1)` for contact `i`
+/// (0-based) and cone edge `j = 1..=n` (paper Section III-B).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PrimitiveWrenches {
+    /// `w_k = G_i s_ij` (eq. 9), in the user's units.
+    pub wrench: Vec<Vec6>,
+    /// The contact `i` (0-based) each wrench belongs to.
+    pub contact: Vec<u32>,
+    /// `s_ij` in the contact's local frame `(n, o, t)` (eq. 5).
+    pub local: Vec<[f64; 3]>,
+    /// `s_ij` in the object frame.
+    pub object: Vec<[f64; 3]>,
+}
+
+impl PrimitiveWrenches {
+    /// `K`.
+    pub fn len(&self) -> usize {
+        self.wrench.len()
+    }
+
+    /// True when there are no wrenches.
+    pub fn is_empty(&self) -> bool {
+        self.wrench.is_empty()
+    }
+}
+
+const PARALLEL_TOL: f64 = 1e-9;
+const ZERO_NORMAL: f64 = 1e-12;
+
+/// Default first tangent (DESIGN conventions): `o = normalize(z × n)`, or `x` when `n ∥ z`.
+pub fn default_tangent(normal: &[f64; 3]) -> [f64; 3] {
+    let zxn = cross3(&[0.0, 0.0, 1.0], normal);
+    if norm3(&zxn) <= PARALLEL_TOL {
+        [1.0, 0.0, 0.0]
+    } else {
+        normalize3(&zxn)
+    }
+}
+
+impl Grasp {
+    /// Reads a grasp file: JSON when the name ends in `.json`, TOML otherwise.
+    pub fn load(path: &Path) -> Result<Grasp> {
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+            path: path.to_owned(),
+            action: "cannot read the grasp file",
+            source,
+        })?;
+        let origin = path.display().to_string();
+        let is_json = path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("json"));
+        if is_json {
+            Grasp::from_json_str(&text, &origin)
+        } else {
+            Grasp::from_toml_str(&text, &origin)
+        }
+    }
+
+    /// Parses and validates TOML text; `origin` names it in messages.
+    pub fn from_toml_str(text: &str, origin: &str) -> Result<Grasp> {
+        if text.trim().is_empty() {
+            return Err(empty(origin));
+        }
+        let spec: GraspSpec = toml::from_str(text).map_err(|e| Error::Parse {
+            origin: origin.to_owned(),
+            message: format!(
+                "not a valid grasp file (TOML): {}",
+                e.to_string().trim_end()
+            ),
+        })?;
+        Grasp::from_spec(&spec, origin)
+    }
+
+    /// Parses and validates JSON text with the same fields as the TOML form.
+    pub fn from_json_str(text: &str, origin: &str) -> Result<Grasp> {
+        if text.trim().is_empty() {
+            return Err(empty(origin));
+        }
+        let spec: GraspSpec = serde_json::from_str(text).map_err(|e| Error::Parse {
+            origin: origin.to_owned(),
+            message: format!("not a valid grasp file (JSON): {e}"),
+        })?;
+        Grasp::from_spec(&spec, origin)
+    }
+
+    /// Validates a specification: finite numbers, nonzero normals, `mu >= 0`, `f^U > 0`,
+    /// `n >= 3`, tangents not parallel to their normals.
+    pub fn from_spec(spec: &GraspSpec, origin: &str) -> Result<Grasp> {
+        if spec.friction_sides < 3 {
+            return Err(Error::Field {
+                origin: origin.to_owned(),
+                field: "friction_sides",
+                problem: format!(
+                    "is {}; a linearized friction cone needs at least 3 sides",
+                    spec.friction_sides
+                ),
+            });
+        }
+        if spec.contacts.is_empty() {
+            return Err(Error::Field {
+                origin: origin.to_owned(),
+                field: "contacts",
+                problem: "is empty; give at least one [[contacts]] table".to_owned(),
+            });
+        }
+        let contacts = spec
+            .contacts
+            .iter()
+            .enumerate()
+            .map(|(i, c)| validate_contact(c, i + 1, origin))
+            .collect::<Result<Vec<_>>>()?;
+        Ok(Grasp {
+            contacts,
+            friction_sides: spec.friction_sides,
+        })
+    }
+
+    /// The specification this grasp would be written as (normals normalized, frames explicit).
+    pub fn to_spec(&self) -> GraspSpec {
+        GraspSpec {
+            friction_sides: self.friction_sides,
+            contacts: self
+                .contacts
+                .iter()
+                .map(|c| ContactSpec {
+                    position: c.position,
+                    normal: c.normal,
+                    friction: c.friction,
+                    max_force: c.max_force,
+                    tangent: Some(c.tangent),
+                })
+                .collect(),
+        }
+    }
+
+    /// The same grasp with another number of cone sides.
+    pub fn with_sides(&self, friction_sides: usize) -> Grasp {
+        Grasp {
+            contacts: self.contacts.clone(),
+            friction_sides,
+        }
+    }
+
+    /// `m`.
+    pub fn len(&self) -> usize {
+        self.contacts.len()
+    }
+
+    /// True when there are no contacts (a validated grasp always has some).
+    pub fn is_empty(&self) -> bool {
+        self.contacts.is_empty()
+    }
+
+    /// The primitive wrenches `w_ij = G_i s_ij` (eq. 9).
+    pub fn primitive_wrenches(&self) -> PrimitiveWrenches {
+        let n = self.friction_sides;
+        let k = self.contacts.len() * n;
+        let mut out = PrimitiveWrenches {
+            wrench: Vec::with_capacity(k),
+            contact: Vec::with_capacity(k),
+            local: Vec::with_capacity(k),
+            object: Vec::with_capacity(k),
+        };
+        for (i, c) in self.contacts.iter().enumerate() {
+            for j in 1..=n {
+                let s = cone::edge(c.friction, c.max_force, j, n);
+                let e = c.to_object(&s);
+                out.wrench.push(c.wrench_of(&e));
+                out.contact.push(i as u32);
+                out.local.push(s);
+                out.object.push(e);
+            }
+        }
+        out
+    }
+}
+
+fn empty(origin: &str) -> Error {
+    Error::Parse {
+        origin: origin.to_owned(),
+        message: "the file is empty; a grasp file sets `friction_sides` and has [[contacts]] \
+                  tables with `position`, `normal`, `friction` and `max_force`"
+            .to_owned(),
+    }
+}
+
+fn validate_contact(c: &ContactSpec, number: usize, origin: &str) -> Result<Contact> {
+    let err = |field: &'static str, problem: String| Error::Contact {
+        origin: origin.to_owned(),
+        contact: number,
+        field,
+        problem,
+    };
+    let finite3 = |field: &'static str, v: &[f64; 3]| {
+        if v.iter().all(|x| x.is_finite()) {
+            Ok(())
+        } else {
+            Err(err(
+                field,
+                format!("is {v:?}; every component must be a finite number"),
+            ))
+        }
+    };
+    finite3("position", &c.position)?;
+    finite3("normal", &c.normal)?;
+    if !c.friction.is_finite() || c.friction < 0.0 {
+        return Err(err(
+            "friction",
+            format!(
+                "is {}; the friction coefficient must be a finite number >= 0",
+                c.friction
+            ),
+        ));
+    }
+    if !c.max_force.is_finite() || c.max_force <= 0.0 {
+        return Err(err(
+            "max_force",
+            format!(
+                "is {}; the force bound must be a finite number > 0",
+                c.max_force
+            ),
+        ));
+    }
+    let len = norm3(&c.normal);
+    if len < ZERO_NORMAL {
+        return Err(err(
+            "normal",
+            format!(
+                "is {:?}, of length {len:e}; give a nonzero inward normal",
+                c.normal
+            ),
+        ));
+    }
+    let normal = normalize3(&c.normal);
+    let tangent = match &c.tangent {
+        None => default_tangent(&normal),
+        Some(t) => {
+            finite3("tangent", t)?;
+            let tn = dot3(t, &normal);
+            let proj = [
+                t[0] - tn * normal[0],
+                t[1] - tn * normal[1],
+                t[2] - tn * normal[2],
+            ];
+            if norm3(&proj) <= PARALLEL_TOL * norm3(t).max(f64::MIN_POSITIVE) || norm3(t) == 0.0 {
+                return Err(err(
+                    "tangent",
+                    format!(
+                        "is {t:?}, parallel to the normal (or zero); give a direction in the \
+                         contact's tangent plane, or leave it out for the default"
+                    ),
+                ));
+            }
+            normalize3(&proj)
+        }
+    };
+    let bitangent = cross3(&normal, &tangent);
+    Ok(Contact {
+        position: c.position,
+        normal,
+        tangent,
+        bitangent,
+        friction: c.friction,
+        max_force: c.max_force,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TWO: &str = r#"
+friction_sides = 4
+[[contacts]]
+position = [0.0, 0.0, -1.0]
+normal = [0.0, 0.0, 2.0]
+friction = 0.5
+max_force = 10.0
+[[contacts]]
+position = [1.0, 0.0, 0.0]
+normal = [-1.0, 0.0, 0.0]
+friction = 0.5
+max_force = 5.0
+tangent = [0.0, 0.0, 3.0]
+"#;
+
+    #[test]
+    fn frames_follow_the_convention() {
+        let g = Grasp::from_toml_str(TWO, "t").unwrap();
+        let c = &g.contacts[0];
+        assert_eq!(c.normal, [0.0, 0.0, 1.0]);
+        assert_eq!(c.tangent, [1.0, 0.0, 0.0]);
+        assert_eq!(c.bitangent, [0.0, 1.0, 0.0]);
+        let c = &g.contacts[1];
+        assert_eq!(c.tangent, [0.0, 0.0, 1.0]);
+        // n = o × t for both.
+        for c in &g.contacts {
+            let n = cross3(&c.tangent, &c.bitangent);
+            for a in 0..3 {
+                assert!((n[a] - c.normal[a]).abs() < 1e-15);
+            }
+        }
+    }
+
+    #[test]
+    fn primitive_wrench_is_force_and_moment_of_the_edge() {
+        let g = Grasp::from_toml_str(TWO, "t").unwrap();
+        let pw = g.primitive_wrenches();
+        assert_eq!(pw.len(), 8);
+        // Contact 1, edge j = 4 (angle 2 pi): s = 10 [1, 0.5, 0], object = 10 (z + 0.5 x).
+        let k = 3;
+        assert_eq!(pw.contact[k], 0);
+        let w = pw.wrench[k];
+        let want = [5.0, 0.0, 10.0, 0.0, -5.0, 0.0];
+        for a in 0..6 {
+            assert!((w[a] - want[a]).abs() < 1e-12, "{w:?}");
+        }
+    }
+
+    #[test]
+    fn json_and_toml_agree() {
+        let g = Grasp::from_toml_str(TWO, "t").unwrap();
+        let json = serde_json::to_string(&GraspSpec {
+            friction_sides: 4,
+            contacts: toml::from_str::<GraspSpec>(TWO).unwrap().contacts,
+        })
+        .unwrap();
+        assert_eq!(Grasp::from_json_str(&json, "j").unwrap(), g);
+    }
+
+    #[test]
+    fn bad_fields_name_contact_and_field() {
+        let bad = TWO.replacen("normal = [0.0, 0.0, 2.0]", "normal = [0.0, 0.0, 0.0]", 1);
+        let e = Grasp::from_toml_str(&bad, "g.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("g.toml: contact 1: `normal`") && e.contains("nonzero"),
+            "{e}"
+        );
+        let bad = TWO.replacen("friction = 0.5", "friction = -0.1", 1);
+        let e = Grasp::from_toml_str(&bad, "g.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("`friction`") && e.contains(">= 0"), "{e}");
+        let bad = TWO.replacen("tangent = [0.0, 0.0, 3.0]", "tangent = [-2.0, 0.0, 0.0]", 1);
+        let e = Grasp::from_toml_str(&bad, "g.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("contact 2: `tangent`") && e.contains("parallel"),
+            "{e}"
+        );
+        let bad = TWO.replacen("max_force = 5.0", "maxforce = 5.0", 1);
+        let e = Grasp::from_toml_str(&bad, "g.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("unknown field `maxforce`"), "{e}");
+        let bad = TWO.replacen("friction_sides = 4", "friction_sides = 2", 1);
+        let e = Grasp::from_toml_str(&bad, "g.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("`friction_sides`") && e.contains("at least 3"),
+            "{e}"
+        );
+        let bad = TWO.replacen("max_force = 10.0", "max_force = nan", 1);
+        let e = Grasp::from_toml_str(&bad, "g.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("`max_force`") && e.contains("finite"), "{e}");
+    }
+}

@@ -1,0 +1,191 @@
+//! Fixed-size 6-vectors and 6×6 matrices: the arithmetic of wrench space.
+//!
+//! Everything here works on plain arrays so that the online path can use it without
+//! allocation; matrices are row-major (`m[row][col]`).
+
+/// A wrench, or a point of the polar polytope: `[fx, fy, fz, tx, ty, tz]`.
+pub type Vec6 = [f64; 6];
+/// A 6×6 matrix, row-major.
+pub type Mat6 = [[f64; 6]; 6];
+
+/// Inner product `a·b`.
+#[inline(always)]
+pub fn dot6(a: &Vec6, b: &Vec6) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] + a[4] * b[4] + a[5] * b[5]
+}
+
+/// Matrix–vector product `m v`.
+#[inline(always)]
+pub fn mat_vec6(m: &Mat6, v: &Vec6) -> Vec6 {
+    [
+        dot6(&m[0], v),
+        dot6(&m[1], v),
+        dot6(&m[2], v),
+        dot6(&m[3], v),
+        dot6(&m[4], v),
+        dot6(&m[5], v),
+    ]
+}
+
+/// Transposed product `mᵀ v`.
+pub fn mat_t_vec6(m: &Mat6, v: &Vec6) -> Vec6 {
+    let mut out = [0.0; 6];
+    for (row, &vi) in m.iter().zip(v) {
+        for (o, &mij) in out.iter_mut().zip(row) {
+            *o += mij * vi;
+        }
+    }
+    out
+}
+
+/// Matrix product `a b`.
+pub fn mat_mul6(a: &Mat6, b: &Mat6) -> Mat6 {
+    let mut out = [[0.0; 6]; 6];
+    for (orow, arow) in out.iter_mut().zip(a) {
+        for (&aik, brow) in arow.iter().zip(b) {
+            for (o, &bkj) in orow.iter_mut().zip(brow) {
+                *o += aik * bkj;
+            }
+        }
+    }
+    out
+}
+
+/// Euclidean norm.
+pub fn norm6(a: &Vec6) -> f64 {
+    dot6(a, a).sqrt()
+}
+
+/// The matrix whose columns are the given vectors.
+pub fn from_columns(cols: &[Vec6; 6]) -> Mat6 {
+    let mut m = [[0.0; 6]; 6];
+    for (j, c) in cols.iter().enumerate() {
+        for (i, &x) in c.iter().enumerate() {
+            m[i][j] = x;
+        }
+    }
+    m
+}
+
+/// Inverse by Gauss–Jordan elimination with partial pivoting.
+///
+/// Returns `None` when the matrix is singular to working precision: a pivot smaller than
+/// `rel_tol` times the largest entry of its column before elimination. Columns are the
+/// natural scale here (each is a wrench), so the test is scale-aware per column.
+pub fn invert6(m: &Mat6, rel_tol: f64) -> Option<Mat6> {
+    let mut col_scale = [0.0f64; 6];
+    for row in m {
+        for (s, &x) in col_scale.iter_mut().zip(row) {
+            *s = s.max(x.abs());
+        }
+    }
+    let mut a = *m;
+    let mut inv = [[0.0; 6]; 6];
+    for (i, row) in inv.iter_mut().enumerate() {
+        row[i] = 1.0;
+    }
+    for col in 0..6 {
+        let mut piv = col;
+        let mut best = a[col][col].abs();
+        for (r, row) in a.iter().enumerate().skip(col + 1) {
+            if row[col].abs() > best {
+                best = row[col].abs();
+                piv = r;
+            }
+        }
+        if !(best > rel_tol * col_scale[col]) || !best.is_finite() {
+            return None;
+        }
+        a.swap(col, piv);
+        inv.swap(col, piv);
+        let p = 1.0 / a[col][col];
+        for j in 0..6 {
+            a[col][j] *= p;
+            inv[col][j] *= p;
+        }
+        for r in 0..6 {
+            if r != col {
+                let f = a[r][col];
+                if f != 0.0 {
+                    for j in 0..6 {
+                        a[r][j] -= f * a[col][j];
+                        inv[r][j] -= f * inv[col][j];
+                    }
+                }
+            }
+        }
+    }
+    Some(inv)
+}
+
+/// Cross product in R³.
+#[inline(always)]
+pub fn cross3(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+/// Inner product in R³.
+#[inline(always)]
+pub fn dot3(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// Euclidean norm in R³.
+#[inline(always)]
+pub fn norm3(a: &[f64; 3]) -> f64 {
+    dot3(a, a).sqrt()
+}
+
+/// `a` scaled to unit length (the caller guarantees it is not zero).
+pub fn normalize3(a: &[f64; 3]) -> [f64; 3] {
+    let n = norm3(a);
+    [a[0] / n, a[1] / n, a[2] / n]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn inverse_times_matrix_is_identity() {
+        let m: Mat6 = [
+            [4.0, 1.0, 0.5, 0.0, 0.2, 0.1],
+            [1.0, 3.0, 0.0, 0.4, 0.0, 0.3],
+            [0.5, 0.0, 5.0, 0.1, 0.7, 0.0],
+            [0.0, 0.4, 0.1, 2.0, 0.0, 0.9],
+            [0.2, 0.0, 0.7, 0.0, 6.0, 0.2],
+            [0.1, 0.3, 0.0, 0.9, 0.2, 1.5],
+        ];
+        let inv = invert6(&m, 1e-12).unwrap();
+        let id = mat_mul6(&m, &inv);
+        for (i, row) in id.iter().enumerate() {
+            for (j, &x) in row.iter().enumerate() {
+                let want = if i == j { 1.0 } else { 0.0 };
+                assert!((x - want).abs() < 1e-13, "{i},{j}: {x}");
+            }
+        }
+    }
+
+    #[test]
+    fn singular_matrix_is_refused() {
+        let mut m = [[0.0; 6]; 6];
+        for (i, row) in m.iter_mut().enumerate() {
+            row[i] = 1.0;
+        }
+        // Column 5 equals column 0 plus column 1.
+        for row in m.iter_mut() {
+            row[5] = row[0] + row[1];
+        }
+        assert!(invert6(&m, 1e-12).is_none());
+    }
+
+    #[test]
+    fn cross_product_follows_right_hand_rule() {
+        assert_eq!(cross3(&[1.0, 0.0, 0.0], &[0.0, 1.0, 0.0]), [0.0, 0.0, 1.0]);
+        assert_eq!(mat_t_vec6(&[[1.0; 6]; 6], &[1.0; 6]), [6.0; 6]);
+    }
+}

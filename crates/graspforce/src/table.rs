@@ -1,0 +1,294 @@
+//! `ForceTable`: the product of the offline phase (Section IV-C, steps 1–3), everything
+//! the online methods read.
+
+use crate::error::{Error, Result};
+use crate::grasp::{Grasp, PrimitiveWrenches};
+use crate::linalg::{Vec6, dot6, invert6, mat_vec6};
+use crate::polytope::{self, Basis, BuildError, Limits, Polytope, Tolerances};
+use std::time::{Duration, Instant};
+
+/// `D_{i,l} ∈ R^{3×6}` (Section III-B, eq. 11): row-major, mapping `w` to the local force
+/// `[f_n, f_o, f_t]` of one contact.
+pub type ForceMap = [[f64; 6]; 3];
+
+/// What a primitive wrench contributes to its contact's force per unit `λ`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Edge {
+    /// The contact (0-based).
+    pub contact: u32,
+    /// `s_ij` in the local frame `(n, o, t)`.
+    pub local: [f64; 3],
+    /// `s_ij` in the object frame.
+    pub object: [f64; 3],
+}
+
+/// Options of the offline phase.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct BuildOptions {
+    /// Numerical tolerances.
+    pub tolerances: Tolerances,
+    /// Size limits.
+    pub limits: Limits,
+}
+
+/// A starting point for the first instant: a vertex and a basis on it that is optimal for
+/// one of a fixed set of directions.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Seed {
+    /// The seed's vertex `u_l` (user units).
+    pub vertex: Vec6,
+    /// A basis of that vertex.
+    pub basis: u32,
+}
+
+/// The offline product for one grasp.
+#[derive(Debug, Clone)]
+pub struct ForceTable {
+    grasp: Grasp,
+    wrenches: PrimitiveWrenches,
+    edges: Vec<Edge>,
+    polytope: Polytope,
+    force_maps: Vec<ForceMap>,
+    seeds: Vec<Seed>,
+    offline: Duration,
+}
+
+impl ForceTable {
+    /// Runs the offline phase with default options.
+    pub fn build(grasp: &Grasp) -> Result<ForceTable> {
+        ForceTable::build_with(grasp, &BuildOptions::default())
+    }
+
+    /// Runs the offline phase: primitive wrenches (eq. 9), the polar polytope with its
+    /// vertices, incidence sets and adjacency, the force maps `D_{i,l}`, and the bases.
+    pub fn build_with(grasp: &Grasp, options: &BuildOptions) -> Result<ForceTable> {
+        let start = Instant::now();
+        let wrenches = grasp.primitive_wrenches();
+        let polytope = polytope::build(&wrenches.wrench, &options.tolerances, &options.limits)
+            .map_err(build_error)?;
+        let force_maps = force_maps(grasp, &wrenches, &polytope)?;
+        let edges = (0..wrenches.len())
+            .map(|k| Edge {
+                contact: wrenches.contact[k],
+                local: wrenches.local[k],
+                object: wrenches.object[k],
+            })
+            .collect();
+        let mut table = ForceTable {
+            grasp: grasp.clone(),
+            wrenches,
+            edges,
+            polytope,
+            force_maps,
+            seeds: Vec::new(),
+            offline: Duration::ZERO,
+        };
+        table.seeds = seeds(&table);
+        table.offline = start.elapsed();
+        Ok(table)
+    }
+
+    /// The grasp.
+    pub fn grasp(&self) -> &Grasp {
+        &self.grasp
+    }
+
+    /// The primitive wrenches.
+    pub fn wrenches(&self) -> &PrimitiveWrenches {
+        &self.wrenches
+    }
+
+    /// Per-wrench force contributions, indexed like the wrenches.
+    #[inline]
+    pub fn edges(&self) -> &[Edge] {
+        &self.edges
+    }
+
+    /// The polar polytope.
+    pub fn polytope(&self) -> &Polytope {
+        &self.polytope
+    }
+
+    /// Number of contacts `m`.
+    #[inline]
+    pub fn contacts(&self) -> usize {
+        self.grasp.contacts.len()
+    }
+
+    /// Vertices `u_l` of the polar polytope, contiguous (eq. 17 scans them).
+    #[inline]
+    pub fn vertices(&self) -> &[Vec6] {
+        &self.polytope.vertices
+    }
+
+    /// `U_l`.
+    #[inline]
+    pub fn neighbours(&self, l: usize) -> &[u32] {
+        self.polytope.adjacency.row(l)
+    }
+
+    /// `W_{l,1}`.
+    pub fn incident(&self, l: usize) -> &[u32] {
+        self.polytope.incidence.row(l)
+    }
+
+    /// The simplicial bases.
+    #[inline]
+    pub fn bases(&self) -> &[Basis] {
+        &self.polytope.bases
+    }
+
+    /// The bases of vertex `l`.
+    pub fn bases_of(&self, l: usize) -> &[u32] {
+        self.polytope.facet_bases.row(l)
+    }
+
+    /// The force maps `D_{1,l} … D_{m,l}` of vertex `l` (eq. 11).
+    #[inline]
+    pub fn force_maps(&self, l: usize) -> &[ForceMap] {
+        let m = self.contacts();
+        &self.force_maps[l * m..(l + 1) * m]
+    }
+
+    /// Starting points for a cold start.
+    #[inline]
+    pub fn seeds(&self) -> &[Seed] {
+        &self.seeds
+    }
+
+    /// Wall-clock time of the offline phase.
+    pub fn offline_time(&self) -> Duration {
+        self.offline
+    }
+
+    /// `p(w) = max_l w·u_l` (eq. 17) and the vertex that attains it.
+    #[inline]
+    pub fn best_vertex(&self, w: &Vec6) -> (u32, f64) {
+        let mut best = (0u32, f64::NEG_INFINITY);
+        for (l, u) in self.vertices().iter().enumerate() {
+            let v = dot6(w, u);
+            if v > best.1 {
+                best = (l as u32, v);
+            }
+        }
+        best
+    }
+}
+
+fn build_error(e: BuildError) -> Error {
+    match e {
+        BuildError::RankDeficient { direction } => Error::NotForceClosure {
+            reason: "the primitive wrenches do not span the six dimensions of wrench space"
+                .to_owned(),
+            unresisted: Some(direction),
+        },
+        BuildError::Unbounded { unresisted, .. } => Error::NotForceClosure {
+            reason: "the origin is not strictly inside the convex hull of the primitive \
+                     wrenches, so the linear program (eq. 14) is unbounded"
+                .to_owned(),
+            unresisted: Some(unresisted),
+        },
+        BuildError::TooManyVertices(n) => Error::TooLarge(format!(
+            "the polar polytope has more than {n} vertices; use fewer friction cone sides \
+             or fewer contacts"
+        )),
+        BuildError::Numerical(m) => Error::Numerical(m),
+    }
+}
+
+/// `D_{i,l} = S_i C_{i,l}` with `C_l = I_{l,1} W_{l,1}^+` (Section IV-C, step 3).
+///
+/// `W_{l,1}` has full row rank, so `W_{l,1}^+ w` is the least-norm `λ` with
+/// `W_{l,1} λ = w`; that set does not change under the whitening `Φ`, so we form the
+/// pseudo-inverse in whitened coordinates, `W^+ = W'ᵀ (W' W'ᵀ)^{-1} Φ`, where it is well
+/// conditioned.
+fn force_maps(grasp: &Grasp, pw: &PrimitiveWrenches, p: &Polytope) -> Result<Vec<ForceMap>> {
+    let m = grasp.contacts.len();
+    let mut out = vec![[[0.0; 6]; 3]; p.len() * m];
+    for l in 0..p.len() {
+        let inc = p.incidence.row(l);
+        let mut gram = [[0.0; 6]; 6];
+        for &k in inc {
+            let w = &p.internal[k as usize];
+            for (r, row) in gram.iter_mut().enumerate() {
+                for (c, g) in row.iter_mut().enumerate() {
+                    *g += w[r] * w[c];
+                }
+            }
+        }
+        let gram_inv = invert6(&gram, 1e-14)
+            .ok_or_else(|| Error::Numerical(format!("vertex {l}: W W^T is singular")))?;
+        let maps = &mut out[l * m..(l + 1) * m];
+        for &k in inc {
+            let k = k as usize;
+            // Row k of W^+: w'_kᵀ (W'W'ᵀ)^{-1} Φ.
+            let a = mat_vec6(&gram_inv, &p.internal[k]);
+            let mut row = [0.0; 6];
+            for (c, x) in row.iter_mut().enumerate() {
+                *x = (0..6).map(|r| a[r] * p.whitening[r][c]).sum();
+            }
+            let s = &pw.local[k];
+            let map = &mut maps[pw.contact[k] as usize];
+            for (mr, &sr) in map.iter_mut().zip(s) {
+                for (x, &y) in mr.iter_mut().zip(&row) {
+                    *x += sr * y;
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Seeds for a cold start: for each of the 72 directions `±e_i` and `±e_i ± e_j` of
+/// whitened wrench space, the optimal vertex and a basis of it that contains the direction.
+fn seeds(t: &ForceTable) -> Vec<Seed> {
+    let p = &t.polytope;
+    let phi_inv = match invert6(&p.whitening, 1e-14) {
+        Some(m) => m,
+        None => return Vec::new(),
+    };
+    let mut dirs: Vec<Vec6> = Vec::new();
+    for i in 0..6 {
+        for s in [1.0, -1.0] {
+            let mut d = [0.0; 6];
+            d[i] = s;
+            dirs.push(d);
+        }
+        for j in i + 1..6 {
+            for (si, sj) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)] {
+                let mut d = [0.0; 6];
+                d[i] = si;
+                d[j] = sj;
+                dirs.push(d);
+            }
+        }
+    }
+    let mut seeds: Vec<Seed> = Vec::with_capacity(dirs.len());
+    for d in dirs {
+        let w = mat_vec6(&phi_inv, &d);
+        let (l, _) = t.best_vertex(&w);
+        let basis = t
+            .bases_of(l as usize)
+            .iter()
+            .copied()
+            .max_by(|&a, &b| {
+                let ma = min_coordinate(&p.bases[a as usize], &w);
+                let mb = min_coordinate(&p.bases[b as usize], &w);
+                ma.total_cmp(&mb)
+            })
+            .unwrap_or(0);
+        if !seeds.iter().any(|s| s.basis == basis) {
+            seeds.push(Seed {
+                vertex: p.vertices[l as usize],
+                basis,
+            });
+        }
+    }
+    seeds
+}
+
+fn min_coordinate(b: &Basis, w: &Vec6) -> f64 {
+    mat_vec6(&b.inverse, w)
+        .into_iter()
+        .fold(f64::INFINITY, f64::min)
+}
