@@ -1,0 +1,341 @@
+//! Shared helpers for the integration tests: grasps to test on, and oracles that do not use
+//! the library's own algorithms (qhull for hulls, microlp on the dual LP for sigma).
+#![allow(dead_code)]
+
+use graspforce::{ContactSpec, Grasp, GraspSpec};
+use microlp::{ComparisonOp, OptimizationDirection, Problem, SolveOptions};
+use nalgebra::Vector3;
+use rand::rngs::StdRng;
+use rand::{Rng, SeedableRng};
+use std::collections::BTreeSet;
+use std::path::PathBuf;
+
+pub type W6 = [f64; 6];
+
+pub fn example(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples")
+        .join(name)
+}
+
+pub fn paper_a() -> Grasp {
+    Grasp::load(&example("teapot_a.toml")).unwrap()
+}
+
+pub fn paper_b() -> Grasp {
+    Grasp::load(&example("teapot_b.toml")).unwrap()
+}
+
+/// Primitive wrenches computed here from the paper's formulas (eq. 5, 9) and the default
+/// frame convention, with nalgebra, independently of the library.
+pub fn independent_wrenches(spec: &GraspSpec) -> Vec<W6> {
+    let n = spec.friction_sides;
+    let mut out = Vec::new();
+    for c in &spec.contacts {
+        let normal = Vector3::from(c.normal).normalize();
+        let o = match c.tangent {
+            Some(t) => {
+                let t = Vector3::from(t);
+                (t - normal * normal.dot(&t)).normalize()
+            }
+            None => {
+                let zn = Vector3::z().cross(&normal);
+                if zn.norm() < 1e-9 {
+                    Vector3::x()
+                } else {
+                    zn.normalize()
+                }
+            }
+        };
+        let t = normal.cross(&o);
+        let r = Vector3::from(c.position);
+        for j in 1..=n {
+            let theta = 2.0 * std::f64::consts::PI * j as f64 / n as f64;
+            let f = (normal + (o * theta.cos() + t * theta.sin()) * c.friction) * c.max_force;
+            let tau = r.cross(&f);
+            out.push([f.x, f.y, f.z, tau.x, tau.y, tau.z]);
+        }
+    }
+    out
+}
+
+/// A scaling of wrench space chosen here (not the library's): forces by the largest force
+/// bound, torques by that and the largest contact distance.
+pub fn oracle_scale(spec: &GraspSpec) -> W6 {
+    let f = spec
+        .contacts
+        .iter()
+        .map(|c| c.max_force)
+        .fold(0.0, f64::max);
+    let l = spec
+        .contacts
+        .iter()
+        .map(|c| Vector3::from(c.position).norm())
+        .fold(0.0, f64::max)
+        .max(1e-12);
+    [
+        1.0 / f,
+        1.0 / f,
+        1.0 / f,
+        1.0 / (f * l),
+        1.0 / (f * l),
+        1.0 / (f * l),
+    ]
+}
+
+fn scaled(w: &W6, s: &W6) -> W6 {
+    std::array::from_fn(|i| w[i] * s[i])
+}
+
+fn options() -> SolveOptions {
+    let mut o = SolveOptions::default();
+    o.tolerances.feasibility = 1e-10;
+    o
+}
+
+/// sigma by the dual LP (eq. 14): maximize `w·u` subject to `w_k·u <= 1`, `u` free.
+pub fn lp_sigma(spec: &GraspSpec, wrenches: &[W6], w: &W6) -> f64 {
+    let s = oracle_scale(spec);
+    // In scaled coordinates w' = S w and u' = S^{-1} u, so w·u = w'·u'.
+    let ws = scaled(w, &s);
+    let mut lp = Problem::new(OptimizationDirection::Maximize);
+    let u: Vec<_> = ws
+        .iter()
+        .map(|&c| lp.add_var(c, (f64::NEG_INFINITY, f64::INFINITY)))
+        .collect();
+    for wk in wrenches {
+        let wk = scaled(wk, &s);
+        lp.add_constraint(
+            u.iter().zip(wk).map(|(&v, c)| (v, c)),
+            ComparisonOp::Le,
+            1.0,
+        );
+    }
+    let sol = lp
+        .solve_with(options())
+        .expect("dual LP solves")
+        .into_solution()
+        .expect("dual LP has a solution");
+    sol.objective()
+}
+
+/// Force closure by LPs: the origin is strictly inside conv{w_k} exactly when the cone of
+/// the wrenches is all of R⁶, that is when each of the twelve `±e_i` is a nonnegative
+/// combination of them (with a bounded cost, which keeps away from the boundary).
+/// `None` when the LP solver could not decide.
+pub fn lp_force_closure(spec: &GraspSpec, wrenches: &[W6]) -> Option<bool> {
+    let s = oracle_scale(spec);
+    let mut closure = true;
+    for d in 0..12 {
+        let mut target = [0.0; 6];
+        target[d / 2] = if d % 2 == 0 { 1.0 } else { -1.0 };
+        let mut lp = Problem::new(OptimizationDirection::Minimize);
+        let lam: Vec<_> = wrenches
+            .iter()
+            .map(|_| lp.add_var(1.0, (0.0, f64::INFINITY)))
+            .collect();
+        for (r, &rhs) in target.iter().enumerate() {
+            lp.add_constraint(
+                lam.iter().zip(wrenches).map(|(&v, wk)| (v, wk[r] * s[r])),
+                ComparisonOp::Eq,
+                rhs,
+            );
+        }
+        match lp.solve_with(options()) {
+            Err(microlp::Error::Infeasible) => return Some(false),
+            Err(_) => return None,
+            Ok(outcome) => closure &= outcome.into_solution().ok()?.objective() < 1e6,
+        }
+    }
+    Some(closure)
+}
+
+/// Facets of conv{w_k} by qhull, each as its set of incident wrenches (merged by that set),
+/// and the adjacency between them from qhull's facet neighbours.
+pub struct QhullHull {
+    pub facets: BTreeSet<Vec<u32>>,
+    pub adjacency: BTreeSet<(Vec<u32>, Vec<u32>)>,
+}
+
+pub fn qhull_hull(spec: &GraspSpec, wrenches: &[W6]) -> QhullHull {
+    let s = oracle_scale(spec);
+    let pts: Vec<W6> = wrenches.iter().map(|w| scaled(w, &s)).collect();
+    let qh = qhull::Qh::builder()
+        .compute(true)
+        .build_from_iter(pts.iter().map(|p| p.to_vec()))
+        .expect("qhull computes the hull");
+    let incidence = |f: &qhull::Facet| -> Vec<u32> {
+        let n = f.normal().expect("facet normal");
+        let off = f.offset();
+        pts.iter()
+            .enumerate()
+            .filter(|(_, p)| {
+                let d: f64 = p.iter().zip(n).map(|(a, b)| a * b).sum::<f64>() + off;
+                d.abs() <= 1e-9 * (1.0 + off.abs())
+            })
+            .map(|(k, _)| k as u32)
+            .collect()
+    };
+    let mut facets = BTreeSet::new();
+    let mut adjacency = BTreeSet::new();
+    for f in qh.facets() {
+        let a = incidence(&f);
+        for g in f.neighbors().expect("neighbours").iter() {
+            let b = incidence(&g);
+            if a != b {
+                let pair = if a < b {
+                    (a.clone(), b)
+                } else {
+                    (b, a.clone())
+                };
+                adjacency.insert(pair);
+            }
+        }
+        facets.insert(a);
+    }
+    QhullHull { facets, adjacency }
+}
+
+/// A force-closure grasp drawn at random: `m` contacts on a sphere-like object of a random
+/// scale between 1e-2 and 1e2, inward normals tilted by up to ~30 degrees.
+pub fn random_grasp(rng: &mut StdRng, m: usize, sides: usize) -> GraspSpec {
+    loop {
+        let scale = 10f64.powf(rng.random_range(-2.0..2.0));
+        let contacts = (0..m)
+            .map(|_| {
+                let d = random_unit(rng);
+                let radius = scale * rng.random_range(0.5..1.5);
+                let tilt = random_unit(rng) * 0.5;
+                let normal = (-d + tilt).normalize();
+                ContactSpec {
+                    position: (d * radius).into(),
+                    normal: normal.into(),
+                    friction: rng.random_range(0.2..1.0),
+                    max_force: rng.random_range(1.0..20.0),
+                    tangent: None,
+                }
+            })
+            .collect();
+        let spec = GraspSpec {
+            friction_sides: sides,
+            contacts,
+        };
+        if lp_force_closure(&spec, &independent_wrenches(&spec)) == Some(true) {
+            return spec;
+        }
+    }
+}
+
+fn random_unit(rng: &mut StdRng) -> Vector3<f64> {
+    loop {
+        let v = Vector3::new(
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+        );
+        let n = v.norm();
+        if n > 0.1 && n <= 1.0 {
+            return v / n;
+        }
+    }
+}
+
+/// `count` random force-closure grasps with 3–6 contacts and 4–12 sides.
+pub fn random_grasps(count: usize, seed: u64) -> Vec<GraspSpec> {
+    let mut rng = StdRng::seed_from_u64(seed);
+    (0..count)
+        .map(|_| {
+            let m = rng.random_range(3..=6);
+            let sides = rng.random_range(4..=12);
+            random_grasp(&mut rng, m, sides)
+        })
+        .collect()
+}
+
+fn contact(position: [f64; 3], normal: [f64; 3], friction: f64) -> ContactSpec {
+    ContactSpec {
+        position,
+        normal,
+        friction,
+        max_force: 10.0,
+        tangent: None,
+    }
+}
+
+/// Symmetric grasps, where facets carry many more wrenches than six.
+pub fn symmetric_grasps() -> Vec<(&'static str, GraspSpec)> {
+    let cube = GraspSpec {
+        friction_sides: 8,
+        contacts: vec![
+            contact([1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], 0.5),
+            contact([-1.0, 0.0, 0.0], [1.0, 0.0, 0.0], 0.5),
+            contact([0.0, 1.0, 0.0], [0.0, -1.0, 0.0], 0.5),
+            contact([0.0, -1.0, 0.0], [0.0, 1.0, 0.0], 0.5),
+            contact([0.0, 0.0, 1.0], [0.0, 0.0, -1.0], 0.5),
+            contact([0.0, 0.0, -1.0], [0.0, 0.0, 1.0], 0.5),
+        ],
+    };
+    let box_pairs = GraspSpec {
+        friction_sides: 6,
+        contacts: vec![
+            contact([2.0, 0.0, 0.5], [-1.0, 0.0, 0.0], 0.5),
+            contact([-2.0, 0.0, 0.5], [1.0, 0.0, 0.0], 0.5),
+            contact([0.0, 1.0, -0.5], [0.0, -1.0, 0.0], 0.5),
+            contact([0.0, -1.0, -0.5], [0.0, 1.0, 0.0], 0.5),
+        ],
+    };
+    let square = GraspSpec {
+        friction_sides: 4,
+        contacts: vec![
+            contact([1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], 0.5),
+            contact([-1.0, 0.0, 0.0], [1.0, 0.0, 0.0], 0.5),
+            contact([0.0, 1.0, 0.0], [0.0, -1.0, 0.0], 0.5),
+            contact([0.0, -1.0, 0.0], [0.0, 1.0, 0.0], 0.5),
+        ],
+    };
+    let s = 1.0 / 3f64.sqrt();
+    let tetra = GraspSpec {
+        friction_sides: 6,
+        contacts: [
+            [1.0, 1.0, 1.0],
+            [1.0, -1.0, -1.0],
+            [-1.0, 1.0, -1.0],
+            [-1.0, -1.0, 1.0],
+        ]
+        .iter()
+        .map(|p| contact(p.map(|x| x * s), p.map(|x| -x * s), 0.4))
+        .collect(),
+    };
+    vec![
+        ("cube at six face centres", cube),
+        ("two antipodal pairs on a box", box_pairs),
+        ("square grasp", square),
+        ("regular tetrahedron", tetra),
+    ]
+}
+
+/// Random external wrenches with force components of size `force` and torques of size
+/// `force * length`.
+pub fn random_wrenches(rng: &mut StdRng, count: usize, force: f64, length: f64) -> Vec<W6> {
+    (0..count)
+        .map(|_| {
+            std::array::from_fn(|i| {
+                let s = if i < 3 { force } else { force * length };
+                s * rng.random_range(-1.0..1.0)
+            })
+        })
+        .collect()
+}
+
+/// A length typical of the grasp: its largest contact distance from the origin.
+pub fn grasp_length(spec: &GraspSpec) -> f64 {
+    spec.contacts
+        .iter()
+        .map(|c| Vector3::from(c.position).norm())
+        .fold(0.0, f64::max)
+}
+
+/// `|a - b| / max(|b|, tiny)`.
+pub fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs().max(1e-300)
+}
