@@ -93,7 +93,8 @@ pub fn invert6(m: &Mat6, rel_tol: f64) -> Option<Mat6> {
                 piv = r;
             }
         }
-        if !(best > rel_tol * col_scale[col]) || !best.is_finite() {
+        let nonsingular = best > rel_tol * col_scale[col] && best.is_finite();
+        if !nonsingular {
             return None;
         }
         a.swap(col, piv);

@@ -27,7 +27,8 @@ pub(super) fn whitening(w: &[Vec6]) -> Result<Mat6, Vec6> {
     let eig = SymmetricEigen::new(c);
     let max = eig.eigenvalues.max();
     let (imin, min) = eig.eigenvalues.argmin();
-    if !(max > 0.0) || !(min > RANK_TOL * max) {
+    let full_rank = max > 0.0 && min > RANK_TOL * max;
+    if !full_rank {
         let v = eig.eigenvectors.column(imin);
         return Err([v[0], v[1], v[2], v[3], v[4], v[5]]);
     }

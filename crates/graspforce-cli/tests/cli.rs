@@ -1,0 +1,160 @@
+//! The real binary: outputs of the interface contract and its exit codes.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_graspforce"))
+}
+
+fn example(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples")
+        .join(name)
+}
+
+fn run(args: &[&str]) -> Output {
+    bin().args(args).output().expect("the binary runs")
+}
+
+fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli");
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+#[test]
+fn info_json_has_the_contract_keys_and_the_paper_counts() {
+    let out = run(&["info", example("teapot_a.toml").to_str().unwrap(), "--json"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["contacts"], 4);
+    assert_eq!(v["friction_sides"], 10);
+    assert_eq!(v["primitive_wrenches"], 40);
+    assert_eq!(v["vertices"], 861);
+    assert_eq!(v["max_adjacency"], 13);
+    assert_eq!(v["adjacency_histogram"]["6"], 751);
+    assert_eq!(v["adjacency_histogram"]["13"], 110);
+    assert_eq!(v["force_closure"], true);
+    assert!(v["offline_ms"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
+fn info_prints_a_readable_summary() {
+    let out = run(&["info", example("teapot_b.toml").to_str().unwrap()]);
+    assert!(out.status.success());
+    let s = text(&out.stdout);
+    assert!(s.contains("vertices") && s.contains("1626"), "{s}");
+    assert!(s.contains("force closure") && s.contains("yes"), "{s}");
+}
+
+#[test]
+fn solve_writes_the_contract_csv() {
+    let path = scratch("a.csv");
+    let out = run(&[
+        "solve",
+        example("teapot_a.toml").to_str().unwrap(),
+        "--trajectory",
+        "teapot",
+        "--out",
+        path.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let csv = std::fs::read_to_string(&path).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 1001);
+    let header: Vec<&str> = lines[0].split(',').collect();
+    assert_eq!(
+        &header[..9],
+        [
+            "t", "sigma", "vertex", "f1_n", "f1_o", "f1_t", "f1_x", "f1_y", "f1_z"
+        ]
+    );
+    assert_eq!(header.len(), 3 + 4 * 6);
+    assert_eq!(header[26], "f4_z");
+    let first: Vec<f64> = lines[1].split(',').map(|x| x.parse().unwrap()).collect();
+    assert_eq!(first.len(), header.len());
+    assert_eq!(first[0], 0.0);
+    assert!(first[1] > 0.0);
+    let last_t: f64 = lines[1000].split(',').next().unwrap().parse().unwrap();
+    assert!((last_t - 4.995).abs() < 1e-12);
+    let summary = text(&out.stderr);
+    assert!(summary.contains("1000 instants"), "{summary}");
+}
+
+#[test]
+fn solve_reads_a_wrench_csv_and_every_method_agrees() {
+    let wrenches = scratch("w.csv");
+    std::fs::write(
+        &wrenches,
+        "t,fx,fy,fz,tx,ty,tz\n0,0,0,-3,0,0,0\n0.01,0.5,0.2,-4,1,-2,0.5\n",
+    )
+    .unwrap();
+    let mut sigmas = Vec::new();
+    for method in ["paper", "all-vertices", "simplex"] {
+        let out = run(&[
+            "solve",
+            example("teapot_b.toml").to_str().unwrap(),
+            "--wrenches",
+            wrenches.to_str().unwrap(),
+            "--method",
+            method,
+        ]);
+        assert!(out.status.success(), "{method}: {}", text(&out.stderr));
+        let s = text(&out.stdout);
+        let col: Vec<f64> = s
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').nth(1).unwrap().parse().unwrap())
+            .collect();
+        assert_eq!(col.len(), 2);
+        sigmas.push(col);
+    }
+    for s in &sigmas[1..] {
+        for (a, b) in s.iter().zip(&sigmas[0]) {
+            assert!((a - b).abs() <= 1e-9 * b.abs());
+        }
+    }
+}
+
+#[test]
+fn a_grasp_that_is_not_force_closure_is_refused() {
+    // Four contacts pushing up: nothing can pull the object down.
+    let path = scratch("up.toml");
+    let mut s = String::from("friction_sides = 6\n");
+    for (x, y) in [(1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0)] {
+        s.push_str(&format!(
+            "[[contacts]]\nposition = [{x}, {y}, 0.0]\nnormal = [0.0, 0.0, 1.0]\nfriction = 0.5\nmax_force = 10.0\n"
+        ));
+    }
+    std::fs::write(&path, s).unwrap();
+    for args in [
+        vec!["info", path.to_str().unwrap()],
+        vec!["solve", path.to_str().unwrap(), "--trajectory", "teapot"],
+    ] {
+        let out = run(&args);
+        assert_eq!(out.status.code(), Some(1), "{args:?}");
+        let err = text(&out.stderr);
+        assert!(err.contains("not force-closure"), "{err}");
+        assert!(err.contains("up.toml"), "{err}");
+        assert!(out.stdout.is_empty() || args[0] == "info");
+    }
+    let out = run(&["info", path.to_str().unwrap(), "--json"]);
+    assert_eq!(out.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["force_closure"], false);
+    // The wrench it cannot resist pulls the object down (or twists it).
+    assert!(v["unresisted_wrench"].is_array());
+}
+
+#[test]
+fn usage_errors_exit_with_2() {
+    let out = run(&["solve", example("teapot_a.toml").to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let out = run(&["frobnicate"]);
+    assert_eq!(out.status.code(), Some(2));
+}
