@@ -1,7 +1,8 @@
 //! `graspforce solve`: contact forces for every instant of a wrench stream.
 
 use crate::{Failure, WrenchSource};
-use graspforce::{ForceTable, Grasp, MethodKind, Solution, WrenchSample};
+use graspforce::{Certificate, ForceTable, Grasp, MethodKind, Solution, WrenchSample};
+use serde_json::json;
 use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -12,13 +13,17 @@ pub struct Args {
     grasp: PathBuf,
     #[command(flatten)]
     source: WrenchSource,
-    /// The online method: paper (Section IV as published), all-vertices (eq. 17),
-    /// simplex (an LP per instant).
-    #[arg(long, default_value = "paper", value_parser = parse_method)]
+    /// The online method: walk (exact, the default), paper (Section IV as published),
+    /// all-vertices (eq. 17), simplex (an LP per instant).
+    #[arg(long, default_value = "walk", value_parser = parse_method)]
     method: MethodKind,
     /// Write the CSV here instead of standard output.
     #[arg(long, short, value_name = "CSV")]
     out: Option<PathBuf>,
+    /// Write a certificate of optimality per instant as JSON lines (walk only), to FILE or,
+    /// without one, to standard output (the CSV then needs --out).
+    #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-")]
+    certificate: Option<PathBuf>,
 }
 
 fn parse_method(s: &str) -> Result<MethodKind, String> {
@@ -26,12 +31,19 @@ fn parse_method(s: &str) -> Result<MethodKind, String> {
 }
 
 pub fn run(args: &Args) -> Result<(), Failure> {
+    if args.certificate.is_some() && args.method != MethodKind::Walk {
+        return Err(Failure(format!(
+            "--certificate needs --method walk: the {} method gives no basis to certify",
+            args.method
+        )));
+    }
     let grasp = Grasp::load(&args.grasp)?;
     let samples = args.source.load()?;
     let table = ForceTable::build(&grasp).map_err(|e| Failure::about(&args.grasp, e))?;
     let mut solver = args.method.solver(&table);
     let mut sol = Solution::new(&table);
     let mut rows = Vec::with_capacity(samples.len());
+    let mut certificates = String::new();
     let mut stats = Stats::default();
     let start = Instant::now();
     for s in &samples {
@@ -40,9 +52,19 @@ pub fn run(args: &Args) -> Result<(), Failure> {
             .map_err(|e| Failure(format!("at t = {}: {e}", s.t)))?;
         stats.add(&table, s, &sol);
         rows.push(csv_row(s.t, &sol));
+        if args.certificate.is_some() {
+            certificates.push_str(&certificate_line(&table, s, &sol));
+            certificates.push('\n');
+        }
     }
     let elapsed = start.elapsed();
-    write_csv(args, &table, &rows)?;
+    let certificate_on_stdout = args.certificate.as_deref() == Some(std::path::Path::new("-"));
+    if args.out.is_some() || !certificate_on_stdout {
+        write_csv(args, &table, &rows)?;
+    }
+    if let Some(path) = &args.certificate {
+        write_out(path, &certificates, "the certificates")?;
+    }
     stats.report(args.method, samples.len(), elapsed);
     Ok(())
 }
@@ -68,6 +90,38 @@ fn csv_row(t: f64, sol: &Solution) -> String {
     r
 }
 
+/// One JSON line: the instant, its answer, and the evidence that it is optimal.
+fn certificate_line(table: &ForceTable, s: &WrenchSample, sol: &Solution) -> String {
+    let c = Certificate::of(table, &s.w_ext, sol).expect("the walk always has a basis");
+    let n = table.grasp().friction_sides;
+    let support: Vec<_> = c
+        .support
+        .iter()
+        .zip(&c.lambda)
+        .map(|(&k, &l)| {
+            json!({
+                "wrench": k,
+                "contact": k as usize / n + 1,
+                "edge": k as usize % n + 1,
+                "lambda": l,
+            })
+        })
+        .collect();
+    json!({
+        "t": s.t,
+        "sigma": sol.sigma,
+        "vertex": sol.vertex,
+        "basis": sol.basis,
+        "steps": sol.steps,
+        "support": support,
+        "dual": c.dual,
+        "primal_residual": c.primal_residual,
+        "dual_residual": c.dual_residual,
+        "duality_gap": c.duality_gap,
+    })
+    .to_string()
+}
+
 fn write_csv(args: &Args, table: &ForceTable, rows: &[String]) -> Result<(), Failure> {
     let mut text = header(table.contacts());
     text.push('\n');
@@ -76,16 +130,24 @@ fn write_csv(args: &Args, table: &ForceTable, rows: &[String]) -> Result<(), Fai
         text.push('\n');
     }
     match &args.out {
-        Some(path) => std::fs::write(path, text)
-            .map_err(|e| Failure(format!("{}: cannot write the CSV: {e}", path.display()))),
-        None => match std::io::stdout().write_all(text.as_bytes()) {
-            // A reader that stops early (`| head`) is not an error.
-            Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
-                Err(Failure(format!("cannot write to standard output: {e}")))
-            }
-            _ => Ok(()),
-        },
+        Some(path) => write_out(path, &text, "the CSV"),
+        None => write_out(std::path::Path::new("-"), &text, "the CSV"),
     }
+}
+
+/// Writes `text` to a file, or to standard output for `-`.
+fn write_out(path: &std::path::Path, text: &str, what: &str) -> Result<(), Failure> {
+    if path == std::path::Path::new("-") {
+        return match std::io::stdout().write_all(text.as_bytes()) {
+            // A reader that stops early (`| head`) is not an error.
+            Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(Failure(format!(
+                "cannot write {what} to standard output: {e}"
+            ))),
+            _ => Ok(()),
+        };
+    }
+    std::fs::write(path, text)
+        .map_err(|e| Failure(format!("{}: cannot write {what}: {e}", path.display())))
 }
 
 /// What `solve` reports on standard error when it is done.

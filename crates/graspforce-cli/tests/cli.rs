@@ -158,3 +158,101 @@ fn usage_errors_exit_with_2() {
     let out = run(&["frobnicate"]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn solve_defaults_to_the_exact_walk_and_certifies_it() {
+    let out = run(&[
+        "solve",
+        example("teapot_b.toml").to_str().unwrap(),
+        "--trajectory",
+        "teapot",
+        "--certificate",
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(text(&out.stderr).contains("by walk"));
+    let lines: Vec<serde_json::Value> = text(&out.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 1000);
+    for v in &lines {
+        let support = v["support"].as_array().unwrap();
+        assert_eq!(support.len(), 6);
+        let sigma: f64 = support.iter().map(|s| s["lambda"].as_f64().unwrap()).sum();
+        assert!((sigma - v["sigma"].as_f64().unwrap()).abs() <= 1e-12);
+        for key in ["primal_residual", "dual_residual", "duality_gap"] {
+            assert!(v[key].as_f64().unwrap() <= 1e-9, "{key}: {v}");
+        }
+        assert_eq!(v["dual"].as_array().unwrap().len(), 6);
+    }
+}
+
+#[test]
+fn a_certificate_needs_the_walk() {
+    let out = run(&[
+        "solve",
+        example("teapot_a.toml").to_str().unwrap(),
+        "--trajectory",
+        "teapot",
+        "--method",
+        "paper",
+        "--certificate",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(text(&out.stderr).contains("--method walk"));
+}
+
+#[test]
+fn solve_reports_forces_outside_the_cones_for_the_paper_method() {
+    let grasp = scratch("square.toml");
+    let mut s = String::from("friction_sides = 4\n");
+    for (p, n) in [
+        ("1,0,0", "-1,0,0"),
+        ("-1,0,0", "1,0,0"),
+        ("0,1,0", "0,-1,0"),
+        ("0,-1,0", "0,1,0"),
+    ] {
+        s.push_str(&format!(
+            "[[contacts]]\nposition = [{p}]\nnormal = [{n}]\nfriction = 0.5\nmax_force = 10.0\n"
+        ));
+    }
+    std::fs::write(&grasp, s).unwrap();
+    let wrenches = scratch("square_w.csv");
+    let mut w = String::from("t,fx,fy,fz,tx,ty,tz\n");
+    for i in 0..200 {
+        let a = i as f64 * 0.37;
+        w.push_str(&format!(
+            "{i},{},{},{},{},{},{}\n",
+            a.sin() * 8.0,
+            (1.3 * a).cos() * 8.0,
+            (0.7 * a).sin() * 8.0,
+            (2.1 * a).cos() * 5.0,
+            (0.3 * a).sin() * 5.0,
+            (1.7 * a).cos() * 5.0
+        ));
+    }
+    std::fs::write(&wrenches, w).unwrap();
+    let count = |method: &str| -> usize {
+        let out = run(&[
+            "solve",
+            grasp.to_str().unwrap(),
+            "--wrenches",
+            wrenches.to_str().unwrap(),
+            "--method",
+            method,
+            "--out",
+            scratch("sq.csv").to_str().unwrap(),
+        ]);
+        assert!(out.status.success());
+        let err = text(&out.stderr);
+        let at = err.find(" instants put a force outside").unwrap();
+        err[..at]
+            .rsplit(|c: char| !c.is_ascii_digit())
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    assert!(count("paper") > 0);
+    assert_eq!(count("walk"), 0);
+}

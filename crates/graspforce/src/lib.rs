@@ -1,6 +1,7 @@
 //! graspforce: optimal contact forces for multifingered grasps.
 
 pub mod baseline;
+pub mod certificate;
 pub mod cone;
 pub mod csr;
 pub mod error;
@@ -12,6 +13,7 @@ pub mod solution;
 pub mod table;
 pub mod trajectory;
 
+pub use certificate::Certificate;
 pub use error::{Error, Result};
 pub use grasp::{Contact, ContactSpec, Grasp, GraspSpec, PrimitiveWrenches};
 pub use linalg::Vec6;

@@ -53,6 +53,11 @@ impl<'t> Solver<'t> {
         self.current
     }
 
+    /// Forgets the warm start: the next instant is a cold start from the seeds.
+    pub fn reset_warm_start(&mut self) {
+        self.current = None;
+    }
+
     /// Solves one instant: `w = −w_ext`, walk to the optimal basis, then the forces.
     pub fn solve(&mut self, w_ext: &Vec6, out: &mut Solution) -> Result<()> {
         let w = hand_wrench(w_ext)?;
@@ -95,7 +100,7 @@ impl Method for Solver<'_> {
         Solver::solve(self, w_ext, out)
     }
     fn reset(&mut self) {
-        self.current = None;
+        self.reset_warm_start();
     }
 }
 

@@ -6,7 +6,6 @@ mod common;
 
 use common::*;
 use graspforce::{ForceTable, Grasp, GraspSpec, MethodKind, Solution, trajectory};
-use nalgebra::Vector3;
 use rand::SeedableRng;
 use rand::rngs::StdRng;
 
@@ -37,27 +36,6 @@ fn check(name: &str, spec: &GraspSpec, wrenches: &[W6]) -> usize {
         }
     }
     checks
-}
-
-/// `|S(Σ G_i f_i + w_ext)| / |S w_ext|` in the oracle's scaled units, computed here from
-/// the object-frame forces and the contact positions; also checks the local frame.
-fn residual(spec: &GraspSpec, sol: &Solution, w_ext: &W6, s: &W6) -> f64 {
-    let mut total = [0.0; 6];
-    for (f, c) in sol.forces.iter().zip(&spec.contacts) {
-        let fo = Vector3::from(f.object);
-        let tau = Vector3::from(c.position).cross(&fo);
-        for i in 0..3 {
-            total[i] += fo[i];
-            total[i + 3] += tau[i];
-        }
-        // The normal component is the projection on the normal.
-        let n = Vector3::from(c.normal).normalize();
-        assert!((fo.dot(&n) - f.local[0]).abs() <= 1e-9 * (1.0 + fo.norm()));
-        assert!((Vector3::from(f.local).norm() - fo.norm()).abs() <= 1e-9 * (1.0 + fo.norm()));
-    }
-    let num: f64 = (0..6).map(|i| ((total[i] + w_ext[i]) * s[i]).powi(2)).sum();
-    let den: f64 = (0..6).map(|i| (w_ext[i] * s[i]).powi(2)).sum();
-    (num / den.max(1e-300)).sqrt()
 }
 
 fn teapot() -> Vec<W6> {

@@ -2,7 +2,7 @@
 //! the library's own algorithms (qhull for hulls, microlp on the dual LP for sigma).
 #![allow(dead_code)]
 
-use graspforce::{ContactSpec, Grasp, GraspSpec};
+use graspforce::{ContactSpec, Grasp, GraspSpec, Solution};
 use microlp::{ComparisonOp, OptimizationDirection, Problem, SolveOptions};
 use nalgebra::Vector3;
 use rand::rngs::StdRng;
@@ -335,7 +335,48 @@ pub fn grasp_length(spec: &GraspSpec) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// `|S(Σ G_i f_i + w_ext)| / |S w_ext|` in the oracle's scaled units, computed here from
+/// the object-frame forces and the contact positions; also checks the local frame.
+pub fn residual(spec: &GraspSpec, sol: &Solution, w_ext: &W6, s: &W6) -> f64 {
+    let mut total = [0.0; 6];
+    for (f, c) in sol.forces.iter().zip(&spec.contacts) {
+        let fo = Vector3::from(f.object);
+        let tau = Vector3::from(c.position).cross(&fo);
+        for i in 0..3 {
+            total[i] += fo[i];
+            total[i + 3] += tau[i];
+        }
+        // The normal component is the projection on the normal.
+        let n = Vector3::from(c.normal).normalize();
+        assert!((fo.dot(&n) - f.local[0]).abs() <= 1e-9 * (1.0 + fo.norm()));
+        assert!((Vector3::from(f.local).norm() - fo.norm()).abs() <= 1e-9 * (1.0 + fo.norm()));
+    }
+    let num: f64 = (0..6).map(|i| ((total[i] + w_ext[i]) * s[i]).powi(2)).sum();
+    let den: f64 = (0..6).map(|i| (w_ext[i] * s[i]).powi(2)).sum();
+    (num / den.max(1e-300)).sqrt()
+}
+
 /// `|a - b| / max(|b|, tiny)`.
 pub fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs().max(1e-300)
+}
+
+/// How far contact forces lie outside their linearized cones, relative to `f_i^U`,
+/// computed here: the tangential part must lie in the regular `n`-gon of circumradius
+/// `mu f_n` whose corners are the cone edges (eq. 5), that is within `mu f_n cos(pi/n)` of
+/// the centre along each side's normal, at angle `2 pi (j + 1/2) / n`.
+pub fn cone_violation(spec: &GraspSpec, sol: &Solution) -> f64 {
+    let n = spec.friction_sides as f64;
+    let mut worst = 0.0f64;
+    for (f, c) in sol.forces.iter().zip(&spec.contacts) {
+        let [fnorm, fo, ft] = f.local;
+        worst = worst.max(-fnorm / c.max_force);
+        for j in 0..spec.friction_sides {
+            let phi = 2.0 * std::f64::consts::PI * (j as f64 + 0.5) / n;
+            let over = fo * phi.cos() + ft * phi.sin()
+                - c.friction * fnorm * (std::f64::consts::PI / n).cos();
+            worst = worst.max(over / c.max_force);
+        }
+    }
+    worst
 }
