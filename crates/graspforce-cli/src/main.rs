@@ -3,6 +3,7 @@
 //! A thin layer over the library: it parses arguments, calls the library and prints.
 //! Exit codes: 0 success, 1 bad input or an infeasible request, 2 bad usage.
 
+mod bench;
 mod info;
 mod solve;
 
@@ -28,6 +29,9 @@ enum Command {
     Info(info::Args),
     /// Solve a wrench stream: sigma, solution vertex and contact forces per instant (CSV).
     Solve(solve::Args),
+    /// Time every online method per instant (the paper's Table I), the cold start and the
+    /// offline phase.
+    Bench(bench::Args),
 }
 
 /// Where a wrench stream comes from.
@@ -75,6 +79,7 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Info(args) => info::run(args),
         Command::Solve(args) => solve::run(args),
+        Command::Bench(args) => bench::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -57,6 +57,16 @@ impl Method for PaperWalk<'_> {
     fn reset(&mut self) {
         self.current = 0;
     }
+
+    fn warm_state(&self) -> Option<u32> {
+        Some(self.current)
+    }
+
+    fn set_warm_state(&mut self, state: Option<u32>) {
+        self.current = state
+            .filter(|&l| (l as usize) < self.table.vertices().len())
+            .unwrap_or(0);
+    }
 }
 
 /// Eq. 17: `p(w) = max_l w·u_l` over every vertex, then `f_i = D_{i,l} w` (eq. 11).
@@ -193,12 +203,8 @@ impl Method for Simplex<'_> {
         let t = self.table;
         out.forces.fill(ContactForce::default());
         let mut sigma = 0.0;
-        for (l, e) in lambda.iter().zip(t.edges()) {
-            let f = &mut out.forces[e.contact as usize];
-            for a in 0..3 {
-                f.local[a] += l * e.local[a];
-                f.object[a] += l * e.object[a];
-            }
+        for (&l, e) in lambda.iter().zip(t.edges()) {
+            out.forces[e.contact as usize].add_scaled(l, &e.force);
             sigma += l;
         }
         out.sigma = sigma;

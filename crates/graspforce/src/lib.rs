@@ -11,7 +11,9 @@ pub mod online;
 pub mod polytope;
 pub mod solution;
 pub mod table;
+pub mod timing;
 pub mod trajectory;
+pub mod vertex_blocks;
 
 pub use certificate::Certificate;
 pub use error::{Error, Result};

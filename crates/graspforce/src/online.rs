@@ -11,7 +11,7 @@
 //! Reads a [`ForceTable`] and nothing else; never allocates.
 
 use crate::error::Result;
-use crate::linalg::{Vec6, dot6, mat_vec6};
+use crate::linalg::{Vec6, dot6};
 use crate::polytope::NO_NEIGHBOUR;
 use crate::solution::{ContactForce, Method, Solution, hand_wrench};
 use crate::table::ForceTable;
@@ -71,17 +71,20 @@ impl<'t> Solver<'t> {
         let mut fallback = false;
         let lambda = loop {
             let basis = &bases[b as usize];
-            let lambda = mat_vec6(&basis.inverse, &w);
-            let (j, min) = most_negative(&lambda);
+            let lambda = basis.coordinates(&w);
+            if lambda.iter().fold(f64::INFINITY, |m, &x| m.min(x)) >= 0.0 {
+                break lambda;
+            }
+            let j = most_negative(&lambda);
             let scale: f64 = lambda.iter().map(|x| x.abs()).sum();
-            if min >= -NEGATIVE * scale {
+            if lambda[j] >= -NEGATIVE * scale {
                 break lambda;
             }
             let next = basis.neighbour[j];
             if next == NO_NEIGHBOUR || steps >= self.max_steps {
                 fallback = true;
                 b = exact_basis(t, &w);
-                break mat_vec6(&bases[b as usize].inverse, &w);
+                break bases[b as usize].coordinates(&w);
             }
             b = next;
             steps += 1;
@@ -102,6 +105,12 @@ impl Method for Solver<'_> {
     fn reset(&mut self) {
         self.reset_warm_start();
     }
+    fn warm_state(&self) -> Option<u32> {
+        self.current
+    }
+    fn set_warm_state(&mut self, state: Option<u32>) {
+        self.current = state.filter(|&b| (b as usize) < self.table.bases().len());
+    }
 }
 
 /// A bound no walk should reach: every basis at most once, and never more than 4096.
@@ -109,17 +118,16 @@ fn default_step_bound(t: &ForceTable) -> u32 {
     (t.bases().len() as u32).clamp(1, 4096)
 }
 
+/// The slot of the smallest coordinate.
 #[inline(always)]
-fn most_negative(lambda: &Vec6) -> (usize, f64) {
+fn most_negative(lambda: &Vec6) -> usize {
     let mut j = 0;
-    let mut min = lambda[0];
-    for (i, &x) in lambda.iter().enumerate().skip(1) {
-        if x < min {
-            min = x;
+    for i in 1..6 {
+        if lambda[i] < lambda[j] {
             j = i;
         }
     }
-    (j, min)
+    j
 }
 
 /// The first instant: start from the seed whose vertex is best for `w`.
@@ -140,8 +148,8 @@ fn exact_basis(t: &ForceTable, w: &Vec6) -> u32 {
     let (l, _) = t.best_vertex(w);
     let mut best = (t.bases_of(l as usize)[0], f64::NEG_INFINITY);
     for &b in t.bases_of(l as usize) {
-        let lambda = mat_vec6(&t.bases()[b as usize].inverse, w);
-        let min = most_negative(&lambda).1;
+        let lambda = t.bases()[b as usize].coordinates(w);
+        let min = lambda[most_negative(&lambda)];
         if min > best.1 {
             best = (b, min);
         }
@@ -150,6 +158,10 @@ fn exact_basis(t: &ForceTable, w: &Vec6) -> u32 {
 }
 
 /// Forces from basis coordinates: `f_i = Σ_{k ∈ B, contact i} λ_k s_k` (eq. 6).
+///
+/// Basis members are sorted by wrench index and wrench indices are grouped by contact
+/// (`k = i n + j − 1`), so one pass over the contacts consumes the members in order and
+/// writes every contact once, with no zero-fill.
 #[inline]
 fn write_solution(
     t: &ForceTable,
@@ -161,18 +173,26 @@ fn write_solution(
 ) {
     let basis = &t.bases()[b as usize];
     let edges = t.edges();
-    out.forces.fill(ContactForce::default());
-    let mut sigma = 0.0;
-    for (&k, &l) in basis.members.iter().zip(lambda) {
-        let e = &edges[k as usize];
-        let f = &mut out.forces[e.contact as usize];
-        for a in 0..3 {
-            f.local[a] += l * e.local[a];
-            f.object[a] += l * e.object[a];
+    let mut j = 0;
+    for (c, f) in out.forces.iter_mut().enumerate() {
+        let mut sum = [0.0; 6];
+        while j < 6 {
+            let e = &edges[basis.members[j] as usize];
+            if e.contact as usize != c {
+                break;
+            }
+            for (s, x) in sum.iter_mut().zip(&e.force) {
+                *s += lambda[j] * x;
+            }
+            j += 1;
         }
-        sigma += l;
+        *f = ContactForce {
+            local: [sum[0], sum[1], sum[2]],
+            object: [sum[3], sum[4], sum[5]],
+        };
     }
-    out.sigma = sigma;
+    debug_assert_eq!(j, 6, "basis members must be grouped by contact");
+    out.sigma = lambda.iter().sum();
     out.vertex = basis.facet;
     out.basis = b;
     out.support = basis.members;

@@ -9,11 +9,22 @@ use std::str::FromStr;
 
 /// One contact's force in its local frame `(n, o, t)` (eq. 1) and in the object frame.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[repr(C)]
 pub struct ContactForce {
     /// `[f_n, f_o, f_t]`.
     pub local: [f64; 3],
     /// `[f_x, f_y, f_z]`.
     pub object: [f64; 3],
+}
+
+impl ContactForce {
+    /// Adds `l` times an edge force `[n, o, t, x, y, z]` (local, then object frame).
+    #[inline(always)]
+    pub fn add_scaled(&mut self, l: f64, e: &[f64; 6]) {
+        for (x, y) in self.local.iter_mut().chain(self.object.iter_mut()).zip(e) {
+            *x += l * y;
+        }
+    }
 }
 
 /// Marks "no basis" in [`Solution::basis`] (methods that do not use bases).
@@ -91,6 +102,13 @@ pub trait Method {
     fn solve(&mut self, w_ext: &Vec6, out: &mut Solution) -> Result<()>;
     /// Forgets what the previous instants taught (the warm start).
     fn reset(&mut self);
+    /// The warm-start state the next instant starts from (a basis or a vertex index),
+    /// for methods that keep one.
+    fn warm_state(&self) -> Option<u32> {
+        None
+    }
+    /// Restores a state returned by [`Method::warm_state`] (`None`: as after `reset`).
+    fn set_warm_state(&mut self, _state: Option<u32>) {}
 }
 
 /// The online methods, by name.

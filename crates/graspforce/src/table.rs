@@ -3,8 +3,9 @@
 
 use crate::error::{Error, Result};
 use crate::grasp::{Grasp, PrimitiveWrenches};
-use crate::linalg::{Vec6, dot6, invert6, mat_vec6};
+use crate::linalg::{Vec6, invert6, mat_vec6};
 use crate::polytope::{self, Basis, BuildError, Limits, Polytope, Tolerances};
+use crate::vertex_blocks::VertexBlocks;
 use std::time::{Duration, Instant};
 
 /// `D_{i,l} ∈ R^{3×6}` (Section III-B, eq. 11): row-major, mapping `w` to the local force
@@ -14,12 +15,55 @@ pub type ForceMap = [[f64; 6]; 3];
 /// What a primitive wrench contributes to its contact's force per unit `λ`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Edge {
+    /// `s_ij` in the local frame `(n, o, t)`, then in the object frame `(x, y, z)`.
+    pub force: [f64; 6],
     /// The contact (0-based).
     pub contact: u32,
-    /// `s_ij` in the local frame `(n, o, t)`.
-    pub local: [f64; 3],
-    /// `s_ij` in the object frame.
-    pub object: [f64; 3],
+}
+
+/// One simplicial basis as the online walk reads it: the columns of `M_B^{-1}` (so that
+/// `λ = M_B^{-1} w = Σ_c w_c columns[c]` is six vector updates) and where each dual
+/// simplex step leads. 384 bytes, aligned to cache lines.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(C, align(64))]
+pub struct WalkBasis {
+    /// `M_B^{-1}` by columns, in the user's units.
+    pub columns: [[f64; 6]; 6],
+    /// The basis across the face opposite `members[j]` ([`crate::polytope::Basis`]).
+    pub neighbour: [u32; 6],
+    /// The wrenches of the basis, ascending.
+    pub members: [u32; 6],
+    /// The vertex of the polar polytope the basis belongs to.
+    pub facet: u32,
+}
+
+impl WalkBasis {
+    fn from_basis(b: &Basis) -> WalkBasis {
+        let mut columns = [[0.0; 6]; 6];
+        for (r, row) in b.inverse.iter().enumerate() {
+            for (c, &x) in row.iter().enumerate() {
+                columns[c][r] = x;
+            }
+        }
+        WalkBasis {
+            columns,
+            neighbour: b.neighbour,
+            members: b.members,
+            facet: b.facet,
+        }
+    }
+
+    /// `λ = M_B^{-1} w`.
+    #[inline(always)]
+    pub fn coordinates(&self, w: &Vec6) -> Vec6 {
+        let mut l = [0.0; 6];
+        for (col, &wc) in self.columns.iter().zip(w) {
+            for (li, &x) in l.iter_mut().zip(col) {
+                *li += wc * x;
+            }
+        }
+        l
+    }
 }
 
 /// Options of the offline phase.
@@ -48,6 +92,8 @@ pub struct ForceTable {
     wrenches: PrimitiveWrenches,
     edges: Vec<Edge>,
     polytope: Polytope,
+    bases: Vec<WalkBasis>,
+    blocks: VertexBlocks,
     force_maps: Vec<ForceMap>,
     seeds: Vec<Seed>,
     offline: Duration,
@@ -64,21 +110,29 @@ impl ForceTable {
     pub fn build_with(grasp: &Grasp, options: &BuildOptions) -> Result<ForceTable> {
         let start = Instant::now();
         let wrenches = grasp.primitive_wrenches();
-        let polytope = polytope::build(&wrenches.wrench, &options.tolerances, &options.limits)
+        let mut polytope = polytope::build(&wrenches.wrench, &options.tolerances, &options.limits)
             .map_err(build_error)?;
+        let bases = std::mem::take(&mut polytope.bases)
+            .iter()
+            .map(WalkBasis::from_basis)
+            .collect();
         let force_maps = force_maps(grasp, &wrenches, &polytope)?;
         let edges = (0..wrenches.len())
-            .map(|k| Edge {
-                contact: wrenches.contact[k],
-                local: wrenches.local[k],
-                object: wrenches.object[k],
+            .map(|k| {
+                let (l, o) = (wrenches.local[k], wrenches.object[k]);
+                Edge {
+                    force: [l[0], l[1], l[2], o[0], o[1], o[2]],
+                    contact: wrenches.contact[k],
+                }
             })
             .collect();
         let mut table = ForceTable {
             grasp: grasp.clone(),
             wrenches,
             edges,
+            blocks: VertexBlocks::new(&polytope.vertices),
             polytope,
+            bases,
             force_maps,
             seeds: Vec::new(),
             offline: Duration::ZERO,
@@ -104,7 +158,8 @@ impl ForceTable {
         &self.edges
     }
 
-    /// The polar polytope.
+    /// The polar polytope. Its bases have moved into [`ForceTable::bases`], in the
+    /// walk's layout.
     pub fn polytope(&self) -> &Polytope {
         &self.polytope
     }
@@ -132,10 +187,10 @@ impl ForceTable {
         self.polytope.incidence.row(l)
     }
 
-    /// The simplicial bases.
+    /// The simplicial bases, in the walk's layout.
     #[inline]
-    pub fn bases(&self) -> &[Basis] {
-        &self.polytope.bases
+    pub fn bases(&self) -> &[WalkBasis] {
+        &self.bases
     }
 
     /// The bases of vertex `l`.
@@ -164,14 +219,7 @@ impl ForceTable {
     /// `p(w) = max_l w·u_l` (eq. 17) and the vertex that attains it.
     #[inline]
     pub fn best_vertex(&self, w: &Vec6) -> (u32, f64) {
-        let mut best = (0u32, f64::NEG_INFINITY);
-        for (l, u) in self.vertices().iter().enumerate() {
-            let v = dot6(w, u);
-            if v > best.1 {
-                best = (l as u32, v);
-            }
-        }
-        best
+        self.blocks.best(w)
     }
 }
 
@@ -272,8 +320,8 @@ fn seeds(t: &ForceTable) -> Vec<Seed> {
             .iter()
             .copied()
             .max_by(|&a, &b| {
-                let ma = min_coordinate(&p.bases[a as usize], &w);
-                let mb = min_coordinate(&p.bases[b as usize], &w);
+                let ma = min_coordinate(&t.bases[a as usize], &w);
+                let mb = min_coordinate(&t.bases[b as usize], &w);
                 ma.total_cmp(&mb)
             })
             .unwrap_or(0);
@@ -287,8 +335,6 @@ fn seeds(t: &ForceTable) -> Vec<Seed> {
     seeds
 }
 
-fn min_coordinate(b: &Basis, w: &Vec6) -> f64 {
-    mat_vec6(&b.inverse, w)
-        .into_iter()
-        .fold(f64::INFINITY, f64::min)
+fn min_coordinate(b: &WalkBasis, w: &Vec6) -> f64 {
+    b.coordinates(w).into_iter().fold(f64::INFINITY, f64::min)
 }

@@ -1,0 +1,321 @@
+//! `graspforce bench`: Table I of the paper, measured here — every online method per
+//! instant, the cold start, and the offline phase.
+
+use crate::{Failure, WrenchSource};
+use graspforce::baseline::{AllVertices, PaperWalk, Simplex};
+use graspforce::timing::{self, Budget, Timing};
+use graspforce::{ForceTable, Grasp, Solution, Solver, Vec6};
+use rand::rngs::StdRng;
+use rand::{Rng, SeedableRng};
+use serde_json::{Value, json};
+use std::path::PathBuf;
+use std::time::Duration;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// The grasp file (TOML, or JSON with the same fields).
+    grasp: PathBuf,
+    #[command(flatten)]
+    source: WrenchSource,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    json: bool,
+    /// Repeat for each of these cone sizes (comma-separated), one row each.
+    #[arg(long, value_delimiter = ',', value_name = "N,N,...")]
+    sides: Option<Vec<usize>>,
+    /// Measuring time per method, in milliseconds.
+    #[arg(long, default_value_t = 300, value_name = "MS")]
+    time: u64,
+    /// Random wrenches for the cold-start measurement.
+    #[arg(long, default_value_t = 1000, value_name = "N")]
+    cold: usize,
+}
+
+/// Everything measured for one grasp.
+struct Row {
+    sides: usize,
+    wrenches: usize,
+    vertices: usize,
+    bases: usize,
+    offline_ms: f64,
+    simplex: Timing,
+    all_vertices: Timing,
+    paper: Timing,
+    walk: Timing,
+    cold: Timing,
+}
+
+pub fn run(args: &Args) -> Result<(), Failure> {
+    let grasp = Grasp::load(&args.grasp)?;
+    let samples = args.source.load()?;
+    let wrenches: Vec<Vec6> = samples.iter().map(|s| s.w_ext).collect();
+    if wrenches.is_empty() {
+        return Err(Failure(
+            "the wrench stream has no instants to time".to_owned(),
+        ));
+    }
+    let budget = Budget {
+        time: Duration::from_millis(args.time),
+        ..Budget::default()
+    };
+    let sizes = args.sides.clone();
+    let grasps: Vec<Grasp> = match &sizes {
+        Some(list) => list.iter().map(|&n| grasp.with_sides(n)).collect(),
+        None => vec![grasp],
+    };
+    let mut rows = Vec::new();
+    for g in &grasps {
+        rows.push(
+            measure(g, &wrenches, args.cold, &budget)
+                .map_err(|e| Failure::about(&args.grasp, e))?,
+        );
+    }
+    let machine = machine();
+    if args.json {
+        let v = if sizes.is_some() {
+            json!({
+                "grasp": args.grasp.display().to_string(),
+                "instants": wrenches.len(),
+                "machine": machine,
+                "sizes": rows.iter().map(row_json).collect::<Vec<_>>(),
+            })
+        } else {
+            let mut v = row_json(&rows[0]);
+            v["grasp"] = json!(args.grasp.display().to_string());
+            v["instants"] = json!(wrenches.len());
+            v["machine"] = json!(machine);
+            v
+        };
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&v).expect("JSON of plain values")
+        );
+    } else if sizes.is_some() {
+        print_sizes(args, &machine, wrenches.len(), &rows);
+    } else {
+        print_table(args, &machine, wrenches.len(), &rows[0]);
+    }
+    Ok(())
+}
+
+fn measure(g: &Grasp, wrenches: &[Vec6], cold: usize, budget: &Budget) -> graspforce::Result<Row> {
+    let table = ForceTable::build(g)?;
+    let offline_budget = Budget {
+        time: budget.time.max(Duration::from_millis(500)),
+        min_passes: 3,
+        max_passes: 21,
+    };
+    let offline_ms = timing::median_ms(&offline_budget, || {
+        ForceTable::build(g).map(|t| t.vertices().len())
+    });
+    let mut out = Solution::new(&table);
+    let simplex_budget = Budget {
+        min_passes: 1,
+        ..*budget
+    };
+    let simplex = timing::time_sequence(
+        &mut Simplex::new(&table),
+        wrenches,
+        &mut out,
+        &simplex_budget,
+    )?;
+    let all_vertices =
+        timing::time_sequence(&mut AllVertices::new(&table), wrenches, &mut out, budget)?;
+    let paper = timing::time_sequence(&mut PaperWalk::new(&table), wrenches, &mut out, budget)?;
+    let walk = timing::time_sequence(&mut Solver::new(&table), wrenches, &mut out, budget)?;
+    let random = random_wrenches(wrenches, cold);
+    let cold = timing::time_cold(&mut Solver::new(&table), &random, &mut out, budget)?;
+    Ok(Row {
+        sides: g.friction_sides,
+        wrenches: table.wrenches().len(),
+        vertices: table.vertices().len(),
+        bases: table.bases().len(),
+        offline_ms,
+        simplex,
+        all_vertices,
+        paper,
+        walk,
+        cold,
+    })
+}
+
+/// Random external wrenches as large as the stream's, component by component.
+fn random_wrenches(stream: &[Vec6], count: usize) -> Vec<Vec6> {
+    let mut scale = [0.0f64; 6];
+    for w in stream {
+        for (s, x) in scale.iter_mut().zip(w) {
+            *s = s.max(x.abs());
+        }
+    }
+    let mut rng = StdRng::seed_from_u64(2026);
+    (0..count)
+        .map(|_| std::array::from_fn(|i| scale[i] * rng.random_range(-1.0..1.0)))
+        .collect()
+}
+
+fn timing_json(t: &Timing) -> Value {
+    json!({
+        "median_ns": t.median_ns,
+        "p99_ns": t.p99_ns,
+        "max_ns": t.max_ns,
+        "mean_ns": t.mean_ns,
+    })
+}
+
+fn row_json(r: &Row) -> Value {
+    json!({
+        "friction_sides": r.sides,
+        "primitive_wrenches": r.wrenches,
+        "vertices": r.vertices,
+        "bases": r.bases,
+        "online": {
+            "simplex": timing_json(&r.simplex),
+            "all_vertices": timing_json(&r.all_vertices),
+            "paper": timing_json(&r.paper),
+            "walk": timing_json(&r.walk),
+        },
+        "ratios": {
+            "simplex_over_walk": r.simplex.median_ns / r.walk.median_ns,
+            "all_vertices_over_walk": r.all_vertices.median_ns / r.walk.median_ns,
+            "paper_over_walk": r.paper.median_ns / r.walk.median_ns,
+        },
+        "cold_start": {
+            "median_ns": r.cold.median_ns,
+            "max_ns": r.cold.max_ns,
+        },
+        "offline": {
+            "median_ms": r.offline_ms,
+            "qhull_median_ms": Value::Null,
+        },
+    })
+}
+
+/// `12 ns`, `1.23 µs`, `512 µs`, `36.6 ms`.
+fn duration(ns: f64) -> String {
+    if ns < 1e3 {
+        format!("{ns:.0} ns")
+    } else if ns < 1e4 {
+        format!("{:.2} µs", ns / 1e3)
+    } else if ns < 1e6 {
+        format!("{:.0} µs", ns / 1e3)
+    } else {
+        format!("{:.1} ms", ns / 1e6)
+    }
+}
+
+fn ratio(a: f64, b: f64) -> String {
+    let r = a / b;
+    if r >= 100.0 {
+        format!("{r:.0}×")
+    } else {
+        format!("{r:.1}×")
+    }
+}
+
+fn print_table(args: &Args, machine: &Value, instants: usize, r: &Row) {
+    println!(
+        "graspforce bench: {}, {instants} instants",
+        args.grasp.display()
+    );
+    println!(
+        "machine: {}",
+        machine["description"].as_str().unwrap_or("unknown")
+    );
+    println!(
+        "grasp: {} cone sides, K = {} primitive wrenches, L = {} vertices, {} bases\n",
+        r.sides, r.wrenches, r.vertices, r.bases
+    );
+    let rows = [
+        ("1) simplex method, an LP per instant", &r.simplex),
+        ("2) comparing all inner products (eq. 17)", &r.all_vertices),
+        ("3) the paper's walk (Section IV-B)", &r.paper),
+        ("   exact walk over bases (default)", &r.walk),
+    ];
+    println!(
+        "{:<42} {:>10} {:>10} {:>10} {:>14}",
+        "method (per instant, Table I)", "median", "p99", "max", "median / walk"
+    );
+    for (name, t) in rows {
+        println!(
+            "{name:<42} {:>10} {:>10} {:>10} {:>14}",
+            duration(t.median_ns),
+            duration(t.p99_ns),
+            duration(t.max_ns),
+            ratio(t.median_ns, r.walk.median_ns)
+        );
+    }
+    println!(
+        "\ncold start (walk from the seeds, {} random wrenches): median {}, max {}",
+        args.cold,
+        duration(r.cold.median_ns),
+        duration(r.cold.max_ns)
+    );
+    println!("offline phase: median {:.2} ms", r.offline_ms);
+}
+
+fn print_sizes(args: &Args, machine: &Value, instants: usize, rows: &[Row]) {
+    println!(
+        "graspforce bench: {}, {instants} instants, per cone size",
+        args.grasp.display()
+    );
+    println!(
+        "machine: {}\n",
+        machine["description"].as_str().unwrap_or("unknown")
+    );
+    println!(
+        "{:>5} {:>5} {:>7} {:>7} {:>11} {:>10} {:>10} {:>9} {:>9} {:>10} {:>9} {:>8}",
+        "sides",
+        "K",
+        "L",
+        "bases",
+        "offline",
+        "simplex",
+        "all vert.",
+        "paper",
+        "walk",
+        "cold max",
+        "simp/walk",
+        "all/walk"
+    );
+    for r in rows {
+        println!(
+            "{:>5} {:>5} {:>7} {:>7} {:>8.2} ms {:>10} {:>10} {:>9} {:>9} {:>10} {:>9} {:>8}",
+            r.sides,
+            r.wrenches,
+            r.vertices,
+            r.bases,
+            r.offline_ms,
+            duration(r.simplex.median_ns),
+            duration(r.all_vertices.median_ns),
+            duration(r.paper.median_ns),
+            duration(r.walk.median_ns),
+            duration(r.cold.max_ns),
+            ratio(r.simplex.median_ns, r.walk.median_ns),
+            ratio(r.all_vertices.median_ns, r.walk.median_ns),
+        );
+    }
+    println!(
+        "\nonline columns are medians per instant; cold max is the slowest of {} cold starts",
+        args.cold
+    );
+}
+
+/// What the numbers were measured on.
+fn machine() -> Value {
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split(':').nth(1))
+                .map(|m| m.trim().to_owned())
+        })
+        .unwrap_or_else(|| std::env::consts::ARCH.to_owned());
+    let cpus = std::thread::available_parallelism().map_or(1, |n| n.get());
+    json!({
+        "cpu": cpu,
+        "logical_cpus": cpus,
+        "os": std::env::consts::OS,
+        "description": format!("{cpu}, {cpus} logical CPUs, {}", std::env::consts::OS),
+    })
+}

@@ -1,0 +1,184 @@
+//! Per-instant timing of online methods, for `graspforce bench`.
+//!
+//! Performance lives in benchmarks, never in tests: nothing here asserts a time.
+//!
+//! One pass through the wrench sequence records, for every instant, the warm-start state
+//! it begins from (the previous instant's solution, as in a controller). Each instant is
+//! then timed as a batch of repetitions that restore that state before every solve, long
+//! enough (about 2 µs) for the clock's own cost not to matter. Batches repeat over rounds
+//! until a time budget is spent; each instant's time is the median over rounds, and the
+//! distribution over instants gives the median, 99th percentile and maximum. Whole
+//! sequential passes, timed as one, give the mean.
+
+use crate::error::Result;
+use crate::linalg::Vec6;
+use crate::solution::{Method, Solution};
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+/// Per-instant times of one method, in nanoseconds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Timing {
+    /// Median over instants.
+    pub median_ns: f64,
+    /// 99th percentile over instants.
+    pub p99_ns: f64,
+    /// Slowest instant.
+    pub max_ns: f64,
+    /// Whole sequential passes, divided by their instants (for cold starts: the median).
+    pub mean_ns: f64,
+    /// Rounds of batches measured.
+    pub passes: usize,
+}
+
+/// How long to measure.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Budget {
+    /// Stop after this much measuring time, once `min_passes` are done.
+    pub time: Duration,
+    /// At least this many passes.
+    pub min_passes: usize,
+    /// At most this many passes.
+    pub max_passes: usize,
+}
+
+impl Default for Budget {
+    fn default() -> Self {
+        Budget {
+            time: Duration::from_millis(300),
+            min_passes: 3,
+            max_passes: 200,
+        }
+    }
+}
+
+/// Times a warm-started sequence: one unrecorded pass first (the teapot trajectory is
+/// periodic, so its first instant is warm too), then per-instant batches.
+pub fn time_sequence<M: Method + ?Sized>(
+    method: &mut M,
+    wrenches: &[Vec6],
+    out: &mut Solution,
+    budget: &Budget,
+) -> Result<Timing> {
+    method.reset();
+    for w in wrenches {
+        method.solve(w, out)?;
+    }
+    let mut states = Vec::with_capacity(wrenches.len());
+    for w in wrenches {
+        states.push(method.warm_state());
+        method.solve(w, out)?;
+    }
+    let mut timing = measure(method, wrenches, &states, out, budget)?;
+    let mut means = Vec::new();
+    for _ in 0..timing.passes.clamp(1, 5) {
+        let a = Instant::now();
+        for w in wrenches {
+            method.solve(black_box(w), out)?;
+        }
+        means.push(a.elapsed().as_nanos() as f64 / wrenches.len().max(1) as f64);
+    }
+    timing.mean_ns = median(&mut means);
+    Ok(timing)
+}
+
+/// Times cold starts: every solve starts with no warm start.
+pub fn time_cold<M: Method + ?Sized>(
+    method: &mut M,
+    wrenches: &[Vec6],
+    out: &mut Solution,
+    budget: &Budget,
+) -> Result<Timing> {
+    let states = vec![None; wrenches.len()];
+    let mut timing = measure(method, wrenches, &states, out, budget)?;
+    timing.mean_ns = timing.median_ns;
+    Ok(timing)
+}
+
+/// Per-instant batches, each repetition from `states[i]`.
+fn measure<M: Method + ?Sized>(
+    method: &mut M,
+    wrenches: &[Vec6],
+    states: &[Option<u32>],
+    out: &mut Solution,
+    budget: &Budget,
+) -> Result<Timing> {
+    // Repetitions per batch: about 2 µs of work, from a first estimate.
+    let probe = wrenches.len().clamp(1, 50);
+    let a = Instant::now();
+    for (w, &s) in wrenches.iter().zip(states).take(probe) {
+        method.set_warm_state(s);
+        method.solve(w, out)?;
+    }
+    let each = a.elapsed().as_nanos() as f64 / probe as f64;
+    let reps = ((2000.0 / each.max(1.0)).ceil() as usize).clamp(1, 256);
+    let mut samples: Vec<Vec<f64>> = vec![Vec::new(); wrenches.len()];
+    let start = Instant::now();
+    let mut rounds = 0;
+    while rounds < budget.min_passes
+        || (start.elapsed() < budget.time && rounds < budget.max_passes)
+    {
+        for ((w, &s), samples) in wrenches.iter().zip(states).zip(samples.iter_mut()) {
+            let a = Instant::now();
+            for _ in 0..reps {
+                method.set_warm_state(s);
+                method.solve(black_box(w), out)?;
+                black_box(&out.sigma);
+            }
+            samples.push(a.elapsed().as_nanos() as f64 / reps as f64);
+        }
+        rounds += 1;
+    }
+    let mut per_instant: Vec<f64> = samples.iter_mut().map(|s| median(s)).collect();
+    per_instant.sort_by(f64::total_cmp);
+    Ok(Timing {
+        median_ns: percentile(&per_instant, 0.5),
+        p99_ns: percentile(&per_instant, 0.99),
+        max_ns: per_instant.last().copied().unwrap_or(0.0),
+        mean_ns: 0.0,
+        passes: rounds,
+    })
+}
+
+/// Times `f` (which does one thing) by its median over repeated runs, in milliseconds.
+pub fn median_ms<T>(budget: &Budget, mut f: impl FnMut() -> T) -> f64 {
+    let mut times = Vec::new();
+    let start = Instant::now();
+    while times.len() < budget.min_passes
+        || (start.elapsed() < budget.time && times.len() < budget.max_passes)
+    {
+        let a = Instant::now();
+        black_box(f());
+        times.push(a.elapsed().as_secs_f64() * 1e3);
+    }
+    median(&mut times)
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    percentile(v, 0.5)
+}
+
+/// Nearest-rank percentile of sorted values.
+fn percentile(sorted: &[f64], q: f64) -> f64 {
+    if sorted.is_empty() {
+        return 0.0;
+    }
+    let rank = ((q * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len());
+    sorted[rank - 1]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn percentiles_are_nearest_rank() {
+        let v: Vec<f64> = (1..=100).map(f64::from).collect();
+        assert_eq!(percentile(&v, 0.5), 50.0);
+        assert_eq!(percentile(&v, 0.99), 99.0);
+        assert_eq!(percentile(&v, 1.0), 100.0);
+        assert_eq!(percentile(&[3.0], 0.99), 3.0);
+        assert_eq!(median(&mut [5.0, 1.0, 3.0]), 3.0);
+    }
+}
