@@ -3,7 +3,7 @@
 
 use crate::{Failure, WrenchSource};
 use graspforce::baseline::{AllVertices, PaperWalk, Simplex};
-use graspforce::timing::{self, Budget, Timing};
+use graspforce::timing::{self, Budget, Timing, Workload};
 use graspforce::{ForceTable, Grasp, Solution, Solver, Vec6};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
@@ -23,8 +23,8 @@ pub struct Args {
     /// Repeat for each of these cone sizes (comma-separated), one row each.
     #[arg(long, value_delimiter = ',', value_name = "N,N,...")]
     sides: Option<Vec<usize>>,
-    /// Measuring time per method, in milliseconds.
-    #[arg(long, default_value_t = 300, value_name = "MS")]
+    /// Measuring time for all methods together, in milliseconds (at least three rounds).
+    #[arg(long, default_value_t = 1500, value_name = "MS")]
     time: u64,
     /// Random wrenches for the cold-start measurement.
     #[arg(long, default_value_t = 1000, value_name = "N")]
@@ -109,22 +109,42 @@ fn measure(g: &Grasp, wrenches: &[Vec6], cold: usize, budget: &Budget) -> graspf
         ForceTable::build(g).map(|t| t.vertices().len())
     });
     let mut out = Solution::new(&table);
-    let simplex_budget = Budget {
-        min_passes: 1,
-        ..*budget
-    };
-    let simplex = timing::time_sequence(
-        &mut Simplex::new(&table),
-        wrenches,
-        &mut out,
-        &simplex_budget,
-    )?;
-    let all_vertices =
-        timing::time_sequence(&mut AllVertices::new(&table), wrenches, &mut out, budget)?;
-    let paper = timing::time_sequence(&mut PaperWalk::new(&table), wrenches, &mut out, budget)?;
-    let walk = timing::time_sequence(&mut Solver::new(&table), wrenches, &mut out, budget)?;
     let random = random_wrenches(wrenches, cold);
-    let cold = timing::time_cold(&mut Solver::new(&table), &random, &mut out, budget)?;
+    let (mut simplex, mut all, mut paper) = (
+        Simplex::new(&table),
+        AllVertices::new(&table),
+        PaperWalk::new(&table),
+    );
+    let (mut walk, mut cold_walk) = (Solver::new(&table), Solver::new(&table));
+    let mut workloads = [
+        Workload {
+            method: &mut simplex,
+            wrenches,
+            cold: false,
+        },
+        Workload {
+            method: &mut all,
+            wrenches,
+            cold: false,
+        },
+        Workload {
+            method: &mut paper,
+            wrenches,
+            cold: false,
+        },
+        Workload {
+            method: &mut walk,
+            wrenches,
+            cold: false,
+        },
+        Workload {
+            method: &mut cold_walk,
+            wrenches: &random,
+            cold: true,
+        },
+    ];
+    let t = timing::time_interleaved(&mut workloads, &mut out, budget)?;
+    let (simplex, all_vertices, paper, walk, cold) = (t[0], t[1], t[2], t[3], t[4]);
     Ok(Row {
         sides: g.friction_sides,
         wrenches: table.wrenches().len(),

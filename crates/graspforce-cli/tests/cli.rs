@@ -256,3 +256,72 @@ fn solve_reports_forces_outside_the_cones_for_the_paper_method() {
     assert!(count("paper") > 0);
     assert_eq!(count("walk"), 0);
 }
+
+#[test]
+fn bench_json_has_the_contract_keys() {
+    // Structure only: performance is measured by the bench itself, never asserted here.
+    let out = run(&[
+        "bench",
+        example("teapot_a.toml").to_str().unwrap(),
+        "--trajectory",
+        "teapot",
+        "--json",
+        "--time",
+        "1",
+        "--cold",
+        "10",
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for m in ["simplex", "all_vertices", "paper", "walk"] {
+        for k in ["median_ns", "p99_ns", "max_ns"] {
+            assert!(v["online"][m][k].as_f64().unwrap() > 0.0, "online.{m}.{k}");
+        }
+    }
+    assert!(v["cold_start"]["median_ns"].as_f64().unwrap() > 0.0);
+    assert!(
+        v["cold_start"]["max_ns"].as_f64().unwrap()
+            >= v["cold_start"]["median_ns"].as_f64().unwrap()
+    );
+    assert!(v["offline"]["median_ms"].as_f64().unwrap() > 0.0);
+    assert!(v["offline"].get("qhull_median_ms").is_some());
+    assert_eq!(v["vertices"], 861);
+}
+
+#[test]
+fn bench_sides_gives_one_row_per_size() {
+    let out = run(&[
+        "bench",
+        example("teapot_b.toml").to_str().unwrap(),
+        "--trajectory",
+        "teapot",
+        "--sides",
+        "4,6",
+        "--json",
+        "--time",
+        "1",
+        "--cold",
+        "10",
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let sizes = v["sizes"].as_array().unwrap();
+    assert_eq!(sizes.len(), 2);
+    assert_eq!(sizes[0]["friction_sides"], 4);
+    assert_eq!(sizes[1]["friction_sides"], 6);
+    assert!(sizes[1]["vertices"].as_u64().unwrap() > sizes[0]["vertices"].as_u64().unwrap());
+    let table = run(&[
+        "bench",
+        example("teapot_b.toml").to_str().unwrap(),
+        "--trajectory",
+        "teapot",
+        "--sides",
+        "4",
+        "--time",
+        "1",
+        "--cold",
+        "5",
+    ]);
+    assert!(table.status.success());
+    assert!(text(&table.stdout).contains("sides"));
+}

@@ -3,7 +3,7 @@
 //! the simplex method, the paper's method 1).
 
 use crate::error::{Error, Result};
-use crate::linalg::{Vec6, dot6, mat_vec6};
+use crate::linalg::{Vec6, dot6};
 use crate::solution::{ContactForce, Method, NO_BASIS, Solution, hand_wrench};
 use crate::table::ForceTable;
 use microlp::{ComparisonOp, OptimizationDirection, Problem, SolveOptions};
@@ -120,32 +120,49 @@ fn write_mapped(t: &ForceTable, l: usize, w: &Vec6, sigma: f64, steps: u32, out:
 }
 
 /// A linear program per instant, solved from scratch by the simplex method (microlp):
-/// minimize `Σ λ_k` subject to `Σ λ_k w_k = w`, `λ >= 0` (eq. 7–8), in whitened
-/// coordinates so that its coefficients are well scaled.
+/// minimize `Σ λ_k` subject to `Σ λ_k w_k = w`, `λ >= 0` (eq. 7–8). Each equality row is
+/// divided by its largest coefficient, and entries below 1e-13 of it (round-off of zeros
+/// such as `sin(pi)`) are set to zero, so that the coefficients are well scaled.
 #[derive(Debug, Clone)]
 pub struct Simplex<'t> {
     table: &'t ForceTable,
+    rows: [Vec<f64>; 6],
+    row_scale: Vec6,
 }
 
 impl<'t> Simplex<'t> {
     /// The method over `table`.
     pub fn new(table: &'t ForceTable) -> Self {
-        Simplex { table }
+        let w = &table.wrenches().wrench;
+        let mut row_scale = [1.0; 6];
+        let rows = std::array::from_fn(|r| {
+            let max = w.iter().map(|wk| wk[r].abs()).fold(0.0, f64::max);
+            row_scale[r] = if max > 0.0 { 1.0 / max } else { 1.0 };
+            w.iter()
+                .map(|wk| {
+                    let a = wk[r] * row_scale[r];
+                    if a.abs() < 1e-13 { 0.0 } else { a }
+                })
+                .collect()
+        });
+        Simplex {
+            table,
+            rows,
+            row_scale,
+        }
     }
 
     /// The optimal `λ` for the hand wrench `w`, one entry per primitive wrench.
     pub fn coefficients(&self, w: &Vec6) -> Result<Vec<f64>> {
-        let p = self.table.polytope();
-        let wi = mat_vec6(&p.whitening, w);
+        let rhs: Vec6 = std::array::from_fn(|r| w[r] * self.row_scale[r]);
+        let k = self.table.wrenches().len();
         let mut lp = Problem::new(OptimizationDirection::Minimize);
-        let vars: Vec<_> = p
-            .internal
-            .iter()
+        let vars: Vec<_> = (0..k)
             .map(|_| lp.add_var(1.0, (0.0, f64::INFINITY)))
             .collect();
-        for (r, &rhs) in wi.iter().enumerate() {
-            let row = vars.iter().zip(&p.internal).map(|(&v, wk)| (v, wk[r]));
-            lp.add_constraint(row, ComparisonOp::Eq, rhs);
+        for (row, &b) in self.rows.iter().zip(&rhs) {
+            let terms = vars.iter().zip(row).filter(|(_, a)| **a != 0.0);
+            lp.add_constraint(terms.map(|(&v, &a)| (v, a)), ComparisonOp::Eq, b);
         }
         let mut options = SolveOptions::default();
         options.tolerances.feasibility = 1e-10;
@@ -161,7 +178,7 @@ impl<'t> Simplex<'t> {
                 message: format!("{:?}", e.termination_reason()),
             })?;
         let mut lambda: Vec<f64> = vars.iter().map(|&v| solution.var_value(v)).collect();
-        polish(&p.internal, &wi, &mut lambda);
+        polish(&self.rows, &rhs, &mut lambda);
         Ok(lambda)
     }
 }
@@ -169,7 +186,7 @@ impl<'t> Simplex<'t> {
 /// The simplex method's last step: recompute the basic solution from its basis in full
 /// precision (microlp holds each constraint only to its feasibility tolerance). The basis
 /// is the support of `λ`; the result is kept only if it stays nonnegative.
-fn polish(w: &[Vec6], rhs: &Vec6, lambda: &mut [f64]) {
+fn polish(rows: &[Vec<f64>; 6], rhs: &Vec6, lambda: &mut [f64]) {
     let scale: f64 = lambda.iter().sum::<f64>().max(f64::MIN_POSITIVE);
     let support: Vec<usize> = (0..lambda.len())
         .filter(|&k| lambda[k] > 1e-9 * scale)
@@ -177,7 +194,7 @@ fn polish(w: &[Vec6], rhs: &Vec6, lambda: &mut [f64]) {
     if support.is_empty() || support.len() > 6 {
         return;
     }
-    let a = DMatrix::from_fn(6, support.len(), |r, c| w[support[c]][r]);
+    let a = DMatrix::from_fn(6, support.len(), |r, c| rows[r][support[c]]);
     let b = DVector::from_column_slice(rhs);
     let Ok(x) = a.svd(true, true).solve(&b, 1e-14) else {
         return;

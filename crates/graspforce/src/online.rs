@@ -176,12 +176,9 @@ fn write_solution(
     let mut j = 0;
     for (c, f) in out.forces.iter_mut().enumerate() {
         let mut sum = [0.0; 6];
-        while j < 6 {
-            let e = &edges[basis.members[j] as usize];
-            if e.contact as usize != c {
-                break;
-            }
-            for (s, x) in sum.iter_mut().zip(&e.force) {
+        while j < 6 && basis.contacts[j] as usize == c {
+            let e = &edges[basis.members[j] as usize].force;
+            for (s, x) in sum.iter_mut().zip(e) {
                 *s += lambda[j] * x;
             }
             j += 1;

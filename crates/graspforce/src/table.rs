@@ -33,12 +33,14 @@ pub struct WalkBasis {
     pub neighbour: [u32; 6],
     /// The wrenches of the basis, ascending.
     pub members: [u32; 6],
+    /// The contact (0-based) of each member, nondecreasing.
+    pub contacts: [u32; 6],
     /// The vertex of the polar polytope the basis belongs to.
     pub facet: u32,
 }
 
 impl WalkBasis {
-    fn from_basis(b: &Basis) -> WalkBasis {
+    fn from_basis(b: &Basis, contact_of: &[u32]) -> WalkBasis {
         let mut columns = [[0.0; 6]; 6];
         for (r, row) in b.inverse.iter().enumerate() {
             for (c, &x) in row.iter().enumerate() {
@@ -49,6 +51,7 @@ impl WalkBasis {
             columns,
             neighbour: b.neighbour,
             members: b.members,
+            contacts: b.members.map(|k| contact_of[k as usize]),
             facet: b.facet,
         }
     }
@@ -114,7 +117,7 @@ impl ForceTable {
             .map_err(build_error)?;
         let bases = std::mem::take(&mut polytope.bases)
             .iter()
-            .map(WalkBasis::from_basis)
+            .map(|b| WalkBasis::from_basis(b, &wrenches.contact))
             .collect();
         let force_maps = force_maps(grasp, &wrenches, &polytope)?;
         let edges = (0..wrenches.len())

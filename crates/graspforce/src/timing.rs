@@ -8,7 +8,8 @@
 //! enough (about 2 µs) for the clock's own cost not to matter. Batches repeat over rounds
 //! until a time budget is spent; each instant's time is the median over rounds, and the
 //! distribution over instants gives the median, 99th percentile and maximum. Whole
-//! sequential passes, timed as one, give the mean.
+//! sequential passes, timed as one, give the mean. Several methods are measured
+//! interleaved, round by round.
 
 use crate::error::Result;
 use crate::linalg::Vec6;
@@ -52,92 +53,100 @@ impl Default for Budget {
     }
 }
 
-/// Times a warm-started sequence: one unrecorded pass first (the teapot trajectory is
-/// periodic, so its first instant is warm too), then per-instant batches.
-pub fn time_sequence<M: Method + ?Sized>(
-    method: &mut M,
-    wrenches: &[Vec6],
+/// What to time: a method, the wrenches it solves, and whether each solve starts cold
+/// (no warm start) or from the state the sequence leaves it in.
+pub struct Workload<'m, 'w> {
+    /// The method.
+    pub method: &'m mut dyn Method,
+    /// The wrenches, in order.
+    pub wrenches: &'w [Vec6],
+    /// True: forget the warm start before every solve.
+    pub cold: bool,
+}
+
+/// Times several workloads, interleaved round by round so that a slow spell of the
+/// machine affects them alike and their ratios stay meaningful.
+///
+/// A warm workload first runs its sequence twice (the teapot trajectory is periodic, so
+/// the first instant of the second pass is warm too), recording the state each instant
+/// starts from; its mean comes from whole sequential passes timed as one.
+pub fn time_interleaved(
+    workloads: &mut [Workload<'_, '_>],
     out: &mut Solution,
     budget: &Budget,
-) -> Result<Timing> {
-    method.reset();
-    for w in wrenches {
-        method.solve(w, out)?;
-    }
-    let mut states = Vec::with_capacity(wrenches.len());
-    for w in wrenches {
-        states.push(method.warm_state());
-        method.solve(w, out)?;
-    }
-    let mut timing = measure(method, wrenches, &states, out, budget)?;
-    let mut means = Vec::new();
-    for _ in 0..timing.passes.clamp(1, 5) {
+) -> Result<Vec<Timing>> {
+    let mut plans = Vec::with_capacity(workloads.len());
+    for wl in workloads.iter_mut() {
+        let states = if wl.cold {
+            vec![None; wl.wrenches.len()]
+        } else {
+            wl.method.reset();
+            for w in wl.wrenches {
+                wl.method.solve(w, out)?;
+            }
+            let mut states = Vec::with_capacity(wl.wrenches.len());
+            for w in wl.wrenches {
+                states.push(wl.method.warm_state());
+                wl.method.solve(w, out)?;
+            }
+            states
+        };
+        // Repetitions per batch: about 2 µs of work, from a first estimate.
+        let probe = wl.wrenches.len().clamp(1, 50);
         let a = Instant::now();
-        for w in wrenches {
-            method.solve(black_box(w), out)?;
+        for (w, &s) in wl.wrenches.iter().zip(&states).take(probe) {
+            wl.method.set_warm_state(s);
+            wl.method.solve(w, out)?;
         }
-        means.push(a.elapsed().as_nanos() as f64 / wrenches.len().max(1) as f64);
+        let each = a.elapsed().as_nanos() as f64 / probe as f64;
+        let reps = ((2000.0 / each.max(1.0)).ceil() as usize).clamp(1, 256);
+        plans.push((states, reps, vec![Vec::new(); wl.wrenches.len()]));
     }
-    timing.mean_ns = median(&mut means);
-    Ok(timing)
-}
-
-/// Times cold starts: every solve starts with no warm start.
-pub fn time_cold<M: Method + ?Sized>(
-    method: &mut M,
-    wrenches: &[Vec6],
-    out: &mut Solution,
-    budget: &Budget,
-) -> Result<Timing> {
-    let states = vec![None; wrenches.len()];
-    let mut timing = measure(method, wrenches, &states, out, budget)?;
-    timing.mean_ns = timing.median_ns;
-    Ok(timing)
-}
-
-/// Per-instant batches, each repetition from `states[i]`.
-fn measure<M: Method + ?Sized>(
-    method: &mut M,
-    wrenches: &[Vec6],
-    states: &[Option<u32>],
-    out: &mut Solution,
-    budget: &Budget,
-) -> Result<Timing> {
-    // Repetitions per batch: about 2 µs of work, from a first estimate.
-    let probe = wrenches.len().clamp(1, 50);
-    let a = Instant::now();
-    for (w, &s) in wrenches.iter().zip(states).take(probe) {
-        method.set_warm_state(s);
-        method.solve(w, out)?;
-    }
-    let each = a.elapsed().as_nanos() as f64 / probe as f64;
-    let reps = ((2000.0 / each.max(1.0)).ceil() as usize).clamp(1, 256);
-    let mut samples: Vec<Vec<f64>> = vec![Vec::new(); wrenches.len()];
     let start = Instant::now();
     let mut rounds = 0;
     while rounds < budget.min_passes
         || (start.elapsed() < budget.time && rounds < budget.max_passes)
     {
-        for ((w, &s), samples) in wrenches.iter().zip(states).zip(samples.iter_mut()) {
-            let a = Instant::now();
-            for _ in 0..reps {
-                method.set_warm_state(s);
-                method.solve(black_box(w), out)?;
-                black_box(&out.sigma);
+        for (wl, (states, reps, samples)) in workloads.iter_mut().zip(plans.iter_mut()) {
+            for ((w, &s), samples) in wl.wrenches.iter().zip(states.iter()).zip(samples) {
+                let a = Instant::now();
+                for _ in 0..*reps {
+                    wl.method.set_warm_state(s);
+                    wl.method.solve(black_box(w), out)?;
+                    black_box(&out.sigma);
+                }
+                samples.push(a.elapsed().as_nanos() as f64 / *reps as f64);
             }
-            samples.push(a.elapsed().as_nanos() as f64 / reps as f64);
         }
         rounds += 1;
     }
-    let mut per_instant: Vec<f64> = samples.iter_mut().map(|s| median(s)).collect();
-    per_instant.sort_by(f64::total_cmp);
-    Ok(Timing {
-        median_ns: percentile(&per_instant, 0.5),
-        p99_ns: percentile(&per_instant, 0.99),
-        max_ns: per_instant.last().copied().unwrap_or(0.0),
-        mean_ns: 0.0,
-        passes: rounds,
-    })
+    let mut timings = Vec::with_capacity(workloads.len());
+    for (wl, (_, _, mut samples)) in workloads.iter_mut().zip(plans) {
+        let mut per_instant: Vec<f64> = samples.iter_mut().map(|s| median(s)).collect();
+        per_instant.sort_by(f64::total_cmp);
+        let median_ns = percentile(&per_instant, 0.5);
+        let mean_ns = if wl.cold {
+            per_instant.iter().sum::<f64>() / per_instant.len().max(1) as f64
+        } else {
+            let mut means = Vec::new();
+            for _ in 0..rounds.clamp(1, 5) {
+                let a = Instant::now();
+                for w in wl.wrenches {
+                    wl.method.solve(black_box(w), out)?;
+                }
+                means.push(a.elapsed().as_nanos() as f64 / wl.wrenches.len().max(1) as f64);
+            }
+            median(&mut means)
+        };
+        timings.push(Timing {
+            median_ns,
+            p99_ns: percentile(&per_instant, 0.99),
+            max_ns: per_instant.last().copied().unwrap_or(0.0),
+            mean_ns,
+            passes: rounds,
+        });
+    }
+    Ok(timings)
 }
 
 /// Times `f` (which does one thing) by its median over repeated runs, in milliseconds.

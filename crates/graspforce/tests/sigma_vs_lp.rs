@@ -72,3 +72,20 @@ fn random_wrenches_on_symmetric_grasps() {
         check(name, &spec, &ws);
     }
 }
+
+#[test]
+fn paper_grasps_at_other_cone_sizes() {
+    let traj: Vec<W6> = teapot().into_iter().step_by(10).collect();
+    for sides in [4, 6, 16] {
+        check(
+            &format!("grasp (a), {sides} sides"),
+            &paper_a().with_sides(sides).to_spec(),
+            &traj,
+        );
+        check(
+            &format!("grasp (b), {sides} sides"),
+            &paper_b().with_sides(sides).to_spec(),
+            &traj,
+        );
+    }
+}
