@@ -119,6 +119,28 @@ pub fn invert6(m: &Mat6, rel_tol: f64) -> Option<Mat6> {
     Some(inv)
 }
 
+/// The inverse after replacing column `slot` of `M` by a vector whose coordinates in the
+/// old basis are `alpha = M^{-1} v` (a simplex pivot, in product form): with
+/// `M' = M + (v − M e_slot) e_slotᵀ`, `M'^{-1} = E^{-1} M^{-1}` where row `slot` of the
+/// result is `row_slot / α_slot` and every other row `i` is `row_i − α_i row'_slot`.
+/// The caller ensures `alpha[slot]` is not small.
+pub fn pivot_inverse(inv: &Mat6, alpha: &Vec6, slot: usize) -> Mat6 {
+    let mut out = *inv;
+    let p = 1.0 / alpha[slot];
+    let pivot_row = inv[slot].map(|x| x * p);
+    for (i, row) in out.iter_mut().enumerate() {
+        if i == slot {
+            *row = pivot_row;
+        } else {
+            let a = alpha[i];
+            for (x, &y) in row.iter_mut().zip(&pivot_row) {
+                *x -= a * y;
+            }
+        }
+    }
+    out
+}
+
 /// Cross product in R³.
 #[inline(always)]
 pub fn cross3(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
@@ -182,6 +204,29 @@ mod tests {
             row[5] = row[0] + row[1];
         }
         assert!(invert6(&m, 1e-12).is_none());
+    }
+
+    #[test]
+    fn pivot_update_equals_the_inverse_of_the_new_matrix() {
+        let mut m: Mat6 = [[0.0; 6]; 6];
+        for (i, row) in m.iter_mut().enumerate() {
+            for (j, x) in row.iter_mut().enumerate() {
+                *x = ((i * 7 + j * 3) % 11) as f64 - 5.0 + if i == j { 9.0 } else { 0.0 };
+            }
+        }
+        let inv = invert6(&m, 1e-12).unwrap();
+        let v = [1.0, -2.0, 0.5, 3.0, 0.25, -1.5];
+        let alpha = mat_vec6(&inv, &v);
+        let slot = 2;
+        let mut m2 = m;
+        for (row, &x) in m2.iter_mut().zip(&v) {
+            row[slot] = x;
+        }
+        let want = invert6(&m2, 1e-12).unwrap();
+        let got = pivot_inverse(&inv, &alpha, slot);
+        for (a, b) in got.iter().flatten().zip(want.iter().flatten()) {
+            assert!((a - b).abs() < 1e-12, "{a} vs {b}");
+        }
     }
 
     #[test]

@@ -11,10 +11,10 @@
 //! Reads a [`ForceTable`] and nothing else; never allocates.
 
 use crate::error::Result;
-use crate::linalg::{Vec6, dot6};
+use crate::linalg::{Vec6, dot6, invert6, mat_vec6};
 use crate::polytope::NO_NEIGHBOUR;
 use crate::solution::{ContactForce, Method, Solution, hand_wrench};
-use crate::table::ForceTable;
+use crate::table::{ForceTable, Seed};
 
 /// `λ_j` counts as negative below `−NEGATIVE · Σ|λ|`.
 const NEGATIVE: f64 = 1e-12;
@@ -62,33 +62,16 @@ impl<'t> Solver<'t> {
     pub fn solve(&mut self, w_ext: &Vec6, out: &mut Solution) -> Result<()> {
         let w = hand_wrench(w_ext)?;
         let t = self.table;
-        let bases = t.bases();
-        let mut b = match self.current {
+        let b = match self.current {
             Some(b) => b,
             None => cold_start(t, &w),
         };
-        let mut steps = 0;
-        let mut fallback = false;
-        let lambda = loop {
-            let basis = &bases[b as usize];
-            let lambda = basis.coordinates(&w);
-            if lambda.iter().fold(f64::INFINITY, |m, &x| m.min(x)) >= 0.0 {
-                break lambda;
-            }
-            let j = most_negative(&lambda);
-            let scale: f64 = lambda.iter().map(|x| x.abs()).sum();
-            if lambda[j] >= -NEGATIVE * scale {
-                break lambda;
-            }
-            let next = basis.neighbour[j];
-            if next == NO_NEIGHBOUR || steps >= self.max_steps {
-                fallback = true;
-                b = exact_basis(t, &w);
-                break bases[b as usize].coordinates(&w);
-            }
-            b = next;
-            steps += 1;
-        };
+        let Walked {
+            basis: b,
+            lambda,
+            steps,
+            fallback,
+        } = walk(t, b, &w, self.max_steps);
         self.current = Some(b);
         write_solution(t, b, &lambda, steps, fallback, out);
         Ok(())
@@ -111,6 +94,92 @@ impl Method for Solver<'_> {
     fn set_warm_state(&mut self, state: Option<u32>) {
         self.current = state.filter(|&b| (b as usize) < self.table.bases().len());
     }
+}
+
+/// Where a walk ended.
+struct Walked {
+    basis: u32,
+    lambda: Vec6,
+    steps: u32,
+    fallback: bool,
+}
+
+/// The walk from basis `b` to a basis whose coordinates of `w` are all nonnegative; past
+/// `max_steps`, or at a face left unmatched, the exact fallback.
+#[inline(always)]
+fn walk(t: &ForceTable, mut b: u32, w: &Vec6, max_steps: u32) -> Walked {
+    let bases = t.bases();
+    let mut steps = 0;
+    loop {
+        let basis = &bases[b as usize];
+        let lambda = basis.coordinates(w);
+        if lambda.iter().fold(f64::INFINITY, |m, &x| m.min(x)) >= 0.0 {
+            return Walked {
+                basis: b,
+                lambda,
+                steps,
+                fallback: false,
+            };
+        }
+        let j = most_negative(&lambda);
+        let scale: f64 = lambda.iter().map(|x| x.abs()).sum();
+        if lambda[j] >= -NEGATIVE * scale {
+            return Walked {
+                basis: b,
+                lambda,
+                steps,
+                fallback: false,
+            };
+        }
+        let next = basis.neighbour[j];
+        if next == NO_NEIGHBOUR || steps >= max_steps {
+            let b = exact_basis(t, w);
+            let lambda = bases[b as usize].coordinates(w);
+            return Walked {
+                basis: b,
+                lambda,
+                steps,
+                fallback: true,
+            };
+        }
+        b = next;
+        steps += 1;
+    }
+}
+
+/// Seeds for a cold start: for each of the 72 directions `±e_i` and `±e_i ± e_j` of
+/// whitened wrench space, the optimal basis, found by walking from the previous one.
+pub(crate) fn seeds(t: &ForceTable) -> Vec<Seed> {
+    let p = t.polytope();
+    let Some(phi_inv) = invert6(&p.whitening, 1e-14) else {
+        return Vec::new();
+    };
+    let mut seeds: Vec<Seed> = Vec::new();
+    let mut b = 0;
+    for i in 0..6 {
+        for j in i..6 {
+            let signs: &[(f64, f64)] = if i == j {
+                &[(1.0, 0.0), (-1.0, 0.0)]
+            } else {
+                &[(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)]
+            };
+            for &(si, sj) in signs {
+                let mut d = [0.0; 6];
+                d[i] += si;
+                d[j] += sj;
+                let w = mat_vec6(&phi_inv, &d);
+                b = walk(t, b, &w, default_step_bound(t)).basis;
+                if !seeds.iter().any(|s| s.basis == b) {
+                    let facet = t.bases()[b as usize].facet as usize;
+                    seeds.push(Seed {
+                        vertex: t.vertices()[facet],
+                        basis: b,
+                    });
+                }
+            }
+        }
+    }
+    seeds
 }
 
 /// A bound no walk should reach: every basis at most once, and never more than 4096.
@@ -146,12 +215,12 @@ fn cold_start(t: &ForceTable, w: &Vec6) -> u32 {
 /// coordinate is largest (nonnegative, since the bases cover the facet).
 fn exact_basis(t: &ForceTable, w: &Vec6) -> u32 {
     let (l, _) = t.best_vertex(w);
-    let mut best = (t.bases_of(l as usize)[0], f64::NEG_INFINITY);
-    for &b in t.bases_of(l as usize) {
-        let lambda = t.bases()[b as usize].coordinates(w);
+    let mut best = (0, f64::NEG_INFINITY);
+    for b in t.bases_of(l as usize) {
+        let lambda = t.bases()[b].coordinates(w);
         let min = lambda[most_negative(&lambda)];
         if min > best.1 {
-            best = (b, min);
+            best = (b as u32, min);
         }
     }
     best.0

@@ -115,11 +115,11 @@ impl ForceTable {
         let wrenches = grasp.primitive_wrenches();
         let mut polytope = polytope::build(&wrenches.wrench, &options.tolerances, &options.limits)
             .map_err(build_error)?;
+        let force_maps = force_maps(grasp, &wrenches, &polytope)?;
         let bases = std::mem::take(&mut polytope.bases)
             .iter()
             .map(|b| WalkBasis::from_basis(b, &wrenches.contact))
             .collect();
-        let force_maps = force_maps(grasp, &wrenches, &polytope)?;
         let edges = (0..wrenches.len())
             .map(|k| {
                 let (l, o) = (wrenches.local[k], wrenches.object[k]);
@@ -140,7 +140,7 @@ impl ForceTable {
             seeds: Vec::new(),
             offline: Duration::ZERO,
         };
-        table.seeds = seeds(&table);
+        table.seeds = crate::online::seeds(&table);
         table.offline = start.elapsed();
         Ok(table)
     }
@@ -196,9 +196,9 @@ impl ForceTable {
         &self.bases
     }
 
-    /// The bases of vertex `l`.
-    pub fn bases_of(&self, l: usize) -> &[u32] {
-        self.polytope.facet_bases.row(l)
+    /// The indices of vertex `l`'s bases.
+    pub fn bases_of(&self, l: usize) -> std::ops::Range<usize> {
+        self.polytope.bases_of(l)
     }
 
     /// The force maps `D_{1,l} … D_{m,l}` of vertex `l` (eq. 11).
@@ -258,6 +258,23 @@ fn force_maps(grasp: &Grasp, pw: &PrimitiveWrenches, p: &Polytope) -> Result<Vec
     let mut out = vec![[[0.0; 6]; 3]; p.len() * m];
     for l in 0..p.len() {
         let inc = p.incidence.row(l);
+        let maps = &mut out[l * m..(l + 1) * m];
+        let mut add = |k: usize, row: &Vec6| {
+            let map = &mut maps[pw.contact[k] as usize];
+            for (mr, &sr) in map.iter_mut().zip(&pw.local[k]) {
+                for (x, &y) in mr.iter_mut().zip(row) {
+                    *x += sr * y;
+                }
+            }
+        };
+        if inc.len() == 6 {
+            // A simplicial facet: W^+ is the inverse of its one basis (user units).
+            let b = &p.bases[p.bases_of(l).start];
+            for (&k, row) in b.members.iter().zip(&b.inverse) {
+                add(k as usize, row);
+            }
+            continue;
+        }
         let mut gram = [[0.0; 6]; 6];
         for &k in inc {
             let w = &p.internal[k as usize];
@@ -269,7 +286,6 @@ fn force_maps(grasp: &Grasp, pw: &PrimitiveWrenches, p: &Polytope) -> Result<Vec
         }
         let gram_inv = invert6(&gram, 1e-14)
             .ok_or_else(|| Error::Numerical(format!("vertex {l}: W W^T is singular")))?;
-        let maps = &mut out[l * m..(l + 1) * m];
         for &k in inc {
             let k = k as usize;
             // Row k of W^+: w'_kᵀ (W'W'ᵀ)^{-1} Φ.
@@ -278,66 +294,8 @@ fn force_maps(grasp: &Grasp, pw: &PrimitiveWrenches, p: &Polytope) -> Result<Vec
             for (c, x) in row.iter_mut().enumerate() {
                 *x = (0..6).map(|r| a[r] * p.whitening[r][c]).sum();
             }
-            let s = &pw.local[k];
-            let map = &mut maps[pw.contact[k] as usize];
-            for (mr, &sr) in map.iter_mut().zip(s) {
-                for (x, &y) in mr.iter_mut().zip(&row) {
-                    *x += sr * y;
-                }
-            }
+            add(k, &row);
         }
     }
     Ok(out)
-}
-
-/// Seeds for a cold start: for each of the 72 directions `±e_i` and `±e_i ± e_j` of
-/// whitened wrench space, the optimal vertex and a basis of it that contains the direction.
-fn seeds(t: &ForceTable) -> Vec<Seed> {
-    let p = &t.polytope;
-    let phi_inv = match invert6(&p.whitening, 1e-14) {
-        Some(m) => m,
-        None => return Vec::new(),
-    };
-    let mut dirs: Vec<Vec6> = Vec::new();
-    for i in 0..6 {
-        for s in [1.0, -1.0] {
-            let mut d = [0.0; 6];
-            d[i] = s;
-            dirs.push(d);
-        }
-        for j in i + 1..6 {
-            for (si, sj) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)] {
-                let mut d = [0.0; 6];
-                d[i] = si;
-                d[j] = sj;
-                dirs.push(d);
-            }
-        }
-    }
-    let mut seeds: Vec<Seed> = Vec::with_capacity(dirs.len());
-    for d in dirs {
-        let w = mat_vec6(&phi_inv, &d);
-        let (l, _) = t.best_vertex(&w);
-        let basis = t
-            .bases_of(l as usize)
-            .iter()
-            .copied()
-            .max_by(|&a, &b| {
-                let ma = min_coordinate(&t.bases[a as usize], &w);
-                let mb = min_coordinate(&t.bases[b as usize], &w);
-                ma.total_cmp(&mb)
-            })
-            .unwrap_or(0);
-        if !seeds.iter().any(|s| s.basis == basis) {
-            seeds.push(Seed {
-                vertex: p.vertices[l as usize],
-                basis,
-            });
-        }
-    }
-    seeds
-}
-
-fn min_coordinate(b: &WalkBasis, w: &Vec6) -> f64 {
-    b.coordinates(w).into_iter().fold(f64::INFINITY, f64::min)
 }

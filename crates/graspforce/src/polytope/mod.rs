@@ -10,6 +10,7 @@
 //!
 //! This room knows wrenches, not contacts.
 
+mod scan;
 mod start;
 mod triangulate;
 mod whiten;
@@ -18,7 +19,7 @@ mod wrap;
 use crate::csr::Csr;
 use crate::linalg::{Mat6, Vec6};
 
-pub use wrap::build;
+pub use wrap::{build, build_with_progress};
 
 /// Marks a basis face whose neighbour could not be matched (never expected; counted in
 /// [`Polytope::unmatched_faces`]).
@@ -82,6 +83,15 @@ pub struct Basis {
     pub facet: u32,
 }
 
+/// How far a build has come: vertices processed (their ridges wrapped) of those found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Progress {
+    /// Vertices whose neighbours have all been found.
+    pub processed: usize,
+    /// Vertices found so far.
+    pub found: usize,
+}
+
 /// Why an offline build failed.
 #[derive(Debug, Clone, PartialEq)]
 pub enum BuildError {
@@ -118,8 +128,9 @@ pub struct Polytope {
     pub adjacency: Csr,
     /// The simplicial bases, grouped by facet.
     pub bases: Vec<Basis>,
-    /// The bases of each facet (rows index into [`Polytope::bases`]).
-    pub facet_bases: Csr,
+    /// Offsets (`L + 1`) of each vertex's bases, which are contiguous in
+    /// [`Polytope::bases`].
+    pub facet_bases: Vec<u32>,
     /// Basis faces left without a neighbour (0 unless the tolerances were defeated).
     pub unmatched_faces: usize,
     /// Ridges seen from only one side (0 unless the tolerances were defeated).
@@ -135,5 +146,10 @@ impl Polytope {
     /// True when there are no vertices (never for a successful build).
     pub fn is_empty(&self) -> bool {
         self.vertices.is_empty()
+    }
+
+    /// The indices of vertex `l`'s bases.
+    pub fn bases_of(&self, l: usize) -> std::ops::Range<usize> {
+        self.facet_bases[l] as usize..self.facet_bases[l + 1] as usize
     }
 }

@@ -12,18 +12,96 @@
 //! Every predicate is a sign of the coordinates `α = M_B^{-1} w_k` of incident wrenches;
 //! the zero tests are the only tolerances.
 
-use crate::linalg::{Mat6, Vec6, dot6, from_columns, invert6, norm6};
+use super::scan::set_key;
+use crate::linalg::{Mat6, Vec6, dot6, from_columns, invert6, mat_vec6, norm6, pivot_inverse};
 use rustc_hash::FxHashMap;
 
 /// Marks a face of a basis that lies on the facet's boundary (a ridge of conv{w_k}).
 pub(super) const BOUNDARY: u32 = u32::MAX;
 
-/// One simplex of a facet's triangulation.
-pub(super) struct LocalBasis {
+/// Product-form updates of an inverse before it is recomputed from its matrix.
+pub(super) const MAX_AGE: u8 = 8;
+
+/// A basis with its inverse `M_B^{-1}` (row `j` gives the `j`-th coordinate).
+#[derive(Clone, Copy)]
+pub(super) struct Factored {
     /// Wrench indices, ascending.
     pub members: [u32; 6],
-    /// `M_B^{-1}` in internal coordinates: row `j` gives the `j`-th coordinate.
+    /// `M_B^{-1}` in internal coordinates.
     pub inverse: Mat6,
+    /// Pivots since `inverse` was last computed from the matrix.
+    pub age: u8,
+}
+
+impl Factored {
+    /// The basis's inverse computed directly.
+    pub(super) fn direct(members: [u32; 6], w: &[Vec6], pivot_tol: f64) -> Option<Factored> {
+        let cols = members.map(|k| w[k as usize]);
+        Some(Factored {
+            members,
+            inverse: invert6(&from_columns(&cols), pivot_tol)?,
+            age: 0,
+        })
+    }
+
+    /// The basis with `members[slot]` replaced by `k`, whose coordinates are `alpha`:
+    /// a product-form update, or a fresh inverse when the update has aged or its pivot
+    /// is small.
+    pub(super) fn pivot(
+        &self,
+        slot: usize,
+        k: u32,
+        alpha: &Vec6,
+        w: &[Vec6],
+        pivot_tol: f64,
+    ) -> Option<Factored> {
+        let mut members = self.members;
+        members[slot] = k;
+        let largest = alpha.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let inverse = if self.age < MAX_AGE && alpha[slot].abs() > 1e-3 * largest {
+            pivot_inverse(&self.inverse, alpha, slot)
+        } else {
+            let cols = members.map(|m| w[m as usize]);
+            let mut next = Factored {
+                members,
+                inverse: invert6(&from_columns(&cols), pivot_tol)?,
+                age: 0,
+            };
+            next.sort();
+            return Some(next);
+        };
+        let mut next = Factored {
+            members,
+            inverse,
+            age: self.age + 1,
+        };
+        next.sort();
+        Some(next)
+    }
+
+    /// Orders the members ascending, permuting the rows of the inverse with them.
+    fn sort(&mut self) {
+        let mut order = [0usize, 1, 2, 3, 4, 5];
+        order.sort_unstable_by_key(|&i| self.members[i]);
+        self.members = order.map(|i| self.members[i]);
+        self.inverse = order.map(|i| self.inverse[i]);
+    }
+
+    /// The vertex `u = M_B^{-T} 1`: the sum of the rows of `M_B^{-1}`.
+    pub(super) fn vertex(&self) -> Vec6 {
+        let mut u = [0.0; 6];
+        for row in &self.inverse {
+            for (ui, x) in u.iter_mut().zip(row) {
+                *ui += x;
+            }
+        }
+        u
+    }
+}
+
+/// One simplex of a facet's triangulation.
+pub(super) struct LocalBasis {
+    pub basis: Factored,
     /// For each slot `j`, the local basis across the face opposite `members[j]`, or
     /// [`BOUNDARY`].
     pub neighbour: [u32; 6],
@@ -35,149 +113,131 @@ pub(super) struct BoundaryFace {
     pub basis: u32,
     /// Slot of the member not on the face.
     pub slot: u8,
-    /// All incident wrenches of the facet on the same ridge, ascending.
-    pub ridge: Vec<u32>,
+    /// Fingerprint of all incident wrenches of the facet on the same ridge.
+    pub ridge: u128,
 }
 
-/// The split of one facet.
+/// The split of one facet, with scratch space reused from facet to facet.
+#[derive(Default)]
 pub(super) struct FacetTriangulation {
     pub bases: Vec<LocalBasis>,
     pub boundary: Vec<BoundaryFace>,
+    index: FxHashMap<[u32; 6], u32>,
+    others: Vec<(u32, Vec6)>,
+    ridge: Vec<u32>,
 }
 
-/// Splits the facet whose incident wrenches (ascending indices) are `points`.
-///
-/// `zero_tol` decides when a coordinate `α` is zero; `pivot_tol` when a basis matrix is
-/// singular.
-pub(super) fn triangulate(
-    points: &[u32],
-    w: &[Vec6],
-    zero_tol: f64,
-    pivot_tol: f64,
-) -> Result<FacetTriangulation, String> {
-    let start = greedy_basis(points, w, zero_tol)
-        .ok_or_else(|| format!("facet {points:?} does not span wrench space"))?;
-    if points.len() == 6 {
-        return simplex(start, w, pivot_tol);
-    }
-    let mut bases: Vec<LocalBasis> = Vec::new();
-    let mut index: FxHashMap<[u32; 6], u32> = FxHashMap::default();
-    let mut boundary = Vec::new();
-    let mut others: Vec<(u32, Vec6)> = Vec::with_capacity(points.len());
-    index.insert(start, 0);
-    bases.push(LocalBasis {
-        members: start,
-        inverse: [[0.0; 6]; 6],
-        neighbour: [BOUNDARY; 6],
-    });
-    let mut next = 0;
-    while next < bases.len() {
-        let members = bases[next].members;
-        let inverse = basis_inverse(&members, w, pivot_tol)
-            .ok_or_else(|| format!("basis {members:?} became singular"))?;
-        others.clear();
-        for &k in points {
-            if !members.contains(&k) {
-                let a = crate::linalg::mat_vec6(&inverse, &w[k as usize]);
-                others.push((k, a));
-            }
-        }
-        debug_assert!(
-            lex_feasible(&members, &others, zero_tol),
-            "basis {members:?} is not lexicographically feasible"
-        );
-        let mut neighbour = [BOUNDARY; 6];
-        for (slot, nb) in neighbour.iter_mut().enumerate() {
-            let mut entering: Option<(u32, &Vec6)> = None;
-            for (k, a) in &others {
-                if a[slot] < -zero_tol {
-                    entering = match entering {
-                        Some((l, b)) if !lex_less(*k, a, l, b, &members, slot, zero_tol) => {
-                            Some((l, b))
-                        }
-                        _ => Some((*k, a)),
-                    };
+impl FacetTriangulation {
+    /// Splits the facet whose incident wrenches (ascending indices) are `points`.
+    ///
+    /// `zero_tol` decides when a coordinate `α` is zero; `pivot_tol` when a basis matrix
+    /// is singular.
+    pub(super) fn split(
+        &mut self,
+        points: &[u32],
+        w: &[Vec6],
+        zero_tol: f64,
+        pivot_tol: f64,
+    ) -> Result<(), String> {
+        self.bases.clear();
+        self.boundary.clear();
+        self.index.clear();
+        let start = greedy_basis(points, w, zero_tol)
+            .and_then(|m| Factored::direct(m, w, pivot_tol))
+            .ok_or_else(|| format!("facet {points:?} does not span wrench space"))?;
+        self.index.insert(start.members, 0);
+        self.bases.push(LocalBasis {
+            basis: start,
+            neighbour: [BOUNDARY; 6],
+        });
+        let mut next = 0;
+        while next < self.bases.len() {
+            let current = self.bases[next].basis;
+            let members = current.members;
+            self.others.clear();
+            for &k in points {
+                if !members.contains(&k) {
+                    self.others
+                        .push((k, mat_vec6(&current.inverse, &w[k as usize])));
                 }
             }
-            match entering {
-                None => {
-                    let mut ridge: Vec<u32> = members
-                        .iter()
-                        .enumerate()
-                        .filter(|&(i, _)| i != slot)
-                        .map(|(_, &m)| m)
-                        .chain(
-                            others
+            debug_assert!(
+                lex_feasible(&members, &self.others, zero_tol),
+                "basis {members:?} is not lexicographically feasible"
+            );
+            let mut neighbour = [BOUNDARY; 6];
+            for (slot, nb) in neighbour.iter_mut().enumerate() {
+                let mut entering: Option<usize> = None;
+                for (i, (k, a)) in self.others.iter().enumerate() {
+                    if a[slot] < -zero_tol {
+                        let better = match entering {
+                            None => true,
+                            Some(e) => {
+                                let (l, b) = &self.others[e];
+                                lex_less(*k, a, *l, b, &members, slot, zero_tol)
+                            }
+                        };
+                        if better {
+                            entering = Some(i);
+                        }
+                    }
+                }
+                match entering {
+                    None => {
+                        self.ridge.clear();
+                        self.ridge.extend(
+                            members
+                                .iter()
+                                .enumerate()
+                                .filter(|&(i, _)| i != slot)
+                                .map(|(_, &m)| m),
+                        );
+                        self.ridge.extend(
+                            self.others
                                 .iter()
                                 .filter(|(_, a)| a[slot].abs() <= zero_tol)
                                 .map(|(k, _)| *k),
-                        )
-                        .collect();
-                    ridge.sort_unstable();
-                    boundary.push(BoundaryFace {
-                        basis: next as u32,
-                        slot: slot as u8,
-                        ridge,
-                    });
-                }
-                Some((k, _)) => {
-                    let mut m = members;
-                    m[slot] = k;
-                    m.sort_unstable();
-                    let id = *index.entry(m).or_insert_with(|| {
-                        bases.push(LocalBasis {
-                            members: m,
-                            inverse: [[0.0; 6]; 6],
-                            neighbour: [BOUNDARY; 6],
+                        );
+                        self.ridge.sort_unstable();
+                        self.boundary.push(BoundaryFace {
+                            basis: next as u32,
+                            slot: slot as u8,
+                            ridge: set_key(&self.ridge),
                         });
-                        (bases.len() - 1) as u32
-                    });
-                    *nb = id;
+                    }
+                    Some(e) => {
+                        let (k, alpha) = self.others[e];
+                        let mut m = members;
+                        m[slot] = k;
+                        m.sort_unstable();
+                        *nb = match self.index.get(&m) {
+                            Some(&id) => id,
+                            None => {
+                                let b = current
+                                    .pivot(slot, k, &alpha, w, pivot_tol)
+                                    .ok_or_else(|| format!("basis {m:?} is singular"))?;
+                                let id = self.bases.len() as u32;
+                                self.index.insert(m, id);
+                                self.bases.push(LocalBasis {
+                                    basis: b,
+                                    neighbour: [BOUNDARY; 6],
+                                });
+                                id
+                            }
+                        };
+                    }
                 }
             }
+            self.bases[next].neighbour = neighbour;
+            next += 1;
         }
-        bases[next].inverse = inverse;
-        bases[next].neighbour = neighbour;
-        next += 1;
+        Ok(())
     }
-    Ok(FacetTriangulation { bases, boundary })
-}
-
-/// A simplicial facet: one basis, six boundary faces.
-fn simplex(members: [u32; 6], w: &[Vec6], pivot_tol: f64) -> Result<FacetTriangulation, String> {
-    let inverse = basis_inverse(&members, w, pivot_tol)
-        .ok_or_else(|| format!("simplicial facet {members:?} is singular"))?;
-    let boundary = (0..6)
-        .map(|slot| BoundaryFace {
-            basis: 0,
-            slot: slot as u8,
-            ridge: members
-                .iter()
-                .enumerate()
-                .filter(|&(i, _)| i != slot)
-                .map(|(_, &m)| m)
-                .collect(),
-        })
-        .collect();
-    Ok(FacetTriangulation {
-        bases: vec![LocalBasis {
-            members,
-            inverse,
-            neighbour: [BOUNDARY; 6],
-        }],
-        boundary,
-    })
-}
-
-/// `M_B^{-1}` for the wrenches `members`, as columns.
-pub(super) fn basis_inverse(members: &[u32; 6], w: &[Vec6], pivot_tol: f64) -> Option<Mat6> {
-    let cols = members.map(|k| w[k as usize]);
-    invert6(&from_columns(&cols), pivot_tol)
 }
 
 /// The first six independent wrenches in decreasing index (`tol`: the relative length of
-/// the part outside the span of those before that counts as independent): the simplex that the placing
-/// triangulation (decreasing index) starts from, which it never removes.
+/// the part outside the span of those before that counts as independent): the simplex
+/// that the placing triangulation (decreasing index) starts from, which it never removes.
 fn greedy_basis(points: &[u32], w: &[Vec6], tol: f64) -> Option<[u32; 6]> {
     let mut q: Vec<Vec6> = Vec::with_capacity(6);
     let mut chosen = Vec::with_capacity(6);

@@ -7,18 +7,31 @@
 //! `d = −M_B^{-T} e_j`, which keeps the other five constraints tight, the first wrench to
 //! become tight (the ratio test) is the sixth wrench of the neighbouring vertex
 //! (Proposition 3). Vertices are identified by their incidence sets, which are computed
-//! geometrically from the vertex with a tolerance, never by the basis that reached them.
+//! geometrically from the slacks `1 − w_k·u` with a tolerance, never by the basis that
+//! reached them. Inverses follow the pivots in product form (see [`Factored::pivot`]).
 
+use super::scan::{Columns, set_key};
 use super::start::{Start, first_vertex};
-use super::triangulate::{BOUNDARY, basis_inverse, triangulate};
+use super::triangulate::{BOUNDARY, FacetTriangulation, Factored};
 use super::whiten::whitening;
-use super::{Basis, BuildError, Limits, NO_NEIGHBOUR, Polytope, Tolerances};
+use super::{Basis, BuildError, Limits, NO_NEIGHBOUR, Polytope, Progress, Tolerances};
 use crate::csr::Csr;
-use crate::linalg::{Mat6, Vec6, dot6, invert6, mat_mul6, mat_t_vec6, mat_vec6, norm6};
+use crate::linalg::{Mat6, Vec6, invert6, mat_mul6, mat_t_vec6, mat_vec6, norm6};
 use rustc_hash::FxHashMap;
+use std::collections::VecDeque;
 
 /// Builds the polar polytope of `wrenches` (user units).
 pub fn build(wrenches: &[Vec6], tol: &Tolerances, limits: &Limits) -> Result<Polytope, BuildError> {
+    build_with_progress(wrenches, tol, limits, &mut |_| {})
+}
+
+/// [`build`], reporting progress about every thousand vertices.
+pub fn build_with_progress(
+    wrenches: &[Vec6],
+    tol: &Tolerances,
+    limits: &Limits,
+    progress: &mut dyn FnMut(Progress),
+) -> Result<Polytope, BuildError> {
     if wrenches.len() < 7 {
         return Err(BuildError::RankDeficient {
             direction: rank_deficient_direction(wrenches),
@@ -43,14 +56,18 @@ pub fn build(wrenches: &[Vec6], tol: &Tolerances, limits: &Limits) -> Result<Pol
         }
     };
     let first = match first_vertex(&internal, tol.ray) {
-        Start::Vertex(b) => b,
+        Start::Vertex(b) => {
+            let mut m = b;
+            m.sort_unstable();
+            m
+        }
         Start::Recession(d) => return Err(unbounded(d)),
     };
     let mut wrap = Wrap::new(&internal, *tol, *limits);
-    let inv = basis_inverse(&first, &internal, tol.pivot)
+    let entry = Factored::direct(first, &internal, tol.pivot)
         .ok_or_else(|| BuildError::Numerical("the first vertex is singular".into()))?;
-    wrap.facet_at(vertex_of(&inv))?;
-    wrap.run().map_err(|e| match e {
+    wrap.first_facet(entry)?;
+    wrap.run(progress).map_err(|e| match e {
         Failure::Recession(d) => unbounded(d),
         Failure::Build(b) => b,
     })?;
@@ -66,17 +83,6 @@ fn rank_deficient_direction(wrenches: &[Vec6]) -> Vec6 {
     }
 }
 
-/// The vertex `u = M_B^{-T} 1` of a basis: the sum of the rows of `M_B^{-1}`.
-fn vertex_of(inv: &Mat6) -> Vec6 {
-    let mut u = [0.0; 6];
-    for row in inv {
-        for (ui, x) in u.iter_mut().zip(row) {
-            *ui += x;
-        }
-    }
-    u
-}
-
 enum Failure {
     Recession(Vec6),
     Build(BuildError),
@@ -90,60 +96,90 @@ impl From<BuildError> for Failure {
 
 struct Wrap<'a> {
     w: &'a [Vec6],
+    columns: Columns,
     norms: Vec<f64>,
+    /// `1 / |w_k|`, or 0 for the wrenches of the facet being processed.
+    weight: Vec<f64>,
     tol: Tolerances,
     limits: Limits,
     vertices: Vec<Vec6>,
     incidence: Csr,
-    facet_map: FxHashMap<Box<[u32]>, u32>,
-    ridge_map: FxHashMap<Box<[u32]>, u32>,
+    /// The basis that first reached each discovered, unprocessed vertex, in vertex order.
+    entries: VecDeque<Factored>,
+    facet_map: FxHashMap<u128, u32>,
+    ridge_map: FxHashMap<u128, u32>,
     face_map: FxHashMap<[u32; 5], (u32, u8)>,
     bases: Vec<Basis>,
-    facet_bases: Csr,
+    /// Product-form updates behind each basis's inverse.
+    ages: Vec<u8>,
+    facet_bases: Vec<u32>,
     edges: Vec<(u32, u32)>,
     stamp: Vec<u32>,
-    inconsistent: usize,
+    slack: Vec<f64>,
+    rate: Vec<f64>,
     scratch: Vec<u32>,
+    triangulation: FacetTriangulation,
+    inconsistent: usize,
 }
 
 impl<'a> Wrap<'a> {
     fn new(w: &'a [Vec6], tol: Tolerances, limits: Limits) -> Self {
         Wrap {
             w,
+            columns: Columns::new(w),
             norms: w.iter().map(norm6).collect(),
+            weight: w
+                .iter()
+                .map(|wk| 1.0 / norm6(wk).max(f64::MIN_POSITIVE))
+                .collect(),
             tol,
             limits,
             vertices: Vec::new(),
             incidence: Csr::new(),
+            entries: VecDeque::new(),
             facet_map: FxHashMap::default(),
             ridge_map: FxHashMap::default(),
             face_map: FxHashMap::default(),
             bases: Vec::new(),
-            facet_bases: Csr::new(),
+            ages: Vec::new(),
+            facet_bases: vec![0],
             edges: Vec::new(),
             stamp: vec![0; w.len()],
-            inconsistent: 0,
+            slack: vec![0.0; w.len()],
+            rate: vec![0.0; w.len()],
             scratch: Vec::new(),
+            triangulation: FacetTriangulation::default(),
+            inconsistent: 0,
         }
     }
 
-    /// The facet whose vertex is `u`: its incidence set, found or added.
-    fn facet_at(&mut self, u: Vec6) -> Result<u32, BuildError> {
-        self.scratch.clear();
-        let mut worst = f64::NEG_INFINITY;
-        for (k, wk) in self.w.iter().enumerate() {
-            let excess = dot6(wk, &u) - 1.0;
-            worst = worst.max(excess);
-            if excess.abs() <= self.tol.incidence {
-                self.scratch.push(k as u32);
+    /// The first vertex: its incidence set from its own slacks.
+    fn first_facet(&mut self, entry: Factored) -> Result<u32, BuildError> {
+        let u = entry.vertex();
+        self.columns.dots(&u, &mut self.slack);
+        for s in self.slack.iter_mut() {
+            *s = 1.0 - *s;
+        }
+        self.rate.fill(0.0);
+        let (_, worst) = self.tight_after(0.0, 0);
+        if worst < -1e3 * self.tol.incidence {
+            return Err(BuildError::Numerical(
+                "the first vertex is infeasible".into(),
+            ));
+        }
+        self.facet_found(u, entry)
+    }
+
+    /// The vertex `u` whose incidence set is in `self.scratch`: found, or added with the
+    /// basis that reached it.
+    fn facet_found(&mut self, u: Vec6, entry: Factored) -> Result<u32, BuildError> {
+        let key = set_key(&self.scratch);
+        if let Some(&id) = self.facet_map.get(&key) {
+            if self.incidence.row(id as usize) != self.scratch.as_slice() {
+                return Err(BuildError::Numerical(
+                    "two incidence sets share a fingerprint".into(),
+                ));
             }
-        }
-        if worst > 1e3 * self.tol.incidence {
-            return Err(BuildError::Numerical(format!(
-                "a vertex violates a constraint by {worst:e}"
-            )));
-        }
-        if let Some(&id) = self.facet_map.get(self.scratch.as_slice()) {
             return Ok(id);
         }
         if self.vertices.len() >= self.limits.max_vertices {
@@ -152,75 +188,110 @@ impl<'a> Wrap<'a> {
         let id = self.vertices.len() as u32;
         self.vertices.push(u);
         self.incidence.push_row(&self.scratch);
-        self.facet_map
-            .insert(self.scratch.clone().into_boxed_slice(), id);
+        self.facet_map.insert(key, id);
+        self.entries.push_back(entry);
         Ok(id)
     }
 
-    fn run(&mut self) -> Result<(), Failure> {
+    fn run(&mut self, progress: &mut dyn FnMut(Progress)) -> Result<(), Failure> {
         let mut f = 0usize;
         let mut points = Vec::new();
+        let mut ridges: Vec<(u128, u32, u8)> = Vec::new();
         while f < self.vertices.len() {
+            if f % 1024 == 0 {
+                progress(Progress {
+                    processed: f,
+                    found: self.vertices.len(),
+                });
+            }
+            let entry = self.entries.pop_front().expect("one entry per vertex");
             points.clear();
             points.extend_from_slice(self.incidence.row(f));
             for &k in &points {
                 self.stamp[k as usize] = f as u32 + 1;
+                self.weight[k as usize] = 0.0;
             }
-            let tri = triangulate(&points, self.w, self.tol.zero, self.tol.pivot)
-                .map_err(BuildError::Numerical)?;
+            let u = self.vertices[f];
+            self.columns.dots(&u, &mut self.slack);
+            for s in self.slack.iter_mut() {
+                *s = 1.0 - *s;
+            }
             let base = self.bases.len() as u32;
-            for lb in &tri.bases {
-                self.bases.push(Basis {
-                    members: lb.members,
-                    inverse: lb.inverse,
-                    neighbour: lb.neighbour.map(|n| {
+            ridges.clear();
+            if points.len() == 6 {
+                if entry.members[..] != points[..] {
+                    return Err(BuildError::Numerical(format!(
+                        "the basis {:?} that reached vertex {f} is not its incidence set {points:?}",
+                        entry.members
+                    ))
+                    .into());
+                }
+                self.push_basis(entry, [NO_NEIGHBOUR; 6], f);
+                for slot in 0..6u8 {
+                    self.match_face(base, slot);
+                    let face = face_of(&entry.members, slot as usize);
+                    ridges.push((set_key(&face), base, slot));
+                }
+            } else {
+                let mut tri = std::mem::take(&mut self.triangulation);
+                tri.split(&points, self.w, self.tol.zero, self.tol.pivot)
+                    .map_err(BuildError::Numerical)?;
+                for lb in &tri.bases {
+                    let nb = lb.neighbour.map(|n| {
                         if n == BOUNDARY {
                             NO_NEIGHBOUR
                         } else {
                             base + n
                         }
-                    }),
-                    facet: f as u32,
-                });
+                    });
+                    self.push_basis(lb.basis, nb, f);
+                }
+                for bf in &tri.boundary {
+                    self.match_face(base + bf.basis, bf.slot);
+                    ridges.push((bf.ridge, base + bf.basis, bf.slot));
+                }
+                self.triangulation = tri;
+                ridges.sort_unstable_by_key(|r| r.0);
+                ridges.dedup_by_key(|r| r.0);
             }
-            let ids: Vec<u32> = (base..self.bases.len() as u32).collect();
-            self.facet_bases.push_row(&ids);
-            for bf in &tri.boundary {
-                self.match_face(base + bf.basis, bf.slot);
-            }
-            let mut order: Vec<usize> = (0..tri.boundary.len()).collect();
-            order.sort_by(|&a, &b| tri.boundary[a].ridge.cmp(&tri.boundary[b].ridge));
-            order.dedup_by(|a, b| tri.boundary[*a].ridge == tri.boundary[*b].ridge);
-            for i in order {
-                let bf = &tri.boundary[i];
-                if self.ridge_map.remove(bf.ridge.as_slice()).is_some() {
+            self.facet_bases.push(self.bases.len() as u32);
+            for &(ridge, basis, slot) in &ridges {
+                if self.ridge_map.remove(&ridge).is_some() {
                     continue;
                 }
-                let g = self.across(f, base + bf.basis, bf.slot as usize)?;
+                let g = self.across(f, basis, slot as usize)?;
                 if (g as usize) <= f {
                     self.inconsistent += 1;
                 }
                 self.edges.push((f as u32, g));
-                self.ridge_map
-                    .insert(bf.ridge.clone().into_boxed_slice(), g);
+                self.ridge_map.insert(ridge, g);
+            }
+            for &k in &points {
+                self.weight[k as usize] = 1.0 / self.norms[k as usize].max(f64::MIN_POSITIVE);
             }
             f += 1;
         }
+        progress(Progress {
+            processed: f,
+            found: f,
+        });
         Ok(())
+    }
+
+    fn push_basis(&mut self, b: Factored, neighbour: [u32; 6], facet: usize) {
+        self.ages.push(b.age);
+        self.bases.push(Basis {
+            members: b.members,
+            inverse: b.inverse,
+            neighbour,
+            facet: facet as u32,
+        });
     }
 
     /// Pairs a boundary face of one facet's triangulation with the same face seen from the
     /// neighbouring facet.
     fn match_face(&mut self, basis: u32, slot: u8) {
-        let members = self.bases[basis as usize].members;
-        let mut key = [0u32; 5];
-        let mut n = 0;
-        for (i, &m) in members.iter().enumerate() {
-            if i != slot as usize {
-                key[n] = m;
-                n += 1;
-            }
-        }
+        let key = face_of(&self.bases[basis as usize].members, slot as usize);
         match self.face_map.remove(&key) {
             Some((other, other_slot)) => {
                 self.bases[basis as usize].neighbour[slot as usize] = other;
@@ -232,62 +303,116 @@ impl<'a> Wrap<'a> {
         }
     }
 
-    /// The ratio test along the edge that leaves `members[slot]` of `basis` (on facet `f`):
-    /// the neighbouring facet across that ridge.
+    /// The ratio test along the edge that leaves `members[slot]` of `basis` (on facet `f`,
+    /// whose slacks are in `self.slack`): the neighbouring facet across that ridge.
     fn across(&mut self, f: usize, basis: u32, slot: usize) -> Result<u32, Failure> {
         let b = &self.bases[basis as usize];
-        let row = b.inverse[slot];
+        let current = Factored {
+            members: b.members,
+            inverse: b.inverse,
+            age: self.ages[basis as usize],
+        };
+        let row = current.inverse[slot];
         let rn = norm6(&row);
-        let u = self.vertices[f];
+        // Along d = −row, w_k·d = −row·w_k: wrench k blocks when that rate is positive.
         let stamp = f as u32 + 1;
-        // Along d = −row, w_k·d = −row·w_k: wrench k blocks when row·w_k < 0.
-        let mut best: Option<(usize, f64, f64)> = None;
-        for (k, wk) in self.w.iter().enumerate() {
-            if self.stamp[k] == stamp {
-                continue;
+        let t = self.columns.ratio_test(
+            &row,
+            &self.slack,
+            &self.weight,
+            self.tol.ray * rn,
+            &mut self.rate,
+        );
+        if t == f64::INFINITY {
+            return Err(Failure::Recession(row.map(|x| -x / rn)));
+        }
+        // The neighbour's incidence set, and the wrench that enters its first basis: the
+        // newly tight one with the largest rate (the best-conditioned pivot).
+        let (k, worst) = self.tight_after(t, stamp);
+        if worst < -1e3 * self.tol.incidence {
+            return Err(BuildError::Numerical(format!(
+                "a vertex violates a constraint by {:e}",
+                -worst
+            ))
+            .into());
+        }
+        let Some(k) = k else {
+            return Err(
+                BuildError::Numerical("a ratio test found no entering wrench".into()).into(),
+            );
+        };
+        let alpha = mat_vec6(&current.inverse, &self.w[k]);
+        let next = current
+            .pivot(slot, k as u32, &alpha, self.w, self.tol.pivot)
+            .ok_or_else(|| {
+                BuildError::Numerical(format!("the basis reached by pivoting in {k} is singular"))
+            })?;
+        Ok(self.facet_found(next.vertex(), next)?)
+    }
+
+    /// After a step `t` (slacks `s_k − t r_k`): the incident wrenches into `self.scratch`,
+    /// the newly tight wrench with the largest rate, and the most negative slack.
+    fn tight_after(&mut self, t: f64, stamp: u32) -> (Option<usize>, f64) {
+        self.scratch.clear();
+        let tol = self.tol.incidence;
+        // Most slacks are far from zero: a select-only pass finds the least slack and
+        // whether any is near zero in each block of eight; only those blocks are read
+        // again.
+        let mut lanes = [0.0f64; 8];
+        let mut entering: Option<(usize, f64)> = None;
+        let (slack, rate) = (&self.slack[..], &self.rate[..self.slack.len()]);
+        let blocks = slack.chunks(8).zip(rate.chunks(8));
+        for (b, (s8, r8)) in blocks.enumerate() {
+            let mut near = false;
+            if s8.len() == 8 {
+                for i in 0..8 {
+                    let s = s8[i] - t * r8[i];
+                    lanes[i] = if s < lanes[i] { s } else { lanes[i] };
+                    near |= s.abs() <= tol;
+                }
+            } else {
+                near = true;
             }
-            let a = -dot6(&row, wk);
-            if a > self.tol.ray * rn * self.norms[k] {
-                let t = ((1.0 - dot6(wk, &u)) / a).max(0.0);
-                let better = match best {
-                    None => true,
-                    Some((_, bt, ba)) => {
-                        let eps = 1e-12 * (1.0 + bt);
-                        t < bt - eps || (t <= bt + eps && a > ba)
+            if near {
+                for (i, (&s, &r)) in s8.iter().zip(r8).enumerate() {
+                    let s = s - t * r;
+                    lanes[0] = lanes[0].min(s);
+                    if s.abs() <= tol {
+                        let k = b * 8 + i;
+                        self.scratch.push(k as u32);
+                        if self.stamp[k] != stamp && entering.is_none_or(|(_, best)| r > best) {
+                            entering = Some((k, r));
+                        }
                     }
-                };
-                if better {
-                    best = Some((k, t, a));
                 }
             }
         }
-        let Some((k, _, _)) = best else {
-            return Err(Failure::Recession(row.map(|x| -x / rn)));
-        };
-        let mut members = b.members;
-        members[slot] = k as u32;
-        members.sort_unstable();
-        let inv = basis_inverse(&members, self.w, self.tol.pivot).ok_or_else(|| {
-            BuildError::Numerical(format!(
-                "the basis {members:?} reached by a pivot is singular"
-            ))
-        })?;
-        Ok(self.facet_at(vertex_of(&inv))?)
+        let worst = lanes.iter().copied().fold(0.0, f64::min);
+        (entering.map(|(k, _)| k), worst)
     }
 
     fn finish(self, phi: Mat6, internal: Vec<Vec6>) -> Polytope {
         let l = self.vertices.len();
-        let mut rows: Vec<Vec<u32>> = vec![Vec::new(); l];
+        let mut degree = vec![0u32; l + 1];
         for &(a, b) in &self.edges {
-            rows[a as usize].push(b);
-            rows[b as usize].push(a);
+            degree[a as usize + 1] += 1;
+            degree[b as usize + 1] += 1;
         }
-        let mut adjacency = Csr::new();
-        for mut r in rows {
-            r.sort_unstable();
-            r.dedup();
-            adjacency.push_row(&r);
+        for i in 0..l {
+            degree[i + 1] += degree[i];
         }
+        let mut fill = degree.clone();
+        let mut items = vec![0u32; degree[l] as usize];
+        for &(a, b) in &self.edges {
+            items[fill[a as usize] as usize] = b;
+            fill[a as usize] += 1;
+            items[fill[b as usize] as usize] = a;
+            fill[b as usize] += 1;
+        }
+        for i in 0..l {
+            items[degree[i] as usize..degree[i + 1] as usize].sort_unstable();
+        }
+        let adjacency = Csr::from_parts(degree, items).expect("offsets built from degrees");
         let vertices = self.vertices.iter().map(|u| mat_t_vec6(&phi, u)).collect();
         let bases = self
             .bases
@@ -309,4 +434,17 @@ impl<'a> Wrap<'a> {
             unmatched_ridges: self.ridge_map.len() + self.inconsistent,
         }
     }
+}
+
+/// The five members of a basis other than `members[slot]`, ascending.
+fn face_of(members: &[u32; 6], slot: usize) -> [u32; 5] {
+    let mut key = [0u32; 5];
+    let mut n = 0;
+    for (i, &m) in members.iter().enumerate() {
+        if i != slot {
+            key[n] = m;
+            n += 1;
+        }
+    }
+    key
 }
