@@ -16,6 +16,16 @@ impl Csr {
         }
     }
 
+    /// An empty table with room for `rows` rows and `items` items.
+    pub fn with_capacity(rows: usize, items: usize) -> Csr {
+        let mut offsets = Vec::with_capacity(rows + 1);
+        offsets.push(0);
+        Csr {
+            offsets,
+            items: Vec::with_capacity(items),
+        }
+    }
+
     /// Builds from offsets (`rows + 1` entries, starting at 0, non-decreasing) and items.
     pub fn from_parts(offsets: Vec<u32>, items: Vec<u32>) -> Option<Csr> {
         let ok = offsets.first() == Some(&0)

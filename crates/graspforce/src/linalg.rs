@@ -79,10 +79,11 @@ pub fn invert6(m: &Mat6, rel_tol: f64) -> Option<Mat6> {
             *s = s.max(x.abs());
         }
     }
-    let mut a = *m;
-    let mut inv = [[0.0; 6]; 6];
-    for (i, row) in inv.iter_mut().enumerate() {
-        row[i] = 1.0;
+    // Augmented rows [A | I], eliminated in place.
+    let mut a = [[0.0f64; 12]; 6];
+    for (i, (ai, mi)) in a.iter_mut().zip(m).enumerate() {
+        ai[..6].copy_from_slice(mi);
+        ai[6 + i] = 1.0;
     }
     for col in 0..6 {
         let mut piv = col;
@@ -98,23 +99,24 @@ pub fn invert6(m: &Mat6, rel_tol: f64) -> Option<Mat6> {
             return None;
         }
         a.swap(col, piv);
-        inv.swap(col, piv);
         let p = 1.0 / a[col][col];
-        for j in 0..6 {
-            a[col][j] *= p;
-            inv[col][j] *= p;
+        let mut pivot_row = a[col];
+        for x in pivot_row.iter_mut() {
+            *x *= p;
         }
-        for r in 0..6 {
+        a[col] = pivot_row;
+        for (r, row) in a.iter_mut().enumerate() {
             if r != col {
-                let f = a[r][col];
-                if f != 0.0 {
-                    for j in 0..6 {
-                        a[r][j] -= f * a[col][j];
-                        inv[r][j] -= f * inv[col][j];
-                    }
+                let f = row[col];
+                for (x, &y) in row.iter_mut().zip(&pivot_row) {
+                    *x -= f * y;
                 }
             }
         }
+    }
+    let mut inv = [[0.0; 6]; 6];
+    for (ir, ar) in inv.iter_mut().zip(&a) {
+        ir.copy_from_slice(&ar[6..]);
     }
     Some(inv)
 }

@@ -6,32 +6,29 @@ use crate::linalg::Vec6;
 /// The wrenches, coordinate-major.
 pub(super) struct Columns {
     c: [Vec<f64>; 6],
+    /// The machine has AVX2: the scans run four lanes wide (no FMA, so the results equal
+    /// the portable ones bit for bit).
+    wide: bool,
 }
 
 impl Columns {
     pub(super) fn new(w: &[Vec6]) -> Columns {
         Columns {
             c: std::array::from_fn(|i| w.iter().map(|wk| wk[i]).collect()),
+            wide: has_avx2(),
         }
     }
 
     /// `out[k] = v·w_k`, summed in the same order as [`crate::linalg::dot6`].
     pub(super) fn dots(&self, v: &Vec6, out: &mut [f64]) {
-        let n = out.len();
-        let [c0, c1, c2, c3, c4, c5] = &self.c;
-        let (c0, c1, c2, c3, c4, c5) = (&c0[..n], &c1[..n], &c2[..n], &c3[..n], &c4[..n], &c5[..n]);
-        for k in 0..n {
-            out[k] = c0[k] * v[0]
-                + c1[k] * v[1]
-                + c2[k] * v[2]
-                + c3[k] * v[3]
-                + c4[k] * v[4]
-                + c5[k] * v[5];
+        #[cfg(target_arch = "x86_64")]
+        if self.wide {
+            // SAFETY: `wide` is set only when the CPU reports AVX2.
+            return unsafe { dots_avx2(&self.c, v, out) };
         }
+        dots_portable(&self.c, v, out);
     }
-}
 
-impl Columns {
     /// The ratio test along an edge `d = −row`: stores the rates `r_k = w_k·d` in `rate`
     /// and returns the step `min s_k / r_k` over wrenches that block, those with
     /// `r_k weight_k > threshold` (`weight` is 0 for wrenches already tight), or infinity
@@ -45,33 +42,131 @@ impl Columns {
         rate: &mut [f64],
     ) -> f64 {
         self.dots(&row.map(|x| -x), rate);
-        let n = rate.len();
-        let (slack, weight) = (&slack[..n], &weight[..n]);
-        // Four running minima, written as selects so that the loop vectorizes.
-        let mut lanes = [f64::INFINITY; 4];
-        let chunks = rate
-            .chunks_exact(4)
-            .zip(slack.chunks_exact(4))
-            .zip(weight.chunks_exact(4));
-        for ((r4, s4), w4) in chunks {
-            for i in 0..4 {
-                let s = if s4[i] > 0.0 { s4[i] } else { 0.0 };
-                let t = if r4[i] * w4[i] > threshold {
-                    s / r4[i]
-                } else {
-                    f64::INFINITY
-                };
-                lanes[i] = if t < lanes[i] { t } else { lanes[i] };
-            }
+        #[cfg(target_arch = "x86_64")]
+        if self.wide {
+            // SAFETY: `wide` is set only when the CPU reports AVX2.
+            return unsafe { min_step_avx2(rate, slack, weight, threshold) };
         }
-        let tail = n - n % 4;
-        for k in tail..n {
-            if rate[k] * weight[k] > threshold {
-                lanes[0] = lanes[0].min(slack[k].max(0.0) / rate[k]);
-            }
-        }
-        lanes.iter().copied().fold(f64::INFINITY, f64::min)
+        min_step_portable(rate, slack, weight, threshold)
     }
+
+    /// After a step `t`, slacks `s_k − t r_k`: pushes the `k` within `tol` of zero onto
+    /// `tight` and returns the least slack (at most 0).
+    pub(super) fn tight(
+        &self,
+        slack: &[f64],
+        rate: &[f64],
+        t: f64,
+        tol: f64,
+        tight: &mut Vec<u32>,
+    ) -> f64 {
+        #[cfg(target_arch = "x86_64")]
+        if self.wide {
+            // SAFETY: `wide` is set only when the CPU reports AVX2.
+            return unsafe { tight_avx2(slack, rate, t, tol, tight) };
+        }
+        tight_portable(slack, rate, t, tol, tight)
+    }
+}
+
+fn has_avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+#[inline(always)]
+fn dots_portable(c: &[Vec<f64>; 6], v: &Vec6, out: &mut [f64]) {
+    let n = out.len();
+    let [c0, c1, c2, c3, c4, c5] = c;
+    let (c0, c1, c2, c3, c4, c5) = (&c0[..n], &c1[..n], &c2[..n], &c3[..n], &c4[..n], &c5[..n]);
+    for k in 0..n {
+        out[k] =
+            c0[k] * v[0] + c1[k] * v[1] + c2[k] * v[2] + c3[k] * v[3] + c4[k] * v[4] + c5[k] * v[5];
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn dots_avx2(c: &[Vec<f64>; 6], v: &Vec6, out: &mut [f64]) {
+    dots_portable(c, v, out)
+}
+
+#[inline(always)]
+fn min_step_portable(rate: &[f64], slack: &[f64], weight: &[f64], threshold: f64) -> f64 {
+    let n = rate.len();
+    let (slack, weight) = (&slack[..n], &weight[..n]);
+    // Four running minima, written as selects so that the loop vectorizes.
+    let mut lanes = [f64::INFINITY; 4];
+    let chunks = rate
+        .chunks_exact(4)
+        .zip(slack.chunks_exact(4))
+        .zip(weight.chunks_exact(4));
+    for ((r4, s4), w4) in chunks {
+        for i in 0..4 {
+            let s = if s4[i] > 0.0 { s4[i] } else { 0.0 };
+            let t = if r4[i] * w4[i] > threshold {
+                s / r4[i]
+            } else {
+                f64::INFINITY
+            };
+            lanes[i] = if t < lanes[i] { t } else { lanes[i] };
+        }
+    }
+    for k in n - n % 4..n {
+        if rate[k] * weight[k] > threshold {
+            lanes[0] = lanes[0].min(slack[k].max(0.0) / rate[k]);
+        }
+    }
+    lanes.iter().copied().fold(f64::INFINITY, f64::min)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn min_step_avx2(rate: &[f64], slack: &[f64], weight: &[f64], threshold: f64) -> f64 {
+    min_step_portable(rate, slack, weight, threshold)
+}
+
+#[inline(always)]
+fn tight_portable(slack: &[f64], rate: &[f64], t: f64, tol: f64, tight: &mut Vec<u32>) -> f64 {
+    let rate = &rate[..slack.len()];
+    let mut lanes = [0.0f64; 8];
+    let mut k0 = 0;
+    for (s8, r8) in slack.chunks_exact(8).zip(rate.chunks_exact(8)) {
+        let mut near = false;
+        for i in 0..8 {
+            let s = s8[i] - t * r8[i];
+            lanes[i] = if s < lanes[i] { s } else { lanes[i] };
+            near |= s.abs() <= tol;
+        }
+        if near {
+            for i in 0..8 {
+                if (s8[i] - t * r8[i]).abs() <= tol {
+                    tight.push((k0 + i) as u32);
+                }
+            }
+        }
+        k0 += 8;
+    }
+    for k in k0..slack.len() {
+        let s = slack[k] - t * rate[k];
+        lanes[0] = if s < lanes[0] { s } else { lanes[0] };
+        if s.abs() <= tol {
+            tight.push(k as u32);
+        }
+    }
+    lanes.iter().copied().fold(0.0, f64::min)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn tight_avx2(slack: &[f64], rate: &[f64], t: f64, tol: f64, tight: &mut Vec<u32>) -> f64 {
+    tight_portable(slack, rate, t, tol, tight)
 }
 
 /// A 128-bit fingerprint of a sorted set of indices (two independent 64-bit mixes), used
@@ -112,6 +207,29 @@ mod tests {
             }
         }
         assert_eq!(set_key(&[3, 9]), set_key(&[3, 9]));
+    }
+
+    #[test]
+    fn wide_and_portable_scans_agree_bit_for_bit() {
+        let w: Vec<Vec6> = (0..37)
+            .map(|k| std::array::from_fn(|i| ((k * 5 + i * 3) % 11) as f64 * 0.37 - 1.5))
+            .collect();
+        let mut cols = Columns::new(&w);
+        let v = [0.3, -1.0, 2.0, 0.5, -0.25, 1.5];
+        let slack: Vec<f64> = (0..37).map(|k| ((k * 7) % 5) as f64 * 0.1).collect();
+        let weight = vec![1.0; 37];
+        let run = |cols: &Columns| {
+            let mut rate = vec![0.0; 37];
+            let t = cols.ratio_test(&v, &slack, &weight, 1e-10, &mut rate);
+            let mut tight = Vec::new();
+            let worst = cols.tight(&slack, &rate, t, 1e-9, &mut tight);
+            (rate, t, tight, worst)
+        };
+        let a = run(&cols);
+        cols.wide = false;
+        let b = run(&cols);
+        assert_eq!(a, b);
+        assert!(!a.2.is_empty());
     }
 
     #[test]

@@ -44,47 +44,54 @@ impl Factored {
         })
     }
 
-    /// The basis with `members[slot]` replaced by `k`, whose coordinates are `alpha`:
-    /// a product-form update, or a fresh inverse when the update has aged or its pivot
-    /// is small.
-    pub(super) fn pivot(
+    /// Writes into `out` the basis with `members[slot]` replaced by `k`, whose
+    /// coordinates are `alpha`: a product-form update, or a fresh inverse when the update
+    /// has aged or its pivot is small. False when the new basis is singular.
+    pub(super) fn pivot_into(
         &self,
         slot: usize,
         k: u32,
         alpha: &Vec6,
         w: &[Vec6],
         pivot_tol: f64,
-    ) -> Option<Factored> {
-        let mut members = self.members;
-        members[slot] = k;
+        out: &mut Factored,
+    ) -> bool {
+        out.members = self.members;
+        out.members[slot] = k;
         let largest = alpha.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        let inverse = if self.age < MAX_AGE && alpha[slot].abs() > 1e-3 * largest {
-            pivot_inverse(&self.inverse, alpha, slot)
+        if self.age < MAX_AGE && alpha[slot].abs() > 1e-3 * largest {
+            out.inverse = pivot_inverse(&self.inverse, alpha, slot);
+            out.age = self.age + 1;
         } else {
-            let cols = members.map(|m| w[m as usize]);
-            let mut next = Factored {
-                members,
-                inverse: invert6(&from_columns(&cols), pivot_tol)?,
-                age: 0,
-            };
-            next.sort();
-            return Some(next);
-        };
-        let mut next = Factored {
-            members,
-            inverse,
-            age: self.age + 1,
-        };
-        next.sort();
-        Some(next)
+            let cols = out.members.map(|m| w[m as usize]);
+            match invert6(&from_columns(&cols), pivot_tol) {
+                Some(inv) => out.inverse = inv,
+                None => return false,
+            }
+            out.age = 0;
+        }
+        out.sort(slot);
+        true
     }
 
-    /// Orders the members ascending, permuting the rows of the inverse with them.
-    fn sort(&mut self) {
-        let mut order = [0usize, 1, 2, 3, 4, 5];
-        order.sort_unstable_by_key(|&i| self.members[i]);
-        self.members = order.map(|i| self.members[i]);
-        self.inverse = order.map(|i| self.inverse[i]);
+    /// Restores ascending order after `members[slot]` changed, moving its row of the
+    /// inverse with it (the other members are still in order).
+    fn sort(&mut self, slot: usize) {
+        let k = self.members[slot];
+        let mut to = slot;
+        while to > 0 && self.members[to - 1] > k {
+            to -= 1;
+        }
+        while to < 5 && self.members[to + 1] < k {
+            to += 1;
+        }
+        if to < slot {
+            self.members[to..=slot].rotate_right(1);
+            self.inverse[to..=slot].rotate_right(1);
+        } else if to > slot {
+            self.members[slot..=to].rotate_left(1);
+            self.inverse[slot..=to].rotate_left(1);
+        }
     }
 
     /// The vertex `u = M_B^{-T} 1`: the sum of the rows of `M_B^{-1}`.
@@ -213,15 +220,16 @@ impl FacetTriangulation {
                         *nb = match self.index.get(&m) {
                             Some(&id) => id,
                             None => {
-                                let b = current
-                                    .pivot(slot, k, &alpha, w, pivot_tol)
-                                    .ok_or_else(|| format!("basis {m:?} is singular"))?;
                                 let id = self.bases.len() as u32;
-                                self.index.insert(m, id);
                                 self.bases.push(LocalBasis {
-                                    basis: b,
+                                    basis: current,
                                     neighbour: [BOUNDARY; 6],
                                 });
+                                let out = &mut self.bases[id as usize].basis;
+                                if !current.pivot_into(slot, k, &alpha, w, pivot_tol, out) {
+                                    return Err(format!("basis {m:?} is singular"));
+                                }
+                                self.index.insert(m, id);
                                 id
                             }
                         };

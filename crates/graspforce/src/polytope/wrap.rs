@@ -118,12 +118,17 @@ struct Wrap<'a> {
     slack: Vec<f64>,
     rate: Vec<f64>,
     scratch: Vec<u32>,
+    /// The basis a ratio test pivots to.
+    next: Factored,
     triangulation: FacetTriangulation,
     inconsistent: usize,
 }
 
 impl<'a> Wrap<'a> {
     fn new(w: &'a [Vec6], tol: Tolerances, limits: Limits) -> Self {
+        // Room for a typical polytope (fewer than K² vertices) so that the arrays rarely
+        // grow; reserving touches no memory.
+        let guess = (w.len() * w.len()).clamp(64, limits.max_vertices.max(64));
         Wrap {
             w,
             columns: Columns::new(w),
@@ -134,20 +139,29 @@ impl<'a> Wrap<'a> {
                 .collect(),
             tol,
             limits,
-            vertices: Vec::new(),
-            incidence: Csr::new(),
-            entries: VecDeque::new(),
-            facet_map: FxHashMap::default(),
-            ridge_map: FxHashMap::default(),
-            face_map: FxHashMap::default(),
-            bases: Vec::new(),
-            ages: Vec::new(),
-            facet_bases: vec![0],
-            edges: Vec::new(),
+            vertices: Vec::with_capacity(guess),
+            incidence: Csr::with_capacity(guess, 7 * guess),
+            entries: VecDeque::with_capacity(guess / 4),
+            facet_map: FxHashMap::with_capacity_and_hasher(guess, Default::default()),
+            ridge_map: FxHashMap::with_capacity_and_hasher(guess / 2, Default::default()),
+            face_map: FxHashMap::with_capacity_and_hasher(guess / 2, Default::default()),
+            bases: Vec::with_capacity(2 * guess),
+            ages: Vec::with_capacity(2 * guess),
+            facet_bases: {
+                let mut v = Vec::with_capacity(guess + 1);
+                v.push(0);
+                v
+            },
+            edges: Vec::with_capacity(4 * guess),
             stamp: vec![0; w.len()],
             slack: vec![0.0; w.len()],
             rate: vec![0.0; w.len()],
             scratch: Vec::new(),
+            next: Factored {
+                members: [0; 6],
+                inverse: [[0.0; 6]; 6],
+                age: 0,
+            },
             triangulation: FacetTriangulation::default(),
             inconsistent: 0,
         }
@@ -167,12 +181,13 @@ impl<'a> Wrap<'a> {
                 "the first vertex is infeasible".into(),
             ));
         }
-        self.facet_found(u, entry)
+        self.next = entry;
+        self.facet_found(u)
     }
 
     /// The vertex `u` whose incidence set is in `self.scratch`: found, or added with the
-    /// basis that reached it.
-    fn facet_found(&mut self, u: Vec6, entry: Factored) -> Result<u32, BuildError> {
+    /// basis that reached it (`self.next`).
+    fn facet_found(&mut self, u: Vec6) -> Result<u32, BuildError> {
         let key = set_key(&self.scratch);
         if let Some(&id) = self.facet_map.get(&key) {
             if self.incidence.row(id as usize) != self.scratch.as_slice() {
@@ -189,7 +204,7 @@ impl<'a> Wrap<'a> {
         self.vertices.push(u);
         self.incidence.push_row(&self.scratch);
         self.facet_map.insert(key, id);
-        self.entries.push_back(entry);
+        self.entries.push_back(self.next);
         Ok(id)
     }
 
@@ -198,7 +213,7 @@ impl<'a> Wrap<'a> {
         let mut points = Vec::new();
         let mut ridges: Vec<(u128, u32, u8)> = Vec::new();
         while f < self.vertices.len() {
-            if f % 1024 == 0 {
+            if f.is_multiple_of(1024) {
                 progress(Progress {
                     processed: f,
                     found: self.vertices.len(),
@@ -342,53 +357,40 @@ impl<'a> Wrap<'a> {
             );
         };
         let alpha = mat_vec6(&current.inverse, &self.w[k]);
-        let next = current
-            .pivot(slot, k as u32, &alpha, self.w, self.tol.pivot)
-            .ok_or_else(|| {
-                BuildError::Numerical(format!("the basis reached by pivoting in {k} is singular"))
-            })?;
-        Ok(self.facet_found(next.vertex(), next)?)
+        if !current.pivot_into(
+            slot,
+            k as u32,
+            &alpha,
+            self.w,
+            self.tol.pivot,
+            &mut self.next,
+        ) {
+            return Err(BuildError::Numerical(format!(
+                "the basis reached by pivoting in {k} is singular"
+            ))
+            .into());
+        }
+        Ok(self.facet_found(self.next.vertex())?)
     }
 
     /// After a step `t` (slacks `s_k − t r_k`): the incident wrenches into `self.scratch`,
     /// the newly tight wrench with the largest rate, and the most negative slack.
     fn tight_after(&mut self, t: f64, stamp: u32) -> (Option<usize>, f64) {
         self.scratch.clear();
-        let tol = self.tol.incidence;
-        // Most slacks are far from zero: a select-only pass finds the least slack and
-        // whether any is near zero in each block of eight; only those blocks are read
-        // again.
-        let mut lanes = [0.0f64; 8];
-        let mut entering: Option<(usize, f64)> = None;
-        let (slack, rate) = (&self.slack[..], &self.rate[..self.slack.len()]);
-        let blocks = slack.chunks(8).zip(rate.chunks(8));
-        for (b, (s8, r8)) in blocks.enumerate() {
-            let mut near = false;
-            if s8.len() == 8 {
-                for i in 0..8 {
-                    let s = s8[i] - t * r8[i];
-                    lanes[i] = if s < lanes[i] { s } else { lanes[i] };
-                    near |= s.abs() <= tol;
-                }
-            } else {
-                near = true;
-            }
-            if near {
-                for (i, (&s, &r)) in s8.iter().zip(r8).enumerate() {
-                    let s = s - t * r;
-                    lanes[0] = lanes[0].min(s);
-                    if s.abs() <= tol {
-                        let k = b * 8 + i;
-                        self.scratch.push(k as u32);
-                        if self.stamp[k] != stamp && entering.is_none_or(|(_, best)| r > best) {
-                            entering = Some((k, r));
-                        }
-                    }
-                }
-            }
-        }
-        let worst = lanes.iter().copied().fold(0.0, f64::min);
-        (entering.map(|(k, _)| k), worst)
+        let worst = self.columns.tight(
+            &self.slack,
+            &self.rate,
+            t,
+            self.tol.incidence,
+            &mut self.scratch,
+        );
+        let entering = self
+            .scratch
+            .iter()
+            .map(|&k| k as usize)
+            .filter(|&k| self.stamp[k] != stamp)
+            .max_by(|&a, &b| self.rate[a].total_cmp(&self.rate[b]));
+        (entering, worst)
     }
 
     fn finish(self, phi: Mat6, internal: Vec<Vec6>) -> Polytope {
@@ -414,14 +416,10 @@ impl<'a> Wrap<'a> {
         }
         let adjacency = Csr::from_parts(degree, items).expect("offsets built from degrees");
         let vertices = self.vertices.iter().map(|u| mat_t_vec6(&phi, u)).collect();
-        let bases = self
-            .bases
-            .into_iter()
-            .map(|b| Basis {
-                inverse: mat_mul6(&b.inverse, &phi),
-                ..b
-            })
-            .collect();
+        let mut bases = self.bases;
+        for b in bases.iter_mut() {
+            b.inverse = mat_mul6(&b.inverse, &phi);
+        }
         Polytope {
             whitening: phi,
             internal,
