@@ -38,8 +38,36 @@ pub fn mat_t_vec6(m: &Mat6, v: &Vec6) -> Vec6 {
     out
 }
 
-/// Matrix product `a b`.
-pub fn mat_mul6(a: &Mat6, b: &Mat6) -> Mat6 {
+/// Defines `pub fn $name` that runs `$body` (an `#[inline(always)]` function) compiled
+/// for AVX2 when the CPU has it, and portably otherwise. No operation is fused, so both
+/// give the same result bit for bit; only the offline phase uses these.
+macro_rules! wide {
+    ($(#[$doc:meta])* $name:ident / $avx2:ident => $body:ident ($($arg:ident: $ty:ty),*) -> $ret:ty) => {
+        $(#[$doc])*
+        pub fn $name($($arg: $ty),*) -> $ret {
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU reports AVX2.
+                return unsafe { $avx2($($arg),*) };
+            }
+            $body($($arg),*)
+        }
+
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx2")]
+        fn $avx2($($arg: $ty),*) -> $ret {
+            $body($($arg),*)
+        }
+    };
+}
+
+wide! {
+    /// Matrix product `a b`.
+    mat_mul6 / mat_mul6_avx2 => mat_mul6_portable(a: &Mat6, b: &Mat6) -> Mat6
+}
+
+#[inline(always)]
+fn mat_mul6_portable(a: &Mat6, b: &Mat6) -> Mat6 {
     let mut out = [[0.0; 6]; 6];
     for (orow, arow) in out.iter_mut().zip(a) {
         for (&aik, brow) in arow.iter().zip(b) {
@@ -67,12 +95,18 @@ pub fn from_columns(cols: &[Vec6; 6]) -> Mat6 {
     m
 }
 
-/// Inverse by Gauss–Jordan elimination with partial pivoting.
-///
-/// Returns `None` when the matrix is singular to working precision: a pivot smaller than
-/// `rel_tol` times the largest entry of its column before elimination. Columns are the
-/// natural scale here (each is a wrench), so the test is scale-aware per column.
-pub fn invert6(m: &Mat6, rel_tol: f64) -> Option<Mat6> {
+wide! {
+    /// Inverse by Gauss–Jordan elimination with partial pivoting.
+    ///
+    /// Returns `None` when the matrix is singular to working precision: a pivot smaller
+    /// than `rel_tol` times the largest entry of its column before elimination. Columns
+    /// are the natural scale here (each is a wrench), so the test is scale-aware per
+    /// column.
+    invert6 / invert6_avx2 => invert6_portable(m: &Mat6, rel_tol: f64) -> Option<Mat6>
+}
+
+#[inline(always)]
+fn invert6_portable(m: &Mat6, rel_tol: f64) -> Option<Mat6> {
     let mut col_scale = [0.0f64; 6];
     for row in m {
         for (s, &x) in col_scale.iter_mut().zip(row) {
@@ -127,6 +161,16 @@ pub fn invert6(m: &Mat6, rel_tol: f64) -> Option<Mat6> {
 /// result is `row_slot / α_slot` and every other row `i` is `row_i − α_i row'_slot`.
 /// The caller ensures `alpha[slot]` is not small.
 pub fn pivot_inverse(inv: &Mat6, alpha: &Vec6, slot: usize) -> Mat6 {
+    pivot_inverse_wide(inv, alpha, slot)
+}
+
+wide! {
+    /// [`pivot_inverse`], wide.
+    pivot_inverse_wide / pivot_inverse_avx2 => pivot_inverse_portable(inv: &Mat6, alpha: &Vec6, slot: usize) -> Mat6
+}
+
+#[inline(always)]
+fn pivot_inverse_portable(inv: &Mat6, alpha: &Vec6, slot: usize) -> Mat6 {
     let mut out = *inv;
     let p = 1.0 / alpha[slot];
     let pivot_row = inv[slot].map(|x| x * p);

@@ -128,9 +128,9 @@ pub struct Polytope {
     pub adjacency: Csr,
     /// The simplicial bases, grouped by facet.
     pub bases: Vec<Basis>,
-    /// Offsets (`L + 1`) of each vertex's bases, which are contiguous in
+    /// `(first, count)` of each vertex's bases, which are contiguous in
     /// [`Polytope::bases`].
-    pub facet_bases: Vec<u32>,
+    pub facet_bases: Vec<[u32; 2]>,
     /// Basis faces left without a neighbour (0 unless the tolerances were defeated).
     pub unmatched_faces: usize,
     /// Ridges seen from only one side (0 unless the tolerances were defeated).
@@ -150,6 +150,7 @@ impl Polytope {
 
     /// The indices of vertex `l`'s bases.
     pub fn bases_of(&self, l: usize) -> std::ops::Range<usize> {
-        self.facet_bases[l] as usize..self.facet_bases[l + 1] as usize
+        let [first, count] = self.facet_bases[l];
+        first as usize..(first + count) as usize
     }
 }

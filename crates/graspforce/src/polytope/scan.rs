@@ -135,6 +135,18 @@ fn min_step_avx2(rate: &[f64], slack: &[f64], weight: &[f64], threshold: f64) ->
 #[inline(always)]
 fn tight_portable(slack: &[f64], rate: &[f64], t: f64, tol: f64, tight: &mut Vec<u32>) -> f64 {
     let rate = &rate[..slack.len()];
+    if slack.len() < 64 {
+        // Few wrenches: one plain pass.
+        let mut worst = 0.0f64;
+        for (k, (&s, &r)) in slack.iter().zip(rate).enumerate() {
+            let s = s - t * r;
+            worst = if s < worst { s } else { worst };
+            if s.abs() <= tol {
+                tight.push(k as u32);
+            }
+        }
+        return worst;
+    }
     let mut lanes = [0.0f64; 8];
     let mut k0 = 0;
     for (s8, r8) in slack.chunks_exact(8).zip(rate.chunks_exact(8)) {
@@ -169,9 +181,26 @@ fn tight_avx2(slack: &[f64], rate: &[f64], t: f64, tol: f64, tight: &mut Vec<u32
     tight_portable(slack, rate, t, tol, tight)
 }
 
-/// A 128-bit fingerprint of a sorted set of indices (two independent 64-bit mixes), used
-/// as a hash-map key in place of the set itself.
+/// The hash-map key of a sorted set of indices: exact for up to ten indices below 4096
+/// (the indices side by side, with the length), otherwise a 128-bit fingerprint (two
+/// independent 64-bit mixes) with the top bit set, so the two kinds never meet.
 pub(super) fn set_key(items: &[u32]) -> u128 {
+    if items.len() <= 10 && items.iter().all(|&k| k < 4096) {
+        let mut key = items.len() as u128;
+        for (i, &k) in items.iter().enumerate() {
+            key |= u128::from(k) << (4 + 12 * i);
+        }
+        return key;
+    }
+    fingerprint(items) | (1 << 127)
+}
+
+/// Whether `set_key` of a set of this size is exact.
+pub(super) fn key_is_exact(items: &[u32]) -> bool {
+    items.len() <= 10 && items.iter().all(|&k| k < 4096)
+}
+
+fn fingerprint(items: &[u32]) -> u128 {
     let mut a: u64 = 0x9E37_79B9_7F4A_7C15 ^ items.len() as u64;
     let mut b: u64 = 0xC2B2_AE3D_27D4_EB4F ^ (items.len() as u64).rotate_left(32);
     for &x in items {
@@ -191,6 +220,14 @@ fn splitmix(x: u64) -> u64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn long_sets_get_fingerprints_and_short_ones_exact_keys() {
+        let long: Vec<u32> = (0..20).collect();
+        assert!(!key_is_exact(&long) && set_key(&long) >> 127 == 1);
+        assert!(key_is_exact(&[1, 5, 4095]) && set_key(&[1, 5, 4095]) >> 127 == 0);
+        assert!(!key_is_exact(&[4096]));
+    }
 
     #[test]
     fn keys_tell_sets_apart() {

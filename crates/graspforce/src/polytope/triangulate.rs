@@ -56,12 +56,38 @@ impl Factored {
         pivot_tol: f64,
         out: &mut Factored,
     ) -> bool {
-        out.members = self.members;
+        Factored::pivot_from(
+            &self.members,
+            &self.inverse,
+            self.age,
+            slot,
+            k,
+            alpha,
+            w,
+            pivot_tol,
+            out,
+        )
+    }
+
+    /// [`Factored::pivot_into`] from a basis given by its parts.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn pivot_from(
+        members: &[u32; 6],
+        inverse: &Mat6,
+        age: u8,
+        slot: usize,
+        k: u32,
+        alpha: &Vec6,
+        w: &[Vec6],
+        pivot_tol: f64,
+        out: &mut Factored,
+    ) -> bool {
+        out.members = *members;
         out.members[slot] = k;
         let largest = alpha.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        if self.age < MAX_AGE && alpha[slot].abs() > 1e-3 * largest {
-            out.inverse = pivot_inverse(&self.inverse, alpha, slot);
-            out.age = self.age + 1;
+        if age < MAX_AGE && alpha[slot].abs() > 1e-3 * largest {
+            out.inverse = pivot_inverse(inverse, alpha, slot);
+            out.age = age + 1;
         } else {
             let cols = out.members.map(|m| w[m as usize]);
             match invert6(&from_columns(&cols), pivot_tol) {
@@ -139,9 +165,13 @@ impl FacetTriangulation {
     ///
     /// `zero_tol` decides when a coordinate `α` is zero; `pivot_tol` when a basis matrix
     /// is singular.
+    ///
+    /// `entry`, a basis of the facet already factored (the one that reached it), starts
+    /// the split when it belongs to the triangulation.
     pub(super) fn split(
         &mut self,
         points: &[u32],
+        entry: Option<&Factored>,
         w: &[Vec6],
         zero_tol: f64,
         pivot_tol: f64,
@@ -149,9 +179,21 @@ impl FacetTriangulation {
         self.bases.clear();
         self.boundary.clear();
         self.index.clear();
-        let start = greedy_basis(points, w, zero_tol)
-            .and_then(|m| Factored::direct(m, w, pivot_tol))
-            .ok_or_else(|| format!("facet {points:?} does not span wrench space"))?;
+        let usable = entry.filter(|e| {
+            self.others.clear();
+            for &k in points {
+                if !e.members.contains(&k) {
+                    self.others.push((k, mat_vec6(&e.inverse, &w[k as usize])));
+                }
+            }
+            lex_feasible(&e.members, &self.others, zero_tol)
+        });
+        let start = match usable {
+            Some(e) => *e,
+            None => greedy_basis(points, w, zero_tol)
+                .and_then(|m| Factored::direct(m, w, pivot_tol))
+                .ok_or_else(|| format!("facet {points:?} does not span wrench space"))?,
+        };
         self.index.insert(start.members, 0);
         self.bases.push(LocalBasis {
             basis: start,

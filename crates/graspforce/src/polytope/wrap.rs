@@ -10,7 +10,7 @@
 //! geometrically from the slacks `1 − w_k·u` with a tolerance, never by the basis that
 //! reached them. Inverses follow the pivots in product form (see [`Factored::pivot`]).
 
-use super::scan::{Columns, set_key};
+use super::scan::{Columns, key_is_exact, set_key};
 use super::start::{Start, first_vertex};
 use super::triangulate::{BOUNDARY, FacetTriangulation, Factored};
 use super::whiten::whitening;
@@ -18,7 +18,6 @@ use super::{Basis, BuildError, Limits, NO_NEIGHBOUR, Polytope, Progress, Toleran
 use crate::csr::Csr;
 use crate::linalg::{Mat6, Vec6, invert6, mat_mul6, mat_t_vec6, mat_vec6, norm6};
 use rustc_hash::FxHashMap;
-use std::collections::VecDeque;
 
 /// Builds the polar polytope of `wrenches` (user units).
 pub fn build(wrenches: &[Vec6], tol: &Tolerances, limits: &Limits) -> Result<Polytope, BuildError> {
@@ -104,15 +103,19 @@ struct Wrap<'a> {
     limits: Limits,
     vertices: Vec<Vec6>,
     incidence: Csr,
-    /// The basis that first reached each discovered, unprocessed vertex, in vertex order.
-    entries: VecDeque<Factored>,
+
     facet_map: FxHashMap<u128, u32>,
     ridge_map: FxHashMap<u128, u32>,
-    face_map: FxHashMap<[u32; 5], (u32, u8)>,
+    face_map: FxHashMap<u128, (u32, u8)>,
+    /// The basis that reached each degenerate vertex not yet split.
+    entry_bases: FxHashMap<u32, Factored>,
     bases: Vec<Basis>,
     /// Product-form updates behind each basis's inverse.
     ages: Vec<u8>,
-    facet_bases: Vec<u32>,
+    /// `(first, count)` of each vertex's bases, which are contiguous in `bases`: a
+    /// simplicial vertex's one basis is stored when the vertex is found, a degenerate
+    /// vertex's when it is split.
+    facet_bases: Vec<[u32; 2]>,
     edges: Vec<(u32, u32)>,
     stamp: Vec<u32>,
     slack: Vec<f64>,
@@ -141,17 +144,13 @@ impl<'a> Wrap<'a> {
             limits,
             vertices: Vec::with_capacity(guess),
             incidence: Csr::with_capacity(guess, 7 * guess),
-            entries: VecDeque::with_capacity(guess / 4),
             facet_map: FxHashMap::with_capacity_and_hasher(guess, Default::default()),
             ridge_map: FxHashMap::with_capacity_and_hasher(guess / 2, Default::default()),
             face_map: FxHashMap::with_capacity_and_hasher(guess / 2, Default::default()),
+            entry_bases: FxHashMap::default(),
             bases: Vec::with_capacity(2 * guess),
             ages: Vec::with_capacity(2 * guess),
-            facet_bases: {
-                let mut v = Vec::with_capacity(guess + 1);
-                v.push(0);
-                v
-            },
+            facet_bases: Vec::with_capacity(guess),
             edges: Vec::with_capacity(4 * guess),
             stamp: vec![0; w.len()],
             slack: vec![0.0; w.len()],
@@ -190,7 +189,7 @@ impl<'a> Wrap<'a> {
     fn facet_found(&mut self, u: Vec6) -> Result<u32, BuildError> {
         let key = set_key(&self.scratch);
         if let Some(&id) = self.facet_map.get(&key) {
-            if self.incidence.row(id as usize) != self.scratch.as_slice() {
+            if !key_is_exact(&self.scratch) && self.incidence.row(id as usize) != self.scratch {
                 return Err(BuildError::Numerical(
                     "two incidence sets share a fingerprint".into(),
                 ));
@@ -204,7 +203,20 @@ impl<'a> Wrap<'a> {
         self.vertices.push(u);
         self.incidence.push_row(&self.scratch);
         self.facet_map.insert(key, id);
-        self.entries.push_back(self.next);
+        if self.scratch.len() == 6 {
+            if self.next.members[..] != self.scratch[..] {
+                return Err(BuildError::Numerical(format!(
+                    "the basis {:?} that reached a vertex is not its incidence set {:?}",
+                    self.next.members, self.scratch
+                )));
+            }
+            self.facet_bases.push([self.bases.len() as u32, 1]);
+            let next = self.next;
+            self.push_basis(&next, [NO_NEIGHBOUR; 6], id as usize);
+        } else {
+            self.facet_bases.push([0, 0]);
+            self.entry_bases.insert(id, self.next);
+        }
         Ok(id)
     }
 
@@ -219,7 +231,6 @@ impl<'a> Wrap<'a> {
                     found: self.vertices.len(),
                 });
             }
-            let entry = self.entries.pop_front().expect("one entry per vertex");
             points.clear();
             points.extend_from_slice(self.incidence.row(f));
             for &k in &points {
@@ -231,26 +242,33 @@ impl<'a> Wrap<'a> {
             for s in self.slack.iter_mut() {
                 *s = 1.0 - *s;
             }
-            let base = self.bases.len() as u32;
-            ridges.clear();
             if points.len() == 6 {
-                if entry.members[..] != points[..] {
-                    return Err(BuildError::Numerical(format!(
-                        "the basis {:?} that reached vertex {f} is not its incidence set {points:?}",
-                        entry.members
-                    ))
-                    .into());
-                }
-                self.push_basis(entry, [NO_NEIGHBOUR; 6], f);
+                // A simplicial vertex: its basis is stored, and each face is a ridge.
+                let base = self.facet_bases[f][0];
                 for slot in 0..6u8 {
-                    self.match_face(base, slot);
-                    let face = face_of(&entry.members, slot as usize);
-                    ridges.push((set_key(&face), base, slot));
+                    let face = face_of(&self.bases[base as usize].members, slot as usize);
+                    let key = set_key(&face);
+                    // A ridge the other side has wrapped is linked already (this side is
+                    // simplicial, so that side linked it directly).
+                    if self.ridge_map.remove(&key).is_some() {
+                        continue;
+                    }
+                    let (g, entering) = self.across(f, base, slot as usize)?;
+                    self.link(base, slot, g, entering);
+                    self.wrapped(f, key, g);
                 }
             } else {
+                let base = self.bases.len() as u32;
                 let mut tri = std::mem::take(&mut self.triangulation);
-                tri.split(&points, self.w, self.tol.zero, self.tol.pivot)
-                    .map_err(BuildError::Numerical)?;
+                let entry = self.entry_bases.remove(&(f as u32));
+                tri.split(
+                    &points,
+                    entry.as_ref(),
+                    self.w,
+                    self.tol.zero,
+                    self.tol.pivot,
+                )
+                .map_err(BuildError::Numerical)?;
                 for lb in &tri.bases {
                     let nb = lb.neighbour.map(|n| {
                         if n == BOUNDARY {
@@ -259,27 +277,37 @@ impl<'a> Wrap<'a> {
                             base + n
                         }
                     });
-                    self.push_basis(lb.basis, nb, f);
+                    self.push_basis(&lb.basis, nb, f);
                 }
-                for bf in &tri.boundary {
-                    self.match_face(base + bf.basis, bf.slot);
-                    ridges.push((bf.ridge, base + bf.basis, bf.slot));
-                }
+                self.facet_bases[f] = [base, tri.bases.len() as u32];
+                ridges.clear();
+                ridges.extend(
+                    tri.boundary
+                        .iter()
+                        .map(|bf| (bf.ridge, base + bf.basis, bf.slot)),
+                );
                 self.triangulation = tri;
                 ridges.sort_unstable_by_key(|r| r.0);
-                ridges.dedup_by_key(|r| r.0);
-            }
-            self.facet_bases.push(self.bases.len() as u32);
-            for &(ridge, basis, slot) in &ridges {
-                if self.ridge_map.remove(&ridge).is_some() {
-                    continue;
+                let mut i = 0;
+                while i < ridges.len() {
+                    let key = ridges[i].0;
+                    let end = i + ridges[i..].iter().take_while(|r| r.0 == key).count();
+                    let mut pair_through_map = true;
+                    if self.ridge_map.remove(&key).is_none() {
+                        let (_, basis, slot) = ridges[i];
+                        let (g, entering) = self.across(f, basis, slot as usize)?;
+                        if end - i == 1 && self.link_direct(basis, slot, g, entering) {
+                            pair_through_map = false;
+                        }
+                        self.wrapped(f, key, g);
+                    }
+                    if pair_through_map {
+                        for &(_, basis, slot) in &ridges[i..end] {
+                            self.match_face(basis, slot);
+                        }
+                    }
+                    i = end;
                 }
-                let g = self.across(f, basis, slot as usize)?;
-                if (g as usize) <= f {
-                    self.inconsistent += 1;
-                }
-                self.edges.push((f as u32, g));
-                self.ridge_map.insert(ridge, g);
             }
             for &k in &points {
                 self.weight[k as usize] = 1.0 / self.norms[k as usize].max(f64::MIN_POSITIVE);
@@ -293,7 +321,47 @@ impl<'a> Wrap<'a> {
         Ok(())
     }
 
-    fn push_basis(&mut self, b: Factored, neighbour: [u32; 6], facet: usize) {
+    /// Records the edge found by wrapping ridge `key` of vertex `f` to vertex `g`.
+    fn wrapped(&mut self, f: usize, key: u128, g: u32) {
+        if (g as usize) <= f {
+            self.inconsistent += 1;
+        }
+        self.edges.push((f as u32, g));
+        self.ridge_map.insert(key, g);
+    }
+
+    /// Links face `slot` of `basis` to the basis across it on vertex `g`, reached by
+    /// pivoting in `entering`: directly when `g` is simplicial (its one basis is stored),
+    /// otherwise through the face map, where `g`'s split will find it.
+    fn link(&mut self, basis: u32, slot: u8, g: u32, entering: u32) {
+        if !self.link_direct(basis, slot, g, entering) {
+            self.match_face(basis, slot);
+        }
+    }
+
+    /// The direct case of [`Wrap::link`]; false when `g` is not simplicial.
+    fn link_direct(&mut self, basis: u32, slot: u8, g: u32, entering: u32) -> bool {
+        let [first, count] = self.facet_bases[g as usize];
+        if count != 1 || self.incidence.row(g as usize).len() != 6 {
+            return false;
+        }
+        let Some(other_slot) = self.bases[first as usize]
+            .members
+            .iter()
+            .position(|&m| m == entering)
+        else {
+            return false;
+        };
+        debug_assert_eq!(
+            self.bases[basis as usize].neighbour[slot as usize],
+            NO_NEIGHBOUR
+        );
+        self.bases[basis as usize].neighbour[slot as usize] = first;
+        self.bases[first as usize].neighbour[other_slot] = basis;
+        true
+    }
+
+    fn push_basis(&mut self, b: &Factored, neighbour: [u32; 6], facet: usize) {
         self.ages.push(b.age);
         self.bases.push(Basis {
             members: b.members,
@@ -304,9 +372,9 @@ impl<'a> Wrap<'a> {
     }
 
     /// Pairs a boundary face of one facet's triangulation with the same face seen from the
-    /// neighbouring facet.
-    fn match_face(&mut self, basis: u32, slot: u8) {
-        let key = face_of(&self.bases[basis as usize].members, slot as usize);
+    /// neighbouring facet; returns the face's key.
+    fn match_face(&mut self, basis: u32, slot: u8) -> u128 {
+        let key = set_key(&face_of(&self.bases[basis as usize].members, slot as usize));
         match self.face_map.remove(&key) {
             Some((other, other_slot)) => {
                 self.bases[basis as usize].neighbour[slot as usize] = other;
@@ -316,18 +384,14 @@ impl<'a> Wrap<'a> {
                 self.face_map.insert(key, (basis, slot));
             }
         }
+        key
     }
 
     /// The ratio test along the edge that leaves `members[slot]` of `basis` (on facet `f`,
-    /// whose slacks are in `self.slack`): the neighbouring facet across that ridge.
-    fn across(&mut self, f: usize, basis: u32, slot: usize) -> Result<u32, Failure> {
-        let b = &self.bases[basis as usize];
-        let current = Factored {
-            members: b.members,
-            inverse: b.inverse,
-            age: self.ages[basis as usize],
-        };
-        let row = current.inverse[slot];
+    /// whose slacks are in `self.slack`): the neighbouring facet across that ridge, and
+    /// the wrench that entered.
+    fn across(&mut self, f: usize, basis: u32, slot: usize) -> Result<(u32, u32), Failure> {
+        let row = self.bases[basis as usize].inverse[slot];
         let rn = norm6(&row);
         // Along d = −row, w_k·d = −row·w_k: wrench k blocks when that rate is positive.
         let stamp = f as u32 + 1;
@@ -356,21 +420,26 @@ impl<'a> Wrap<'a> {
                 BuildError::Numerical("a ratio test found no entering wrench".into()).into(),
             );
         };
-        let alpha = mat_vec6(&current.inverse, &self.w[k]);
-        if !current.pivot_into(
+        let b = &self.bases[basis as usize];
+        let alpha = mat_vec6(&b.inverse, &self.w[k]);
+        let ok = Factored::pivot_from(
+            &b.members,
+            &b.inverse,
+            self.ages[basis as usize],
             slot,
             k as u32,
             &alpha,
             self.w,
             self.tol.pivot,
             &mut self.next,
-        ) {
+        );
+        if !ok {
             return Err(BuildError::Numerical(format!(
                 "the basis reached by pivoting in {k} is singular"
             ))
             .into());
         }
-        Ok(self.facet_found(self.next.vertex())?)
+        Ok((self.facet_found(self.next.vertex())?, k as u32))
     }
 
     /// After a step `t` (slacks `s_k − t r_k`): the incident wrenches into `self.scratch`,
