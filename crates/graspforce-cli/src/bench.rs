@@ -38,6 +38,7 @@ struct Row {
     vertices: usize,
     bases: usize,
     offline_ms: f64,
+    qhull_ms: Option<f64>,
     simplex: Timing,
     all_vertices: Timing,
     paper: Timing,
@@ -105,9 +106,7 @@ fn measure(g: &Grasp, wrenches: &[Vec6], cold: usize, budget: &Budget) -> graspf
         min_passes: 3,
         max_passes: 21,
     };
-    let offline_ms = timing::median_ms(&offline_budget, || {
-        ForceTable::build(g).map(|t| t.vertices().len())
-    });
+    let (offline_ms, qhull_ms) = offline_medians(g, &offline_budget);
     let mut out = Solution::new(&table);
     let random = random_wrenches(wrenches, cold);
     let (mut simplex, mut all, mut paper) = (
@@ -151,12 +150,66 @@ fn measure(g: &Grasp, wrenches: &[Vec6], cold: usize, budget: &Budget) -> graspf
         vertices: table.vertices().len(),
         bases: table.bases().len(),
         offline_ms,
+        qhull_ms,
         simplex,
         all_vertices,
         paper,
         walk,
         cold,
     })
+}
+
+/// Median build times of the offline phase and, with the `qhull-compare` feature, of
+/// qhull's triangulated hull of the same primitive wrenches, measured alternately.
+fn offline_medians(g: &Grasp, budget: &Budget) -> (f64, Option<f64>) {
+    let wrenches = g.primitive_wrenches().wrench;
+    let mut ours = Vec::new();
+    let mut theirs = Vec::new();
+    let start = std::time::Instant::now();
+    while ours.len() < budget.min_passes
+        || (start.elapsed() < budget.time && ours.len() < budget.max_passes)
+    {
+        if let Some(q) = qhull_ms(&wrenches) {
+            theirs.push(q);
+        }
+        ours.push(timing::median_ms(
+            &Budget {
+                time: Duration::ZERO,
+                min_passes: 1,
+                max_passes: 1,
+            },
+            || ForceTable::build(g).map(|t| t.vertices().len()),
+        ));
+    }
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let q = (!theirs.is_empty()).then(|| median(&mut theirs));
+    (median(&mut ours), q)
+}
+
+/// One run of qhull (`Qt`, triangulated output, through the qhull crate, with nothing
+/// captured) on the wrenches, in milliseconds.
+#[cfg(feature = "qhull-compare")]
+fn qhull_ms(wrenches: &[Vec6]) -> Option<f64> {
+    let a = std::time::Instant::now();
+    let qh = qhull::Qh::builder()
+        .compute(true)
+        .capture_stderr(false)
+        .qhull_args(["Qt"])
+        .ok()?
+        .build_from_iter(wrenches.iter().map(|w| w.to_vec()))
+        .ok()?;
+    std::hint::black_box(qh.num_facets());
+    let t = a.elapsed().as_secs_f64() * 1e3;
+    drop(qh);
+    Some(t)
+}
+
+#[cfg(not(feature = "qhull-compare"))]
+fn qhull_ms(_: &[Vec6]) -> Option<f64> {
+    None
 }
 
 /// Random external wrenches as large as the stream's, component by component.
@@ -205,7 +258,8 @@ fn row_json(r: &Row) -> Value {
         },
         "offline": {
             "median_ms": r.offline_ms,
-            "qhull_median_ms": Value::Null,
+            "qhull_median_ms": r.qhull_ms,
+            "qhull_over_ours": r.qhull_ms.map(|q| q / r.offline_ms),
         },
     })
 }
@@ -270,7 +324,19 @@ fn print_table(args: &Args, machine: &Value, instants: usize, r: &Row) {
         duration(r.cold.median_ns),
         duration(r.cold.max_ns)
     );
-    println!("offline phase: median {:.2} ms", r.offline_ms);
+    match r.qhull_ms {
+        Some(q) => println!(
+            "offline phase: median {:.2} ms; qhull (Qt) on the same wrenches: median {:.2} ms, \
+             {} as long",
+            r.offline_ms,
+            q,
+            ratio(q, r.offline_ms)
+        ),
+        None => println!(
+            "offline phase: median {:.2} ms (qhull: build with --features qhull-compare)",
+            r.offline_ms
+        ),
+    }
 }
 
 fn print_sizes(args: &Args, machine: &Value, instants: usize, rows: &[Row]) {
@@ -283,12 +349,14 @@ fn print_sizes(args: &Args, machine: &Value, instants: usize, rows: &[Row]) {
         machine["description"].as_str().unwrap_or("unknown")
     );
     println!(
-        "{:>5} {:>5} {:>7} {:>7} {:>11} {:>10} {:>10} {:>9} {:>9} {:>10} {:>9} {:>8}",
+        "{:>5} {:>5} {:>7} {:>7} {:>11} {:>11} {:>7} {:>10} {:>10} {:>9} {:>9} {:>10} {:>9} {:>8}",
         "sides",
         "K",
         "L",
         "bases",
         "offline",
+        "qhull",
+        "qh/ours",
         "simplex",
         "all vert.",
         "paper",
@@ -298,13 +366,19 @@ fn print_sizes(args: &Args, machine: &Value, instants: usize, rows: &[Row]) {
         "all/walk"
     );
     for r in rows {
+        let (qhull, qratio) = match r.qhull_ms {
+            Some(q) => (format!("{q:.2} ms"), ratio(q, r.offline_ms)),
+            None => ("-".to_owned(), "-".to_owned()),
+        };
         println!(
-            "{:>5} {:>5} {:>7} {:>7} {:>8.2} ms {:>10} {:>10} {:>9} {:>9} {:>10} {:>9} {:>8}",
+            "{:>5} {:>5} {:>7} {:>7} {:>8.2} ms {:>11} {:>7} {:>10} {:>10} {:>9} {:>9} {:>10} {:>9} {:>8}",
             r.sides,
             r.wrenches,
             r.vertices,
             r.bases,
             r.offline_ms,
+            qhull,
+            qratio,
             duration(r.simplex.median_ns),
             duration(r.all_vertices.median_ns),
             duration(r.paper.median_ns),

@@ -1,7 +1,9 @@
 //! `graspforce info`: the offline table of a grasp, summarized.
 
 use crate::Failure;
+use crate::offline::BuildArgs;
 use graspforce::{Error, ForceTable, Grasp};
+
 use serde_json::{Value, json};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -13,12 +15,14 @@ pub struct Args {
     /// Print JSON instead of a readable summary.
     #[arg(long)]
     json: bool,
+    #[command(flatten)]
+    build: BuildArgs,
 }
 
 pub fn run(args: &Args) -> Result<(), Failure> {
     let grasp = Grasp::load(&args.grasp)?;
     let k = grasp.len() * grasp.friction_sides;
-    let table = match ForceTable::build(&grasp) {
+    let table = match args.build.build(&grasp) {
         Ok(t) => t,
         Err(e @ Error::NotForceClosure { .. }) => {
             if args.json {
@@ -65,6 +69,7 @@ struct Summary {
     histogram: BTreeMap<usize, usize>,
     unmatched: usize,
     offline_ms: f64,
+    bytes: usize,
 }
 
 impl Summary {
@@ -80,10 +85,11 @@ impl Summary {
             wrenches: t.wrenches().len(),
             vertices: p.len(),
             degenerate: (0..p.len()).filter(|&l| t.incident(l).len() > 6).count(),
-            bases: p.bases.len(),
+            bases: t.bases().len(),
             histogram,
             unmatched: p.unmatched_faces + p.unmatched_ridges,
             offline_ms: t.offline_time().as_secs_f64() * 1e3,
+            bytes: t.heap_bytes(),
         }
     }
 
@@ -109,6 +115,7 @@ impl Summary {
             "degenerate_vertices": self.degenerate,
             "bases": self.bases,
             "unmatched_faces": self.unmatched,
+            "table_bytes": self.bytes,
         })
     }
 
@@ -137,6 +144,14 @@ impl Summary {
             ),
             ("simplicial bases", self.bases.to_string()),
             ("offline phase", format!("{:.2} ms", self.offline_ms)),
+            (
+                "table size",
+                format!(
+                    "{} bytes ({})",
+                    self.bytes,
+                    graspforce::size::human_bytes(self.bytes)
+                ),
+            ),
         ];
         let width = rows.iter().map(|(k, _)| k.len()).max().unwrap_or(0);
         for (k, v) in rows {

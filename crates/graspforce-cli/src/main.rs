@@ -5,6 +5,7 @@
 
 mod bench;
 mod info;
+mod offline;
 mod solve;
 
 use clap::{Parser, Subcommand};

@@ -1,5 +1,6 @@
 //! `graspforce solve`: contact forces for every instant of a wrench stream.
 
+use crate::offline::BuildArgs;
 use crate::{Failure, WrenchSource};
 use graspforce::{Certificate, ForceTable, Grasp, MethodKind, Solution, WrenchSample};
 use serde_json::json;
@@ -24,6 +25,8 @@ pub struct Args {
     /// without one, to standard output (the CSV then needs --out).
     #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-")]
     certificate: Option<PathBuf>,
+    #[command(flatten)]
+    build: BuildArgs,
 }
 
 fn parse_method(s: &str) -> Result<MethodKind, String> {
@@ -39,7 +42,10 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     }
     let grasp = Grasp::load(&args.grasp)?;
     let samples = args.source.load()?;
-    let table = ForceTable::build(&grasp).map_err(|e| Failure::about(&args.grasp, e))?;
+    let table = args
+        .build
+        .build(&grasp)
+        .map_err(|e| Failure::about(&args.grasp, e))?;
     let mut solver = args.method.solver(&table);
     let mut sol = Solution::new(&table);
     let mut rows = Vec::with_capacity(samples.len());

@@ -325,3 +325,84 @@ fn bench_sides_gives_one_row_per_size() {
     assert!(table.status.success());
     assert!(text(&table.stdout).contains("sides"));
 }
+
+/// A grasp of `m` contacts spread over a sphere of radius 40, pushing inward.
+fn sphere_grasp(m: usize, sides: usize) -> String {
+    let mut s = format!("friction_sides = {sides}\n");
+    for i in 0..m {
+        let z = 1.0 - 2.0 * (i as f64 + 0.5) / m as f64;
+        let r = (1.0 - z * z).sqrt();
+        let phi = i as f64 * std::f64::consts::PI * (3.0 - 5f64.sqrt());
+        let p = [40.0 * r * phi.cos(), 40.0 * r * phi.sin(), 40.0 * z];
+        s.push_str(&format!(
+            "[[contacts]]\nposition = [{}, {}, {}]\nnormal = [{}, {}, {}]\nfriction = 0.5\nmax_force = 10.0\n",
+            p[0], p[1], p[2], -p[0], -p[1], -p[2]
+        ));
+    }
+    s
+}
+
+#[test]
+fn a_build_too_large_for_the_budget_is_refused_before_it_starts() {
+    let path = scratch("big.toml");
+    std::fs::write(&path, sphere_grasp(10, 64)).unwrap();
+    let start = std::time::Instant::now();
+    let out = run(&["info", path.to_str().unwrap(), "--max-memory", "64M"]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = text(&out.stderr);
+    assert!(err.contains("nothing was built"), "{err}");
+    assert!(err.contains("vertices") && err.contains("GiB"), "{err}");
+    assert!(
+        err.contains("friction cone sides") && err.contains("--max-memory"),
+        "{err}"
+    );
+    // The refusal comes from a pilot build, not from the build itself.
+    assert!(start.elapsed() < std::time::Duration::from_secs(30));
+}
+
+#[test]
+fn a_build_that_outgrows_the_budget_stops() {
+    // Too small a budget for even a modest table: the vertex limit stops the build.
+    let path = scratch("mid.toml");
+    std::fs::write(&path, sphere_grasp(6, 6)).unwrap();
+    let out = run(&["info", path.to_str().unwrap(), "--max-memory", "1M"]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = text(&out.stderr);
+    assert!(
+        err.contains("stopped at") && err.contains("memory budget"),
+        "{err}"
+    );
+}
+
+#[test]
+fn info_reports_the_table_size() {
+    let out = run(&["info", example("teapot_a.toml").to_str().unwrap(), "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let bytes = v["table_bytes"].as_u64().unwrap();
+    // 1631 bases of 384 bytes are part of it.
+    assert!(bytes > 1631 * 384, "{bytes}");
+    assert_eq!(v["bases"], 1631);
+}
+
+#[cfg(feature = "qhull-compare")]
+#[test]
+fn bench_times_qhull_on_the_same_wrenches() {
+    let out = run(&[
+        "bench",
+        example("teapot_a.toml").to_str().unwrap(),
+        "--trajectory",
+        "teapot",
+        "--sides",
+        "4",
+        "--json",
+        "--time",
+        "1",
+        "--cold",
+        "5",
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let offline = &v["sizes"][0]["offline"];
+    assert!(offline["qhull_median_ms"].as_f64().unwrap() > 0.0);
+    assert!(offline["qhull_over_ours"].as_f64().unwrap() > 0.0);
+}

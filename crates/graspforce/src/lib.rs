@@ -9,6 +9,7 @@ pub mod grasp;
 pub mod linalg;
 pub mod online;
 pub mod polytope;
+pub mod size;
 pub mod solution;
 pub mod table;
 pub mod timing;

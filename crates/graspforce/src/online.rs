@@ -148,16 +148,18 @@ fn walk(t: &ForceTable, mut b: u32, w: &Vec6, max_steps: u32) -> Walked {
 }
 
 /// Seeds for a cold start: for each of the 72 directions `±e_i` and `±e_i ± e_j` of
-/// whitened wrench space, the optimal basis, found by walking from the previous one.
+/// whitened wrench space (the 12 `±e_i` for tables of fewer than 2000 bases, where walks
+/// are short anyway), the optimal basis, found by walking from the previous one.
 pub(crate) fn seeds(t: &ForceTable) -> Vec<Seed> {
     let p = t.polytope();
     let Some(phi_inv) = invert6(&p.whitening, 1e-14) else {
         return Vec::new();
     };
+    let pairs = t.bases().len() >= 2000;
     let mut seeds: Vec<Seed> = Vec::new();
     let mut b = 0;
     for i in 0..6 {
-        for j in i..6 {
+        for j in i..if pairs { 6 } else { i + 1 } {
             let signs: &[(f64, f64)] = if i == j {
                 &[(1.0, 0.0), (-1.0, 0.0)]
             } else {

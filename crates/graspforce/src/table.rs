@@ -3,8 +3,9 @@
 
 use crate::error::{Error, Result};
 use crate::grasp::{Grasp, PrimitiveWrenches};
-use crate::linalg::{Vec6, invert6, mat_vec6};
-use crate::polytope::{self, Basis, BuildError, Limits, Polytope, Tolerances};
+use crate::linalg::Vec6;
+use crate::polytope::{self, Basis, BuildError, Limits, Polytope, Progress, Tolerances};
+use crate::size;
 use crate::vertex_blocks::VertexBlocks;
 use std::time::{Duration, Instant};
 
@@ -70,12 +71,25 @@ impl WalkBasis {
 }
 
 /// Options of the offline phase.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BuildOptions {
     /// Numerical tolerances.
     pub tolerances: Tolerances,
     /// Size limits.
     pub limits: Limits,
+    /// Memory budget of a build, in bytes (default 4 GiB): a build estimated to need more
+    /// is refused before it starts, and one that grows past it stops.
+    pub max_bytes: usize,
+}
+
+impl Default for BuildOptions {
+    fn default() -> Self {
+        BuildOptions {
+            tolerances: Tolerances::default(),
+            limits: Limits::default(),
+            max_bytes: 4 << 30,
+        }
+    }
 }
 
 /// A starting point for the first instant: a vertex and a basis on it that is optimal for
@@ -111,10 +125,27 @@ impl ForceTable {
     /// Runs the offline phase: primitive wrenches (eq. 9), the polar polytope with its
     /// vertices, incidence sets and adjacency, the force maps `D_{i,l}`, and the bases.
     pub fn build_with(grasp: &Grasp, options: &BuildOptions) -> Result<ForceTable> {
+        ForceTable::build_with_progress(grasp, options, &mut |_| {})
+    }
+
+    /// [`ForceTable::build_with`], reporting progress of the polytope search.
+    pub fn build_with_progress(
+        grasp: &Grasp,
+        options: &BuildOptions,
+        progress: &mut dyn FnMut(Progress),
+    ) -> Result<ForceTable> {
         let start = Instant::now();
+        let limits = Limits {
+            max_vertices: options
+                .limits
+                .max_vertices
+                .min(size::vertex_budget(grasp.len(), options.max_bytes)),
+        };
+        check_size(grasp, options, &limits)?;
         let wrenches = grasp.primitive_wrenches();
-        let mut polytope = polytope::build(&wrenches.wrench, &options.tolerances, &options.limits)
-            .map_err(build_error)?;
+        let mut polytope =
+            polytope::build_with_progress(&wrenches.wrench, &options.tolerances, &limits, progress)
+                .map_err(|e| build_error(e, grasp, options))?;
         let force_maps = force_maps(grasp, &wrenches, &polytope)?;
         let bases = std::mem::take(&mut polytope.bases)
             .iter()
@@ -219,6 +250,24 @@ impl ForceTable {
         self.offline
     }
 
+    /// Memory the table holds, in bytes.
+    pub fn heap_bytes(&self) -> usize {
+        use std::mem::size_of;
+        let p = &self.polytope;
+        let csr = |c: &crate::csr::Csr| 4 * (c.offsets().len() + c.items().len());
+        size_of::<ForceTable>()
+            + self.bases.capacity() * size_of::<WalkBasis>()
+            + self.force_maps.capacity() * size_of::<ForceMap>()
+            + self.edges.capacity() * size_of::<Edge>()
+            + self.seeds.capacity() * size_of::<Seed>()
+            + self.blocks.heap_bytes()
+            + (p.vertices.capacity() + p.internal.capacity()) * size_of::<Vec6>()
+            + csr(&p.incidence)
+            + csr(&p.adjacency)
+            + p.facet_bases.capacity() * 8
+            + self.wrenches.len() * (48 + 4 + 24 + 24)
+    }
+
     /// `p(w) = max_l w·u_l` (eq. 17) and the vertex that attains it.
     #[inline]
     pub fn best_vertex(&self, w: &Vec6) -> (u32, f64) {
@@ -226,7 +275,47 @@ impl ForceTable {
     }
 }
 
-fn build_error(e: BuildError) -> Error {
+/// Refuses a build whose estimated size exceeds the budget, before it starts. Small
+/// grasps skip the estimate (the vertex limit still guards them).
+fn check_size(grasp: &Grasp, options: &BuildOptions, limits: &Limits) -> Result<()> {
+    let k = (grasp.len() * grasp.friction_sides) as f64;
+    let plausible = k.powf(2.5) / 4.0 * size::bytes_per_vertex(grasp.len()) as f64;
+    if plausible <= options.max_bytes as f64 / 8.0 {
+        return Ok(());
+    }
+    let estimate = size::estimate(grasp, |pilot| {
+        let w = pilot.primitive_wrenches();
+        polytope::build(&w.wrench, &options.tolerances, limits)
+            .ok()
+            .map(|p| p.len())
+    });
+    if estimate.pilot.0 == 0 || estimate.bytes <= options.max_bytes {
+        return Ok(());
+    }
+    Err(Error::TooLarge(too_large(grasp, options, &estimate)))
+}
+
+fn too_large(grasp: &Grasp, options: &BuildOptions, e: &size::SizeEstimate) -> String {
+    let advice = match size::sides_within(e, grasp.len(), options.max_bytes) {
+        Some(n) if n < grasp.friction_sides => {
+            format!("use at most {n} friction cone sides (`friction_sides`), fewer contacts")
+        }
+        _ => "use fewer contacts".to_owned(),
+    };
+    format!(
+        "the offline table would have about {} vertices and need about {} (estimated from a \
+         pilot build with {}-sided cones, which has {} vertices), more than the memory \
+         budget of {}; nothing was built. To fit, {advice}, or raise the budget \
+         (--max-memory)",
+        e.vertices,
+        size::human_bytes(e.bytes),
+        e.pilot.1,
+        e.pilot.0,
+        size::human_bytes(options.max_bytes)
+    )
+}
+
+fn build_error(e: BuildError, grasp: &Grasp, options: &BuildOptions) -> Error {
     match e {
         BuildError::RankDeficient { direction } => Error::NotForceClosure {
             reason: "the primitive wrenches do not span the six dimensions of wrench space"
@@ -240,8 +329,11 @@ fn build_error(e: BuildError) -> Error {
             unresisted: Some(unresisted),
         },
         BuildError::TooManyVertices(n) => Error::TooLarge(format!(
-            "the polar polytope has more than {n} vertices; use fewer friction cone sides \
-             or fewer contacts"
+            "the build stopped at {n} vertices, the most that fit in the memory budget of {} \
+             for {} contacts; use fewer friction cone sides or fewer contacts, or raise the \
+             budget (--max-memory)",
+            size::human_bytes(options.max_bytes),
+            grasp.len()
         )),
         BuildError::Numerical(m) => Error::Numerical(m),
     }
@@ -253,6 +345,39 @@ fn build_error(e: BuildError) -> Error {
 /// `W_{l,1} λ = w`; that set does not change under the whitening `Φ`, so we form the
 /// pseudo-inverse in whitened coordinates, `W^+ = W'ᵀ (W' W'ᵀ)^{-1} Φ`, where it is well
 /// conditioned.
+/// The lower triangular `L` with `L Lᵀ = g` for a symmetric positive definite `g`.
+fn cholesky6(g: &[[f64; 6]; 6]) -> Option<[[f64; 6]; 6]> {
+    let mut l = [[0.0; 6]; 6];
+    for i in 0..6 {
+        for j in 0..=i {
+            let s: f64 = g[i][j] - (0..j).map(|k| l[i][k] * l[j][k]).sum::<f64>();
+            if i == j {
+                let positive = s > 1e-14 * g[i][i].abs();
+                if !positive {
+                    return None;
+                }
+                l[i][i] = s.sqrt();
+            } else {
+                l[i][j] = s / l[j][j];
+            }
+        }
+    }
+    Some(l)
+}
+
+/// `x` with `L Lᵀ x = b`.
+fn cholesky_solve6(l: &[[f64; 6]; 6], b: &Vec6) -> Vec6 {
+    let mut y = [0.0; 6];
+    for i in 0..6 {
+        y[i] = (b[i] - (0..i).map(|k| l[i][k] * y[k]).sum::<f64>()) / l[i][i];
+    }
+    let mut x = [0.0; 6];
+    for i in (0..6).rev() {
+        x[i] = (y[i] - (i + 1..6).map(|k| l[k][i] * x[k]).sum::<f64>()) / l[i][i];
+    }
+    x
+}
+
 fn force_maps(grasp: &Grasp, pw: &PrimitiveWrenches, p: &Polytope) -> Result<Vec<ForceMap>> {
     let m = grasp.contacts.len();
     let mut out = vec![[[0.0; 6]; 3]; p.len() * m];
@@ -284,12 +409,13 @@ fn force_maps(grasp: &Grasp, pw: &PrimitiveWrenches, p: &Polytope) -> Result<Vec
                 }
             }
         }
-        let gram_inv = invert6(&gram, 1e-14)
-            .ok_or_else(|| Error::Numerical(format!("vertex {l}: W W^T is singular")))?;
+        let chol = cholesky6(&gram).ok_or_else(|| {
+            Error::Numerical(format!("vertex {l}: W W^T is not positive definite"))
+        })?;
         for &k in inc {
             let k = k as usize;
             // Row k of W^+: w'_kᵀ (W'W'ᵀ)^{-1} Φ.
-            let a = mat_vec6(&gram_inv, &p.internal[k]);
+            let a = cholesky_solve6(&chol, &p.internal[k]);
             let mut row = [0.0; 6];
             for (c, x) in row.iter_mut().enumerate() {
                 *x = (0..6).map(|r| a[r] * p.whitening[r][c]).sum();

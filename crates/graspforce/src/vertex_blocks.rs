@@ -45,6 +45,11 @@ impl VertexBlocks {
         }
     }
 
+    /// Memory held, in bytes.
+    pub fn heap_bytes(&self) -> usize {
+        self.blocks.capacity() * std::mem::size_of::<Block>()
+    }
+
     /// `(l, w·u_l)` with the largest `w·u_l` (the lowest such `l` within each lane).
     #[inline]
     pub fn best(&self, w: &Vec6) -> (u32, f64) {

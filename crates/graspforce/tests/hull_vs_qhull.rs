@@ -64,7 +64,7 @@ fn compare(name: &str, spec: &GraspSpec) -> usize {
         spec.contacts.len(),
         spec.friction_sides,
         p.len(),
-        p.bases.len()
+        table.bases().len()
     );
     p.len()
 }
