@@ -39,6 +39,10 @@ pub struct Tolerances {
     /// An edge direction `d` counts as blocked by `w_k` only when `w_k·d >` this times
     /// `|w_k||d|`; otherwise it is a direction of recession.
     pub ray: f64,
+    /// The least distance from the origin to a facet of conv{w_k}, in whitened units
+    /// (where the wrenches have unit covariance), for the grasp to count as force-closure;
+    /// closer, the answers would be dominated by round-off.
+    pub margin: f64,
 }
 
 impl Default for Tolerances {
@@ -48,6 +52,7 @@ impl Default for Tolerances {
             zero: 1e-9,
             pivot: 1e-12,
             ray: 1e-10,
+            margin: 1e-9,
         }
     }
 }
@@ -105,6 +110,14 @@ pub enum BuildError {
         /// A dual direction `g` (user units) with `g·w_k <= 0` for every `k`.
         direction: Vec6,
         /// An external wrench that no nonnegative combination can balance, unit length.
+        unresisted: Vec6,
+    },
+    /// The origin is inside conv{w_k} but closer to its boundary than
+    /// [`Tolerances::margin`].
+    NearBoundary {
+        /// The distance found, in whitened units.
+        margin: f64,
+        /// The external wrench hardest to resist (unit length, user units).
         unresisted: Vec6,
     },
     /// More vertices than [`Limits::max_vertices`].

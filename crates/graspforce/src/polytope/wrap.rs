@@ -65,10 +65,36 @@ pub fn build_with_progress(
     let mut wrap = Wrap::new(&internal, *tol, *limits);
     let entry = Factored::direct(first, &internal, tol.pivot)
         .ok_or_else(|| BuildError::Numerical("the first vertex is singular".into()))?;
-    wrap.first_facet(entry)?;
+    wrap.first_facet(entry).map_err(|e| match e {
+        BuildError::NearBoundary { margin, unresisted } => {
+            let mut ext = mat_vec6(&phi_inv, &unresisted).map(|x| -x);
+            let n = norm6(&ext);
+            ext = ext.map(|x| x / n);
+            BuildError::NearBoundary {
+                margin,
+                unresisted: ext,
+            }
+        }
+        other => other,
+    })?;
+    let near = |margin: f64, u: Vec6| {
+        // Internal direction u: the hand wrench Φ^{-1} u costs sigma = |u|² / |u|; the
+        // external wrench to resist is its opposite.
+        let mut ext = mat_vec6(&phi_inv, &u).map(|x| -x);
+        let n = norm6(&ext);
+        ext = ext.map(|x| x / n);
+        BuildError::NearBoundary {
+            margin,
+            unresisted: ext,
+        }
+    };
+    let fix = |e: BuildError| match e {
+        BuildError::NearBoundary { margin, unresisted } => near(margin, unresisted),
+        other => other,
+    };
     wrap.run(progress).map_err(|e| match e {
         Failure::Recession(d) => unbounded(d),
-        Failure::Build(b) => b,
+        Failure::Build(b) => fix(b),
     })?;
     Ok(wrap.finish(phi, internal.clone()))
 }
@@ -198,6 +224,14 @@ impl<'a> Wrap<'a> {
         }
         if self.vertices.len() >= self.limits.max_vertices {
             return Err(BuildError::TooManyVertices(self.limits.max_vertices));
+        }
+        let reach = norm6(&u);
+        if reach * self.tol.margin > 1.0 {
+            // The facet w·u = 1 lies 1/|u| from the origin.
+            return Err(BuildError::NearBoundary {
+                margin: 1.0 / reach,
+                unresisted: u.map(|x| x / reach),
+            });
         }
         let id = self.vertices.len() as u32;
         self.vertices.push(u);

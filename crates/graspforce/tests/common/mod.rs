@@ -119,6 +119,36 @@ pub fn lp_sigma(spec: &GraspSpec, wrenches: &[W6], w: &W6) -> f64 {
     sol.objective()
 }
 
+/// The force-closure margin by LPs: the largest least sigma among the twelve wrenches
+/// `±e_i` of the oracle's scaled space (infinite when one cannot be produced at all), or
+/// `None` when the LP solver could not decide.
+pub fn lp_closure_cost(spec: &GraspSpec, wrenches: &[W6]) -> Option<f64> {
+    let s = oracle_scale(spec);
+    let mut worst = 0.0f64;
+    for d in 0..12 {
+        let mut target = [0.0; 6];
+        target[d / 2] = if d % 2 == 0 { 1.0 } else { -1.0 };
+        let mut lp = Problem::new(OptimizationDirection::Minimize);
+        let lam: Vec<_> = wrenches
+            .iter()
+            .map(|_| lp.add_var(1.0, (0.0, f64::INFINITY)))
+            .collect();
+        for (r, &rhs) in target.iter().enumerate() {
+            lp.add_constraint(
+                lam.iter().zip(wrenches).map(|(&v, wk)| (v, wk[r] * s[r])),
+                ComparisonOp::Eq,
+                rhs,
+            );
+        }
+        match lp.solve_with(options()) {
+            Err(microlp::Error::Infeasible) => return Some(f64::INFINITY),
+            Err(_) => return None,
+            Ok(outcome) => worst = worst.max(outcome.into_solution().ok()?.objective()),
+        }
+    }
+    Some(worst)
+}
+
 /// Force closure by LPs: the origin is strictly inside conv{w_k} exactly when the cone of
 /// the wrenches is all of R⁶, that is when each of the twelve `±e_i` is a nonnegative
 /// combination of them (with a bounded cost, which keeps away from the boundary).
