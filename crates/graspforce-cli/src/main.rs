@@ -4,6 +4,7 @@
 //! Exit codes: 0 success, 1 bad input or an infeasible request, 2 bad usage.
 
 mod bench;
+mod build;
 mod info;
 mod offline;
 mod solve;
@@ -30,6 +31,8 @@ enum Command {
     Info(info::Args),
     /// Solve a wrench stream: sigma, solution vertex and contact forces per instant (CSV).
     Solve(solve::Args),
+    /// Build the offline table of a grasp and write it to a file for `solve --table`.
+    Build(build::Args),
     /// Time every online method per instant (the paper's Table I), the cold start and the
     /// offline phase.
     Bench(bench::Args),
@@ -81,6 +84,7 @@ fn main() -> ExitCode {
         Command::Info(args) => info::run(args),
         Command::Solve(args) => solve::run(args),
         Command::Bench(args) => bench::run(args),
+        Command::Build(args) => build::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

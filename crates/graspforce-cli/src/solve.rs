@@ -11,7 +11,11 @@ use std::time::Instant;
 #[derive(clap::Args)]
 pub struct Args {
     /// The grasp file (TOML, or JSON with the same fields).
-    grasp: PathBuf,
+    #[arg(required_unless_present = "table", conflicts_with = "table")]
+    grasp: Option<PathBuf>,
+    /// A table file written by `graspforce build`, instead of a grasp file.
+    #[arg(long, value_name = "TABLE")]
+    table: Option<PathBuf>,
     #[command(flatten)]
     source: WrenchSource,
     /// The online method: walk (exact, the default), paper (Section IV as published),
@@ -40,12 +44,17 @@ pub fn run(args: &Args) -> Result<(), Failure> {
             args.method
         )));
     }
-    let grasp = Grasp::load(&args.grasp)?;
     let samples = args.source.load()?;
-    let table = args
-        .build
-        .build(&grasp)
-        .map_err(|e| Failure::about(&args.grasp, e))?;
+    let table = match (&args.grasp, &args.table) {
+        (_, Some(path)) => ForceTable::load(path, args.build.options().max_bytes)?,
+        (Some(path), None) => {
+            let grasp = Grasp::load(path)?;
+            args.build
+                .build(&grasp)
+                .map_err(|e| Failure::about(path, e))?
+        }
+        (None, None) => unreachable!("clap requires a grasp or a table"),
+    };
     let mut solver = args.method.solver(&table);
     let mut sol = Solution::new(&table);
     let mut rows = Vec::with_capacity(samples.len());

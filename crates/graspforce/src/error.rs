@@ -76,6 +76,15 @@ pub enum Error {
         problem: String,
     },
 
+    /// A table file is not one, is of another version, or is damaged.
+    #[error("{origin}: the table file {problem}")]
+    TableFile {
+        /// The file name.
+        origin: String,
+        /// What is wrong and what to do.
+        problem: String,
+    },
+
     /// A trajectory name that is not built in.
     #[error("unknown trajectory `{0}`: the built-in trajectory is `teapot`")]
     UnknownTrajectory(String),

@@ -12,6 +12,7 @@ pub mod polytope;
 pub mod size;
 pub mod solution;
 pub mod table;
+pub mod table_file;
 pub mod timing;
 pub mod trajectory;
 pub mod vertex_blocks;

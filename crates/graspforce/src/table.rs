@@ -105,15 +105,15 @@ pub struct Seed {
 /// The offline product for one grasp.
 #[derive(Debug, Clone)]
 pub struct ForceTable {
-    grasp: Grasp,
-    wrenches: PrimitiveWrenches,
+    pub(crate) grasp: Grasp,
+    pub(crate) wrenches: PrimitiveWrenches,
     edges: Vec<Edge>,
-    polytope: Polytope,
-    bases: Vec<WalkBasis>,
+    pub(crate) polytope: Polytope,
+    pub(crate) bases: Vec<WalkBasis>,
     blocks: VertexBlocks,
-    force_maps: Vec<ForceMap>,
-    seeds: Vec<Seed>,
-    offline: Duration,
+    pub(crate) force_maps: Vec<ForceMap>,
+    pub(crate) seeds: Vec<Seed>,
+    pub(crate) offline: Duration,
 }
 
 impl ForceTable {
@@ -151,6 +151,30 @@ impl ForceTable {
             .iter()
             .map(|b| WalkBasis::from_basis(b, &wrenches.contact))
             .collect();
+        let mut table = ForceTable::assemble(
+            grasp.clone(),
+            wrenches,
+            polytope,
+            bases,
+            force_maps,
+            Vec::new(),
+            Duration::ZERO,
+        );
+        table.seeds = crate::online::seeds(&table);
+        table.offline = start.elapsed();
+        Ok(table)
+    }
+
+    /// A table from its stored parts; the edges and the blocked vertices are derived.
+    pub(crate) fn assemble(
+        grasp: Grasp,
+        wrenches: PrimitiveWrenches,
+        polytope: Polytope,
+        bases: Vec<WalkBasis>,
+        force_maps: Vec<ForceMap>,
+        seeds: Vec<Seed>,
+        offline: Duration,
+    ) -> ForceTable {
         let edges = (0..wrenches.len())
             .map(|k| {
                 let (l, o) = (wrenches.local[k], wrenches.object[k]);
@@ -160,20 +184,17 @@ impl ForceTable {
                 }
             })
             .collect();
-        let mut table = ForceTable {
-            grasp: grasp.clone(),
+        ForceTable {
+            grasp,
             wrenches,
             edges,
             blocks: VertexBlocks::new(&polytope.vertices),
             polytope,
             bases,
             force_maps,
-            seeds: Vec::new(),
-            offline: Duration::ZERO,
-        };
-        table.seeds = crate::online::seeds(&table);
-        table.offline = start.elapsed();
-        Ok(table)
+            seeds,
+            offline,
+        }
     }
 
     /// The grasp.
@@ -278,7 +299,18 @@ impl ForceTable {
 /// Refuses a build whose estimated size exceeds the budget, before it starts. Small
 /// grasps skip the estimate (the vertex limit still guards them).
 fn check_size(grasp: &Grasp, options: &BuildOptions, limits: &Limits) -> Result<()> {
-    let k = (grasp.len() * grasp.friction_sides) as f64;
+    let wrenches = grasp.len().saturating_mul(grasp.friction_sides);
+    if wrenches > size::MAX_WRENCHES {
+        return Err(Error::TooLarge(format!(
+            "{} contacts with {}-sided cones make {wrenches} primitive wrenches, more than the \
+             {} the offline phase takes; nothing was built. Use fewer friction cone sides \
+             (`friction_sides`) or fewer contacts",
+            grasp.len(),
+            grasp.friction_sides,
+            size::MAX_WRENCHES
+        )));
+    }
+    let k = wrenches as f64;
     let plausible = k.powf(2.5) / 4.0 * size::bytes_per_vertex(grasp.len()) as f64;
     if plausible <= options.max_bytes as f64 / 8.0 {
         return Ok(());
@@ -326,6 +358,13 @@ fn build_error(e: BuildError, grasp: &Grasp, options: &BuildOptions) -> Error {
             reason: "the origin is not strictly inside the convex hull of the primitive \
                      wrenches, so the linear program (eq. 14) is unbounded"
                 .to_owned(),
+            unresisted: Some(unresisted),
+        },
+        BuildError::NearBoundary { margin, unresisted } => Error::NotForceClosure {
+            reason: format!(
+                "the origin lies within {margin:.1e} of the boundary of the convex hull of the \
+                 primitive wrenches (in whitened units), too close to balance wrenches reliably"
+            ),
             unresisted: Some(unresisted),
         },
         BuildError::TooManyVertices(n) => Error::TooLarge(format!(
