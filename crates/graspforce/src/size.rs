@@ -10,6 +10,10 @@
 
 use crate::grasp::Grasp;
 
+/// The most primitive wrenches `K = m n` the offline phase takes (ten contacts with 64
+/// sides are 640).
+pub const MAX_WRENCHES: usize = 4096;
+
 /// Cone sides of the pilot build.
 pub const PILOT_SIDES: usize = 6;
 /// Exponent of `L ∝ n^GROWTH`.

@@ -55,11 +55,18 @@ pub fn named(name: &str) -> Result<Vec<WrenchSample>> {
 
 /// Reads a wrench stream with header `t,fx,fy,fz,tx,ty,tz`.
 pub fn read_csv(path: &Path) -> Result<Vec<WrenchSample>> {
-    let file = std::fs::File::open(path).map_err(|source| Error::Io {
+    let io = |source| Error::Io {
         path: path.to_owned(),
         action: "cannot read the wrench file",
         source,
-    })?;
+    };
+    if path.is_dir() {
+        return Err(io(std::io::Error::new(
+            std::io::ErrorKind::IsADirectory,
+            "it is a directory; give a CSV file",
+        )));
+    }
+    let file = std::fs::File::open(path).map_err(io)?;
     parse_csv(file, &path.display().to_string())
 }
 
