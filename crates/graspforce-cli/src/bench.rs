@@ -5,9 +5,11 @@ use crate::{Failure, WrenchSource};
 use graspforce::baseline::{AllVertices, PaperWalk, Simplex};
 use graspforce::timing::{self, Budget, Timing, Workload};
 use graspforce::{ForceTable, Grasp, Solution, Solver, Vec6};
+use indicatif::{ProgressBar, ProgressStyle};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use serde_json::{Value, json};
+use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::Duration;
 
@@ -29,6 +31,21 @@ pub struct Args {
     /// Random wrenches for the cold-start measurement.
     #[arg(long, default_value_t = 1000, value_name = "N")]
     cold: usize,
+    /// No progress indicator.
+    #[arg(long, short)]
+    quiet: bool,
+}
+
+/// A progress bar over the grasps measured, on standard error when it is a terminal.
+fn progress(len: usize, quiet: bool) -> ProgressBar {
+    if quiet || !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let style = ProgressStyle::with_template("{spinner} bench {pos}/{len} [{elapsed}] {msg}")
+        .expect("a valid template");
+    let bar = ProgressBar::new(len as u64).with_style(style);
+    bar.enable_steady_tick(Duration::from_millis(200));
+    bar
 }
 
 /// Everything measured for one grasp.
@@ -64,13 +81,20 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         Some(list) => list.iter().map(|&n| grasp.with_sides(n)).collect(),
         None => vec![grasp],
     };
+    let bar = progress(grasps.len(), args.quiet);
     let mut rows = Vec::new();
     for g in &grasps {
+        bar.set_message(format!(
+            "timing the grasp with {} cone sides",
+            g.friction_sides
+        ));
         rows.push(
             measure(g, &wrenches, args.cold, &budget)
                 .map_err(|e| Failure::about(&args.grasp, e))?,
         );
+        bar.inc(1);
     }
+    bar.finish_and_clear();
     let machine = machine();
     if args.json {
         let v = if sizes.is_some() {

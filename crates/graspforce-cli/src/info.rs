@@ -2,7 +2,7 @@
 
 use crate::Failure;
 use crate::offline::BuildArgs;
-use graspforce::{Error, ForceTable, Grasp};
+use graspforce::{Error, ForceTable, Grasp, Quality};
 
 use serde_json::{Value, json};
 use std::collections::BTreeMap;
@@ -70,6 +70,7 @@ struct Summary {
     unmatched: usize,
     offline_ms: f64,
     bytes: usize,
+    quality: Quality,
 }
 
 impl Summary {
@@ -90,6 +91,7 @@ impl Summary {
             unmatched: p.unmatched_faces + p.unmatched_ridges,
             offline_ms: t.offline_time().as_secs_f64() * 1e3,
             bytes: t.heap_bytes(),
+            quality: Quality::of(t),
         }
     }
 
@@ -116,6 +118,9 @@ impl Summary {
             "bases": self.bases,
             "unmatched_faces": self.unmatched,
             "table_bytes": self.bytes,
+            "epsilon": self.quality.epsilon,
+            "epsilon_torque_scale": self.quality.torque_scale,
+            "hardest_external_wrench": self.quality.hardest_external_wrench,
         })
     }
 
@@ -131,6 +136,23 @@ impl Summary {
             ("friction cone sides", self.sides.to_string()),
             ("primitive wrenches", self.wrenches.to_string()),
             ("force closure", "yes".to_owned()),
+            (
+                "quality (epsilon)",
+                format!(
+                    "{:.4} (Ferrari-Canny: distance from the origin to the nearest facet of \
+                     the wrench hull, moments divided by {:.4}, the farthest contact)",
+                    self.quality.epsilon, self.quality.torque_scale
+                ),
+            ),
+            ("hardest to resist", {
+                let w = self.quality.hardest_external_wrench;
+                let v = |a: &[f64]| a.iter().map(|x| format!("{x:.3}")).collect::<Vec<_>>();
+                format!(
+                    "an external force [{}] with moment [{}] (unit scaled norm)",
+                    v(&w[..3]).join(", "),
+                    v(&w[3..]).join(", ")
+                )
+            }),
             (
                 "vertices",
                 format!(

@@ -5,8 +5,10 @@
 
 mod bench;
 mod build;
+mod figure;
 mod info;
 mod offline;
+mod plot;
 mod solve;
 
 use clap::{Parser, Subcommand};
@@ -33,6 +35,8 @@ enum Command {
     Solve(solve::Args),
     /// Build the offline table of a grasp and write it to a file for `solve --table`.
     Build(build::Args),
+    /// Plot contact forces over time, or the grasp in three views (SVG or PNG).
+    Plot(plot::Args),
     /// Time every online method per instant (the paper's Table I), the cold start and the
     /// offline phase.
     Bench(bench::Args),
@@ -85,6 +89,7 @@ fn main() -> ExitCode {
         Command::Solve(args) => solve::run(args),
         Command::Bench(args) => bench::run(args),
         Command::Build(args) => build::run(args),
+        Command::Plot(args) => plot::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

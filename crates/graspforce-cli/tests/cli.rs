@@ -406,3 +406,102 @@ fn bench_times_qhull_on_the_same_wrenches() {
     assert!(offline["qhull_median_ms"].as_f64().unwrap() > 0.0);
     assert!(offline["qhull_over_ours"].as_f64().unwrap() > 0.0);
 }
+
+#[test]
+fn plot_writes_svg_and_png_figures() {
+    let a = example("teapot_a.toml");
+    let svg = scratch("forces.svg");
+    let png = scratch("forces.png");
+    let view = scratch("view.png");
+    let view_svg = scratch("view.svg");
+    for (args, path) in [
+        (
+            vec!["plot", a.to_str().unwrap(), "--trajectory", "teapot", "-o"],
+            &svg,
+        ),
+        (
+            vec!["plot", a.to_str().unwrap(), "--trajectory", "teapot", "-o"],
+            &png,
+        ),
+        (
+            vec![
+                "plot",
+                a.to_str().unwrap(),
+                "--view",
+                "--trajectory",
+                "teapot",
+                "--at",
+                "2.0",
+                "-o",
+            ],
+            &view,
+        ),
+        (vec!["plot", a.to_str().unwrap(), "--view", "-o"], &view_svg),
+    ] {
+        let mut args = args.clone();
+        args.push(path.to_str().unwrap());
+        let out = run(&args);
+        assert!(out.status.success(), "{args:?}: {}", text(&out.stderr));
+    }
+    let s = std::fs::read_to_string(&svg).unwrap();
+    assert!(s.starts_with("<svg") && s.trim_end().ends_with("</svg>"));
+    for words in [
+        "normal force",
+        "friction limit",
+        "sigma",
+        "contact 1",
+        "time [s]",
+        "f_n [N]",
+    ] {
+        assert!(s.contains(words), "{words} missing from the SVG");
+    }
+    assert!(
+        s.contains("vertex changes (34 times)"),
+        "the walk changes vertex 34 times on (a)"
+    );
+    let v = std::fs::read_to_string(&view_svg).unwrap();
+    for words in ["front view", "top view", "side view", "x [mm]"] {
+        assert!(v.contains(words), "{words} missing from the view");
+    }
+    for p in [&png, &view] {
+        let bytes = std::fs::read(p).unwrap();
+        assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{}", p.display());
+        assert!(bytes.len() > 20_000, "{} looks empty", p.display());
+    }
+}
+
+#[test]
+fn plot_usage_errors_exit_with_2() {
+    let a = example("teapot_a.toml");
+    let a = a.to_str().unwrap();
+    let out = run(&["plot", a, "--trajectory", "teapot", "-o", "forces.jpg"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains(".svg or .png"));
+    let out = run(&["plot", a, "-o", "forces.svg"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("--trajectory"));
+    let out = run(&["plot", a, "--at", "1.0", "-o", "v.svg"]);
+    assert_eq!(out.status.code(), Some(2));
+    let out = run(&[
+        "plot",
+        a,
+        "--trajectory",
+        "teapot",
+        "-o",
+        "/no/such/folder/f.svg",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(text(&out.stderr).contains("does not exist"));
+}
+
+#[test]
+fn info_reports_grasp_quality() {
+    let out = run(&["info", example("teapot_a.toml").to_str().unwrap(), "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let eps = v["epsilon"].as_f64().unwrap();
+    assert!(eps > 0.0 && eps.is_finite());
+    assert!(v["epsilon_torque_scale"].as_f64().unwrap() > 60.0);
+    assert_eq!(v["hardest_external_wrench"].as_array().unwrap().len(), 6);
+    let out = run(&["info", example("teapot_a.toml").to_str().unwrap()]);
+    assert!(text(&out.stdout).contains("Ferrari-Canny"));
+}

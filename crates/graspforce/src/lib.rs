@@ -1,4 +1,96 @@
-//! graspforce: optimal contact forces for multifingered grasps.
+//! # graspforce: optimal contact forces for multifingered grasps, at control rate
+//!
+//! A hand holding an object must, at every control tick, choose contact forces that
+//! balance the external wrench, stay inside every friction cone, and are as small as
+//! possible: the least `sigma = Σ_i f_in / f_i^U` (paper eq. 3). With each friction cone
+//! replaced by an `n`-sided pyramid, this is a linear program whose feasible region, the
+//! polar polytope `{u : w_k·u <= 1}` of the primitive wrenches `w_k` (eq. 12), is fixed by
+//! the grasp. graspforce follows the two-phase method of *A Fast Procedure for Optimizing
+//! Dynamic Force Distribution in Multifingered Grasping*:
+//!
+//! - **Offline**, once per grasp ([`ForceTable::build`]): every vertex of the polar
+//!   polytope, its neighbours, and a split of each facet into simplicial bases;
+//! - **Online**, every tick ([`Solver::solve`]): from the previous answer, step to a better
+//!   basis until none is better (each step one table look-up), and read off the forces.
+//!
+//! The online step allocates nothing and answers exactly: every contact force inside its
+//! linearized cone, the wrench balanced, sigma equal to the LP optimum, with a
+//! [`Certificate`] a caller can check.
+//!
+//! ## In a control loop
+//!
+//! ```
+//! use graspforce::{ForceTable, Grasp, Solution, Solver};
+//!
+//! // A square prism held by four fingers; lengths in mm, forces in N.
+//! let grasp = Grasp::from_toml_str(
+//!     r#"
+//!     friction_sides = 8
+//!     [[contacts]]
+//!     position = [30.0, 0.0, 0.0]
+//!     normal = [-1.0, 0.0, 0.0]
+//!     friction = 0.5
+//!     max_force = 10.0
+//!     [[contacts]]
+//!     position = [-30.0, 0.0, 0.0]
+//!     normal = [1.0, 0.0, 0.0]
+//!     friction = 0.5
+//!     max_force = 10.0
+//!     [[contacts]]
+//!     position = [0.0, 30.0, 0.0]
+//!     normal = [0.0, -1.0, 0.0]
+//!     friction = 0.5
+//!     max_force = 10.0
+//!     [[contacts]]
+//!     position = [0.0, -30.0, 0.0]
+//!     normal = [0.0, 1.0, 0.0]
+//!     friction = 0.5
+//!     max_force = 10.0
+//!     "#,
+//!     "prism",
+//! )?;
+//!
+//! // Offline, once: the table (milliseconds for grasps like this one).
+//! let table = ForceTable::build(&grasp)?;
+//!
+//! // Before the loop: a solver (it keeps the warm start) and an answer buffer.
+//! let mut solver = Solver::new(&table);
+//! let mut answer = Solution::new(&table);
+//!
+//! for tick in 0..1000 {
+//!     let t = tick as f64 * 0.001;
+//!     // The external wrench on the object at this tick: gravity on 0.3 kg, and a
+//!     // slowly turning moment. Order: [fx, fy, fz, tx, ty, tz].
+//!     let w_ext = [0.0, 0.0, -2.94, 10.0 * t.sin(), 10.0 * t.cos(), 0.0];
+//!     // Online: no allocation, a few tens of nanoseconds when the wrench moves slowly.
+//!     solver.solve(&w_ext, &mut answer)?;
+//!     for (i, f) in answer.forces.iter().enumerate() {
+//!         // Command contact i with f.object ([fx, fy, fz]) or f.local ([f_n, f_o, f_t]).
+//!         assert!(f.local[0] >= -1e-9, "contact {i} pushes");
+//!     }
+//! }
+//!
+//! // Each answer carries the evidence that it is optimal.
+//! let w_ext = [0.0, 0.0, -2.94, 0.0, 0.0, 0.0];
+//! solver.solve(&w_ext, &mut answer)?;
+//! let certificate = graspforce::Certificate::of(&table, &w_ext, &answer).unwrap();
+//! assert!(certificate.holds(1e-9));
+//! # Ok::<(), graspforce::Error>(())
+//! ```
+//!
+//! A table can be saved with [`ForceTable::save`] and loaded with [`ForceTable::load`],
+//! so a controller need not run the offline phase at start-up. A non-finite wrench (a
+//! glitched sensor sample) is an error value, and the solver keeps its warm start.
+//!
+//! ## Rooms
+//!
+//! - [`grasp`]: contacts, tangent frames, primitive wrenches (eq. 1–9);
+//! - [`polytope`]: the offline search (knows wrenches, not contacts);
+//! - [`table`]: the offline product that the online methods read;
+//! - [`online`]: the exact walk; [`baseline`]: the methods it is compared with;
+//! - [`certificate`], [`quality`], [`trajectory`], [`table_file`], [`timing`].
+
+#![warn(missing_docs)]
 
 pub mod baseline;
 pub mod certificate;
@@ -9,6 +101,7 @@ pub mod grasp;
 pub mod linalg;
 pub mod online;
 pub mod polytope;
+pub mod quality;
 pub mod size;
 pub mod solution;
 pub mod table;
@@ -22,6 +115,7 @@ pub use error::{Error, Result};
 pub use grasp::{Contact, ContactSpec, Grasp, GraspSpec, PrimitiveWrenches};
 pub use linalg::Vec6;
 pub use online::Solver;
+pub use quality::Quality;
 pub use solution::{ContactForce, Method, MethodKind, Solution};
 pub use table::{BuildOptions, ForceTable};
 pub use trajectory::WrenchSample;

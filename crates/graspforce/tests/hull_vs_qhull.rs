@@ -115,3 +115,59 @@ fn symmetric_grasps_match_qhull() {
         compare(name, &spec);
     }
 }
+
+/// The Ferrari–Canny epsilon by qhull: the least distance from the origin to a facet of
+/// the hull of the wrenches with moments divided by the farthest contact's distance,
+/// both computed here.
+fn qhull_epsilon(spec: &GraspSpec) -> f64 {
+    let rho = spec
+        .contacts
+        .iter()
+        .map(|c| c.position.iter().map(|x| x * x).sum::<f64>().sqrt())
+        .fold(0.0, f64::max);
+    let pts: Vec<Vec<f64>> = independent_wrenches(spec)
+        .iter()
+        .map(|w| vec![w[0], w[1], w[2], w[3] / rho, w[4] / rho, w[5] / rho])
+        .collect();
+    let qh = qhull::Qh::builder()
+        .compute(true)
+        .build_from_iter(pts)
+        .expect("qhull computes the hull");
+    // Unit normals, the origin inside: each facet is n·x + offset = 0 with offset < 0.
+    qh.facets()
+        .map(|f| -f.offset())
+        .fold(f64::INFINITY, f64::min)
+}
+
+#[test]
+fn epsilon_equals_the_least_facet_distance_from_qhull() {
+    let mut specs = vec![
+        ("grasp (a)".to_owned(), paper_a().to_spec()),
+        ("grasp (b)".to_owned(), paper_b().to_spec()),
+    ];
+    specs.extend(
+        random_grasps(6, 77)
+            .into_iter()
+            .enumerate()
+            .map(|(i, s)| (format!("random {i}"), s)),
+    );
+    for (name, spec) in specs {
+        let table = ForceTable::build(&Grasp::from_spec(&spec, &name).unwrap()).unwrap();
+        let q = graspforce::Quality::of(&table);
+        let want = qhull_epsilon(&spec);
+        assert!(
+            (q.epsilon - want).abs() <= 1e-9 * want,
+            "{name}: epsilon {} but qhull's nearest facet is at {want}",
+            q.epsilon
+        );
+        // The hardest wrench to resist needs sigma = 1/epsilon per unit of it.
+        let mut solver = graspforce::Solver::new(&table);
+        let mut sol = graspforce::Solution::new(&table);
+        solver.solve(&q.hardest_external_wrench, &mut sol).unwrap();
+        assert!(
+            (sol.sigma * q.epsilon - 1.0).abs() < 1e-9,
+            "{name}: sigma {}",
+            sol.sigma
+        );
+    }
+}

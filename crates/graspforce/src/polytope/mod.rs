@@ -5,7 +5,7 @@
 //! their facets share a ridge (the shared wrenches span a 5-dimensional space). We find
 //! them by pivoting: from a vertex, the ratio test along each edge of `W_c^*` gives the
 //! neighbour across that ridge — gift wrapping in the dual, with the ridges of degenerate
-//! facets read off their lexicographic triangulation ([`triangulate`]). The same
+//! facets read off their lexicographic triangulation (module `triangulate`). The same
 //! triangulation provides the simplicial *bases* that the exact online walk uses.
 //!
 //! This room knows wrenches, not contacts.
