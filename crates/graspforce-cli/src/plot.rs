@@ -172,14 +172,15 @@ fn write(
         plotters::drawing::DrawingArea<plotters::prelude::BitMapBackend, plotters::coord::Shift>,
     ) -> Result<(), String>,
 ) -> Result<(), Failure> {
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        if !dir.is_dir() {
-            return Err(Failure(format!(
-                "{}: cannot write the figure: the folder {} does not exist",
-                path.display(),
-                dir.display()
-            )));
-        }
+    if let Some(dir) = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty() && !d.is_dir())
+    {
+        return Err(Failure(format!(
+            "{}: cannot write the figure: the folder {} does not exist",
+            path.display(),
+            dir.display()
+        )));
     }
     figure::draw(path, size, svg, png).map_err(|e| Failure(format!("{}: {e}", path.display())))
 }

@@ -387,8 +387,8 @@ tangent = [0.0, 0.0, 3.0]
         // n = o × t for both.
         for c in &g.contacts {
             let n = cross3(&c.tangent, &c.bitangent);
-            for a in 0..3 {
-                assert!((n[a] - c.normal[a]).abs() < 1e-15);
+            for (x, y) in n.iter().zip(&c.normal) {
+                assert!((x - y).abs() < 1e-15);
             }
         }
     }
