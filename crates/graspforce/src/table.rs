@@ -378,12 +378,6 @@ fn build_error(e: BuildError, grasp: &Grasp, options: &BuildOptions) -> Error {
     }
 }
 
-/// `D_{i,l} = S_i C_{i,l}` with `C_l = I_{l,1} W_{l,1}^+` (Section IV-C, step 3).
-///
-/// `W_{l,1}` has full row rank, so `W_{l,1}^+ w` is the least-norm `λ` with
-/// `W_{l,1} λ = w`; that set does not change under the whitening `Φ`, so we form the
-/// pseudo-inverse in whitened coordinates, `W^+ = W'ᵀ (W' W'ᵀ)^{-1} Φ`, where it is well
-/// conditioned.
 /// The lower triangular `L` with `L Lᵀ = g` for a symmetric positive definite `g`.
 fn cholesky6(g: &[[f64; 6]; 6]) -> Option<[[f64; 6]; 6]> {
     let mut l = [[0.0; 6]; 6];
@@ -417,6 +411,12 @@ fn cholesky_solve6(l: &[[f64; 6]; 6], b: &Vec6) -> Vec6 {
     x
 }
 
+/// `D_{i,l} = S_i C_{i,l}` with `C_l = I_{l,1} W_{l,1}^+` (Section IV-C, step 3).
+///
+/// `W_{l,1}` has full row rank, so `W_{l,1}^+ w` is the least-norm `λ` with
+/// `W_{l,1} λ = w`; that set does not change under the whitening `Φ`, so we form the
+/// pseudo-inverse in whitened coordinates, `W^+ = W'ᵀ (W' W'ᵀ)^{-1} Φ`, where it is well
+/// conditioned: row `k` is `w'_kᵀ P` with `P = (W' W'ᵀ)^{-1} Φ`, formed once per vertex.
 fn force_maps(grasp: &Grasp, pw: &PrimitiveWrenches, p: &Polytope) -> Result<Vec<ForceMap>> {
     let m = grasp.contacts.len();
     let mut out = vec![[[0.0; 6]; 3]; p.len() * m];
@@ -451,13 +451,22 @@ fn force_maps(grasp: &Grasp, pw: &PrimitiveWrenches, p: &Polytope) -> Result<Vec
         let chol = cholesky6(&gram).ok_or_else(|| {
             Error::Numerical(format!("vertex {l}: W W^T is not positive definite"))
         })?;
+        // P = (W'W'ᵀ)^{-1} Φ, column by column.
+        let mut pinv = [[0.0; 6]; 6];
+        for c in 0..6 {
+            let x = cholesky_solve6(&chol, &p.whitening.map(|row| row[c]));
+            for (row, xr) in pinv.iter_mut().zip(x) {
+                row[c] = xr;
+            }
+        }
         for &k in inc {
             let k = k as usize;
-            // Row k of W^+: w'_kᵀ (W'W'ᵀ)^{-1} Φ.
-            let a = cholesky_solve6(&chol, &p.internal[k]);
+            // Row k of W^+: w'_kᵀ P.
             let mut row = [0.0; 6];
-            for (c, x) in row.iter_mut().enumerate() {
-                *x = (0..6).map(|r| a[r] * p.whitening[r][c]).sum();
+            for (&wr, prow) in p.internal[k].iter().zip(&pinv) {
+                for (x, &y) in row.iter_mut().zip(prow) {
+                    *x += wr * y;
+                }
             }
             add(k, &row);
         }
