@@ -31,8 +31,8 @@ impl Columns {
 
     /// The ratio test along an edge `d = −row`: stores the rates `r_k = w_k·d` in `rate`
     /// and returns the step `min s_k / r_k` over wrenches that block, those with
-    /// `r_k weight_k > threshold` (`weight` is 0 for wrenches already tight), or infinity
-    /// when none does.
+    /// `r_k weight_k > threshold` (`weight` is 0 for wrenches already tight), with a
+    /// wrench that attains it; or infinity when none blocks.
     pub(super) fn ratio_test(
         &self,
         row: &Vec6,
@@ -40,7 +40,7 @@ impl Columns {
         weight: &[f64],
         threshold: f64,
         rate: &mut [f64],
-    ) -> f64 {
+    ) -> (f64, usize) {
         self.dots(&row.map(|x| -x), rate);
         #[cfg(target_arch = "x86_64")]
         if self.wide {
@@ -98,16 +98,18 @@ fn dots_avx2(c: &[Vec<f64>; 6], v: &Vec6, out: &mut [f64]) {
 }
 
 #[inline(always)]
-fn min_step_portable(rate: &[f64], slack: &[f64], weight: &[f64], threshold: f64) -> f64 {
+fn min_step_portable(rate: &[f64], slack: &[f64], weight: &[f64], threshold: f64) -> (f64, usize) {
     let n = rate.len();
     let (slack, weight) = (&slack[..n], &weight[..n]);
-    // Four running minima, written as selects so that the loop vectorizes.
+    // Four running minima and where they were attained, written as selects so that the
+    // loop vectorizes.
     let mut lanes = [f64::INFINITY; 4];
+    let mut at = [0usize; 4];
     let chunks = rate
         .chunks_exact(4)
         .zip(slack.chunks_exact(4))
         .zip(weight.chunks_exact(4));
-    for ((r4, s4), w4) in chunks {
+    for (j, ((r4, s4), w4)) in chunks.enumerate() {
         for i in 0..4 {
             let s = if s4[i] > 0.0 { s4[i] } else { 0.0 };
             let t = if r4[i] * w4[i] > threshold {
@@ -115,20 +117,31 @@ fn min_step_portable(rate: &[f64], slack: &[f64], weight: &[f64], threshold: f64
             } else {
                 f64::INFINITY
             };
-            lanes[i] = if t < lanes[i] { t } else { lanes[i] };
+            let less = t < lanes[i];
+            lanes[i] = if less { t } else { lanes[i] };
+            at[i] = if less { 4 * j + i } else { at[i] };
         }
     }
     for k in n - n % 4..n {
         if rate[k] * weight[k] > threshold {
-            lanes[0] = lanes[0].min(slack[k].max(0.0) / rate[k]);
+            let t = slack[k].max(0.0) / rate[k];
+            if t < lanes[0] {
+                (lanes[0], at[0]) = (t, k);
+            }
         }
     }
-    lanes.iter().copied().fold(f64::INFINITY, f64::min)
+    let mut best = (lanes[0], at[0]);
+    for i in 1..4 {
+        if lanes[i] < best.0 {
+            best = (lanes[i], at[i]);
+        }
+    }
+    best
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn min_step_avx2(rate: &[f64], slack: &[f64], weight: &[f64], threshold: f64) -> f64 {
+fn min_step_avx2(rate: &[f64], slack: &[f64], weight: &[f64], threshold: f64) -> (f64, usize) {
     min_step_portable(rate, slack, weight, threshold)
 }
 
@@ -257,7 +270,8 @@ mod tests {
         let weight = vec![1.0; 37];
         let run = |cols: &Columns| {
             let mut rate = vec![0.0; 37];
-            let t = cols.ratio_test(&v, &slack, &weight, 1e-10, &mut rate);
+            let (t, at) = cols.ratio_test(&v, &slack, &weight, 1e-10, &mut rate);
+            assert_eq!(slack[at].max(0.0) / rate[at], t);
             let mut tight = Vec::new();
             let worst = cols.tight(&slack, &rate, t, 1e-9, &mut tight);
             (rate, t, tight, worst)

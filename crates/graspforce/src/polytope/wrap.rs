@@ -214,12 +214,7 @@ impl<'a> Wrap<'a> {
     /// basis that reached it (`self.next`).
     fn facet_found(&mut self, u: Vec6) -> Result<u32, BuildError> {
         let key = set_key(&self.scratch);
-        if let Some(&id) = self.facet_map.get(&key) {
-            if !key_is_exact(&self.scratch) && self.incidence.row(id as usize) != self.scratch {
-                return Err(BuildError::Numerical(
-                    "two incidence sets share a fingerprint".into(),
-                ));
-            }
+        if let Some(id) = self.known(key)? {
             return Ok(id);
         }
         if self.vertices.len() >= self.limits.max_vertices {
@@ -252,6 +247,19 @@ impl<'a> Wrap<'a> {
             self.entry_bases.insert(id, self.next);
         }
         Ok(id)
+    }
+
+    /// The vertex whose incidence set is in `self.scratch` (of key `key`), if found.
+    fn known(&self, key: u128) -> Result<Option<u32>, BuildError> {
+        let Some(&id) = self.facet_map.get(&key) else {
+            return Ok(None);
+        };
+        if !key_is_exact(&self.scratch) && self.incidence.row(id as usize) != self.scratch {
+            return Err(BuildError::Numerical(
+                "two incidence sets share a fingerprint".into(),
+            ));
+        }
+        Ok(Some(id))
     }
 
     fn run(&mut self, progress: &mut dyn FnMut(Progress)) -> Result<(), Failure> {
@@ -429,7 +437,7 @@ impl<'a> Wrap<'a> {
         let rn = norm6(&row);
         // Along d = −row, w_k·d = −row·w_k: wrench k blocks when that rate is positive.
         let stamp = f as u32 + 1;
-        let t = self.columns.ratio_test(
+        let (t, first) = self.columns.ratio_test(
             &row,
             &self.slack,
             &self.weight,
@@ -438,6 +446,14 @@ impl<'a> Wrap<'a> {
         );
         if t == f64::INFINITY {
             return Err(Failure::Recession(row.map(|x| -x / rn)));
+        }
+        // Most edges lead to a simplicial vertex found already: the basis with `first`
+        // pivoted in is then that vertex's incidence set, and its point is the vertex.
+        let mut pivoted = self.bases[basis as usize].members;
+        pivoted[slot] = first as u32;
+        pivoted.sort_unstable();
+        if let Some(&g) = self.facet_map.get(&set_key(&pivoted)) {
+            return Ok((g, first as u32));
         }
         // The neighbour's incidence set, and the wrench that enters its first basis: the
         // newly tight one with the largest rate (the best-conditioned pivot).
@@ -454,6 +470,9 @@ impl<'a> Wrap<'a> {
                 BuildError::Numerical("a ratio test found no entering wrench".into()).into(),
             );
         };
+        if let Some(g) = self.known(set_key(&self.scratch))? {
+            return Ok((g, k as u32));
+        }
         let b = &self.bases[basis as usize];
         let alpha = mat_vec6(&b.inverse, &self.w[k]);
         let ok = Factored::pivot_from(
