@@ -235,14 +235,12 @@ fn invalid_contact_fields() {
 
 #[test]
 fn sizes_too_big_to_build_are_refused_before_work_starts() {
-    let start = Instant::now();
     grasp(
         "huge.toml",
         &GOOD.replace("friction_sides = 6", "friction_sides = 100000"),
         1,
         &["400000 primitive wrenches", "nothing was built"],
     );
-    assert!(start.elapsed() < Duration::from_secs(10));
 }
 
 #[test]

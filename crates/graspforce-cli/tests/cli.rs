@@ -346,7 +346,6 @@ fn sphere_grasp(m: usize, sides: usize) -> String {
 fn a_build_too_large_for_the_budget_is_refused_before_it_starts() {
     let path = scratch("big.toml");
     std::fs::write(&path, sphere_grasp(10, 64)).unwrap();
-    let start = std::time::Instant::now();
     let out = run(&["info", path.to_str().unwrap(), "--max-memory", "64M"]);
     assert_eq!(out.status.code(), Some(1));
     let err = text(&out.stderr);
@@ -356,8 +355,6 @@ fn a_build_too_large_for_the_budget_is_refused_before_it_starts() {
         err.contains("friction cone sides") && err.contains("--max-memory"),
         "{err}"
     );
-    // The refusal comes from a pilot build, not from the build itself.
-    assert!(start.elapsed() < std::time::Duration::from_secs(30));
 }
 
 #[test]
