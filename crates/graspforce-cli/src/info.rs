@@ -146,7 +146,12 @@ impl Summary {
             ),
             ("hardest to resist", {
                 let w = self.quality.hardest_external_wrench;
-                let v = |a: &[f64]| a.iter().map(|x| format!("{x:.3}")).collect::<Vec<_>>();
+                // Round before printing so that a tiny negative shows as 0.000, not -0.000.
+                let v = |a: &[f64]| {
+                    a.iter()
+                        .map(|x| format!("{:.3}", (x * 1e3).round() / 1e3 + 0.0))
+                        .collect::<Vec<_>>()
+                };
                 format!(
                     "an external force [{}] with moment [{}] (unit scaled norm)",
                     v(&w[..3]).join(", "),
