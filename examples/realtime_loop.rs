@@ -28,7 +28,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let table = ForceTable::build(&grasp)?;
     println!(
         "{}: {} vertices, {} bases, offline phase {:.1} ms",
-        path.display(),
+        path.canonicalize().unwrap_or(path.clone()).display(),
         table.vertices().len(),
         table.bases().len(),
         table.offline_time().as_secs_f64() * 1e3
