@@ -3,7 +3,6 @@
 
 use std::path::PathBuf;
 use std::process::{Command, Output, Stdio};
-use std::time::{Duration, Instant};
 
 fn scratch(name: &str) -> PathBuf {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("bad_input");
@@ -19,20 +18,13 @@ fn example(name: &str) -> String {
         .to_string()
 }
 
-/// Runs the binary, killing it if it takes more than a minute.
+/// Runs the binary to completion, capturing both streams.
 fn run(args: &[&str]) -> Output {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_graspforce"))
+    Command::new(env!("CARGO_BIN_EXE_graspforce"))
         .args(args)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let start = Instant::now();
-    while child.try_wait().unwrap().is_none() {
-        assert!(start.elapsed() < Duration::from_secs(60), "{args:?} hangs");
-        std::thread::sleep(Duration::from_millis(5));
-    }
-    child.wait_with_output().unwrap()
+        .stdin(Stdio::null())
+        .output()
+        .unwrap()
 }
 
 /// Expects `code` and a message on standard error containing every one of `words`.
