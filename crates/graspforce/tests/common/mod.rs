@@ -154,30 +154,7 @@ pub fn lp_closure_cost(spec: &GraspSpec, wrenches: &[W6]) -> Option<f64> {
 /// combination of them (with a bounded cost, which keeps away from the boundary).
 /// `None` when the LP solver could not decide.
 pub fn lp_force_closure(spec: &GraspSpec, wrenches: &[W6]) -> Option<bool> {
-    let s = oracle_scale(spec);
-    let mut closure = true;
-    for d in 0..12 {
-        let mut target = [0.0; 6];
-        target[d / 2] = if d % 2 == 0 { 1.0 } else { -1.0 };
-        let mut lp = Problem::new(OptimizationDirection::Minimize);
-        let lam: Vec<_> = wrenches
-            .iter()
-            .map(|_| lp.add_var(1.0, (0.0, f64::INFINITY)))
-            .collect();
-        for (r, &rhs) in target.iter().enumerate() {
-            lp.add_constraint(
-                lam.iter().zip(wrenches).map(|(&v, wk)| (v, wk[r] * s[r])),
-                ComparisonOp::Eq,
-                rhs,
-            );
-        }
-        match lp.solve_with(options()) {
-            Err(microlp::Error::Infeasible) => return Some(false),
-            Err(_) => return None,
-            Ok(outcome) => closure &= outcome.into_solution().ok()?.objective() < 1e6,
-        }
-    }
-    Some(closure)
+    lp_closure_cost(spec, wrenches).map(|cost| cost < 1e6)
 }
 
 /// Facets of conv{w_k} by qhull, each as its set of incident wrenches (merged by that set),
