@@ -5,7 +5,7 @@
 mod common;
 
 use common::*;
-use graspforce::{ForceTable, Grasp, GraspSpec};
+use graspforce::{ContactSpec, ForceTable, Grasp, GraspSpec};
 use std::collections::BTreeSet;
 
 fn compare(name: &str, spec: &GraspSpec) -> usize {
@@ -114,6 +114,56 @@ fn symmetric_grasps_match_qhull() {
     for (name, spec) in symmetric_grasps() {
         compare(name, &spec);
     }
+}
+
+/// Three contacts at the edge of force closure (LP closure cost about 1.4e4; a case
+/// property testing found): bases there are ill-conditioned, and inverses updated in
+/// product form drifted far enough to lose incident wrenches. The hull must still be
+/// qhull's, with every face matched.
+#[test]
+fn a_grasp_at_the_edge_of_force_closure_matches_qhull() {
+    let contact = |position, normal, friction| ContactSpec {
+        position,
+        normal,
+        friction,
+        max_force: 0.5,
+        tangent: None,
+    };
+    let spec = GraspSpec {
+        friction_sides: 8,
+        contacts: vec![
+            contact(
+                [
+                    0.012723666153508657,
+                    0.009043618724360967,
+                    0.0011627428255323949,
+                ],
+                [
+                    -0.5824737055393846,
+                    -0.766014330755985,
+                    -0.07428026187546051,
+                ],
+                0.3119382376778524,
+            ),
+            contact(
+                [
+                    -0.012723666153508657,
+                    -0.009043618724360967,
+                    -0.0011627428255323949,
+                ],
+                [0.5824737055393846, 0.766014330755985, 0.07428026187546051],
+                0.3119382376778524,
+            ),
+            contact(
+                [0.0, 0.0, 0.008734693977898202],
+                [-0.21708944388350318, 0.0, -1.0],
+                0.6723122029730281,
+            ),
+        ],
+    };
+    let cost = lp_closure_cost(&spec, &independent_wrenches(&spec)).unwrap();
+    assert!(cost > 1e3 && cost.is_finite(), "closure cost {cost}");
+    compare("edge of force closure", &spec);
 }
 
 /// The Ferrari–Canny epsilon by qhull: the least distance from the origin to a facet of

@@ -7,7 +7,8 @@ mod common;
 
 use common::*;
 use graspforce::{
-    Certificate, ForceTable, Grasp, GraspSpec, MethodKind, Solution, Solver, trajectory,
+    Certificate, ContactSpec, ForceTable, Grasp, GraspSpec, MethodKind, Solution, Solver,
+    trajectory,
 };
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
@@ -72,6 +73,152 @@ fn walk_is_exact_on_symmetric_grasps() {
         let ws = random_wrenches(&mut rng, 300, 10.0, grasp_length(&spec));
         check_walk(name, &spec, &ws);
     }
+}
+
+/// Three contacts at the edge of force closure (a case property testing found): a torque
+/// of 7.45 needs sigma = 386,595, with basis matrices of condition number about 3e6, and
+/// the forces must still balance the wrench to 1e-9 of it.
+#[test]
+fn walk_is_exact_on_a_grasp_at_the_edge_of_force_closure() {
+    let contact = |position, normal, friction, max_force| ContactSpec {
+        position,
+        normal,
+        friction,
+        max_force,
+        tangent: None,
+    };
+    let spec = GraspSpec {
+        friction_sides: 5,
+        contacts: vec![
+            contact(
+                [0.9957504362341051, 0.5702362530811315, 0.9620830005935271],
+                [-0.6649736249645578, -0.312077227076977, -0.6424901231688201],
+                1.263813036414944,
+                0.5,
+            ),
+            contact(
+                [-0.8286509329164671, 1.1821301193434135, 0.134042262098718],
+                [0.6233699193195598, -0.8153472163541813, -0.0924525849461567],
+                1.3050049343137804,
+                6.6548783081282545,
+            ),
+            contact(
+                [-0.5614914622868238, 0.7678926730227652, 0.7640106274477212],
+                [0.5104046769230335, -0.5951473643281339, -0.6261868822546673],
+                1.4118788688716861,
+                0.5,
+            ),
+        ],
+    };
+    let prim = independent_wrenches(&spec);
+    let cost = lp_closure_cost(&spec, &prim).unwrap();
+    assert!(cost > 1e5 && cost.is_finite(), "closure cost {cost}");
+    let mut rng = StdRng::seed_from_u64(33);
+    let mut ws = vec![[0.0, 0.0, 0.0, 0.0, -7.454869575686154, 0.0]];
+    ws.extend(random_wrenches(&mut rng, 300, 7.65, grasp_length(&spec)));
+    check_walk("edge of force closure", &spec, &ws);
+}
+
+/// Five contacts, two of them with nearly frictionless cones (mu = 0.01, twelve sides: a
+/// case property testing found). Their twelve wrenches each lie on a circle of relative
+/// radius 0.01, and facets through them are coplanar with further wrenches to a few
+/// parts in a billion, at the incidence tolerance.
+fn narrow_cones() -> GraspSpec {
+    let contact = |position, normal, friction, max_force| ContactSpec {
+        position,
+        normal,
+        friction,
+        max_force,
+        tangent: None,
+    };
+    GraspSpec {
+        friction_sides: 12,
+        contacts: vec![
+            contact(
+                [1.1633653722619055, 0.17865684241579663, -0.5688388064398403],
+                [
+                    -1.1062000949809965,
+                    0.13553535484101945,
+                    0.43513999795020913,
+                ],
+                1.1929702688456445,
+                16.4789270980961,
+            ),
+            contact(
+                [
+                    0.6566616106707623,
+                    -0.5493315307968861,
+                    -0.10859466385825174,
+                ],
+                [-0.8749204048997234, 0.8735675154431365, 0.12583446678907997],
+                0.3441745077221383,
+                16.46257449675323,
+            ),
+            contact(
+                [
+                    -0.2610215198434482,
+                    -0.8898658167526583,
+                    -0.17557391087757018,
+                ],
+                [0.13482243352810908, 0.6681975044613309, 0.18602233874407342],
+                0.035522165643720495,
+                13.039837281227973,
+            ),
+            contact([0.0, 0.0, 0.5], [0.0, 0.0, -1.0], 0.01, 0.5),
+            contact(
+                [
+                    0.04388800376259046,
+                    0.49730326884897197,
+                    -0.027627919173581168,
+                ],
+                [
+                    -0.08777600752518092,
+                    -0.9946065376979439,
+                    0.055255838347162335,
+                ],
+                0.01,
+                0.5,
+            ),
+        ],
+    }
+}
+
+/// On [`narrow_cones`] some faces of the polytope are left unmatched (see the ignored test
+/// below); where the walk meets one it takes the exact fallback, so every answer is
+/// still the LP's, inside the cones and in equilibrium.
+#[test]
+fn walk_is_exact_on_nearly_frictionless_contacts() {
+    let spec = narrow_cones();
+    let table = ForceTable::build(&Grasp::from_spec(&spec, "narrow cones").unwrap()).unwrap();
+    let prim = independent_wrenches(&spec);
+    let scale = oracle_scale(&spec);
+    let mut rng = StdRng::seed_from_u64(34);
+    let f = spec.contacts.iter().map(|c| c.max_force).sum::<f64>();
+    let mut solver = Solver::new(&table);
+    let mut sol = Solution::new(&table);
+    for w_ext in random_wrenches(&mut rng, 300, f, grasp_length(&spec)) {
+        solver.solve(&w_ext, &mut sol).unwrap();
+        let v = cone_violation(&spec, &sol);
+        assert!(v <= 1e-9, "a force leaves its cone by {v:e} of f_max");
+        let r = residual(&spec, &sol, &w_ext, &scale);
+        assert!(r <= 1e-9, "equilibrium residual {r:e}");
+        let want = lp_sigma(&spec, &prim, &w_ext.map(|x| -x));
+        assert!(
+            rel(sol.sigma, want) <= 1e-9,
+            "sigma {} vs LP {want}",
+            sol.sigma
+        );
+    }
+}
+
+#[test]
+#[ignore = "known limitation: the triangulation of degenerate facets through near-coincident \
+            wrenches (mu = 0.01) is not consistent across facets; 45 faces stay unmatched"]
+fn the_polytope_is_consistent_on_nearly_frictionless_contacts() {
+    let table =
+        ForceTable::build(&Grasp::from_spec(&narrow_cones(), "narrow cones").unwrap()).unwrap();
+    assert_eq!(table.polytope().unmatched_faces, 0);
+    assert_eq!(table.polytope().unmatched_ridges, 0);
 }
 
 #[test]

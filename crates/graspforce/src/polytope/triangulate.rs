@@ -22,6 +22,30 @@ pub(super) const BOUNDARY: u32 = u32::MAX;
 /// Product-form updates of an inverse before it is recomputed from its matrix.
 pub(super) const MAX_AGE: u8 = 8;
 
+/// The error growth ([`Wear::growth`]) past which an inverse is recomputed from its matrix
+/// instead of updated: below it, every inverse (and so every vertex, slack and the online
+/// `λ = M_B^{-1} w`) is within a decimal digit of a fresh one. Allowing more lets
+/// rounding on ill-conditioned bases (grasps near the edge of force closure) reach the
+/// incidence tolerance, and the polytope lose its consistency.
+pub(super) const MAX_GROWTH: f32 = 10.0;
+
+/// How far an inverse has drifted from its matrix through product-form updates.
+#[derive(Clone, Copy, Default)]
+pub(super) struct Wear {
+    /// Pivots since the inverse was last computed from the matrix.
+    pub age: u8,
+    /// A bound on how much those pivots amplified rounding errors: the product of
+    /// `max_i |α_i| / |α_slot|` over them (1 for a fresh inverse).
+    pub growth: f32,
+}
+
+impl Wear {
+    pub(super) const FRESH: Wear = Wear {
+        age: 0,
+        growth: 1.0,
+    };
+}
+
 /// A basis with its inverse `M_B^{-1}` (row `j` gives the `j`-th coordinate).
 #[derive(Clone, Copy)]
 pub(super) struct Factored {
@@ -29,8 +53,8 @@ pub(super) struct Factored {
     pub members: [u32; 6],
     /// `M_B^{-1}` in internal coordinates.
     pub inverse: Mat6,
-    /// Pivots since `inverse` was last computed from the matrix.
-    pub age: u8,
+    /// The updates behind `inverse`.
+    pub wear: Wear,
 }
 
 impl Factored {
@@ -40,13 +64,14 @@ impl Factored {
         Some(Factored {
             members,
             inverse: invert6(&from_columns(&cols), pivot_tol)?,
-            age: 0,
+            wear: Wear::FRESH,
         })
     }
 
     /// Writes into `out` the basis with `members[slot]` replaced by `k`, whose
     /// coordinates are `alpha`: a product-form update, or a fresh inverse when the update
-    /// has aged or its pivot is small. False when the new basis is singular.
+    /// has aged or its error growth would pass [`MAX_GROWTH`]. False when the new basis is
+    /// singular.
     pub(super) fn pivot_into(
         &self,
         slot: usize,
@@ -59,7 +84,7 @@ impl Factored {
         Factored::pivot_from(
             &self.members,
             &self.inverse,
-            self.age,
+            self.wear,
             slot,
             k,
             alpha,
@@ -74,7 +99,7 @@ impl Factored {
     pub(super) fn pivot_from(
         members: &[u32; 6],
         inverse: &Mat6,
-        age: u8,
+        wear: Wear,
         slot: usize,
         k: u32,
         alpha: &Vec6,
@@ -85,16 +110,20 @@ impl Factored {
         out.members = *members;
         out.members[slot] = k;
         let largest = alpha.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        if age < MAX_AGE && alpha[slot].abs() > 1e-3 * largest {
+        let growth = wear.growth * (largest / alpha[slot].abs()) as f32;
+        if wear.age < MAX_AGE && growth <= MAX_GROWTH {
             out.inverse = pivot_inverse(inverse, alpha, slot);
-            out.age = age + 1;
+            out.wear = Wear {
+                age: wear.age + 1,
+                growth,
+            };
         } else {
             let cols = out.members.map(|m| w[m as usize]);
             match invert6(&from_columns(&cols), pivot_tol) {
                 Some(inv) => out.inverse = inv,
                 None => return false,
             }
-            out.age = 0;
+            out.wear = Wear::FRESH;
         }
         out.sort(slot);
         true

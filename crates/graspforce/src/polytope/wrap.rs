@@ -12,7 +12,7 @@
 
 use super::scan::{Columns, key_is_exact, set_key};
 use super::start::{Start, first_vertex};
-use super::triangulate::{BOUNDARY, FacetTriangulation, Factored};
+use super::triangulate::{BOUNDARY, FacetTriangulation, Factored, Wear};
 use super::whiten::whitening;
 use super::{Basis, BuildError, Limits, NO_NEIGHBOUR, Polytope, Progress, Tolerances};
 use crate::csr::Csr;
@@ -136,8 +136,8 @@ struct Wrap<'a> {
     /// The basis that reached each degenerate vertex not yet split.
     entry_bases: FxHashMap<u32, Factored>,
     bases: Vec<Basis>,
-    /// Product-form updates behind each basis's inverse.
-    ages: Vec<u8>,
+    /// The product-form updates behind each basis's inverse.
+    wear: Vec<Wear>,
     /// `(first, count)` of each vertex's bases, which are contiguous in `bases`: a
     /// simplicial vertex's one basis is stored when the vertex is found, a degenerate
     /// vertex's when it is split.
@@ -146,6 +146,8 @@ struct Wrap<'a> {
     stamp: Vec<u32>,
     slack: Vec<f64>,
     rate: Vec<f64>,
+    /// K ones: the slacks `1 − w_k·u` are `tight(ones, w·u, 1)`.
+    ones: Vec<f64>,
     scratch: Vec<u32>,
     /// The basis a ratio test pivots to.
     next: Factored,
@@ -175,17 +177,18 @@ impl<'a> Wrap<'a> {
             face_map: FxHashMap::with_capacity_and_hasher(guess / 2, Default::default()),
             entry_bases: FxHashMap::default(),
             bases: Vec::with_capacity(2 * guess),
-            ages: Vec::with_capacity(2 * guess),
+            wear: Vec::with_capacity(2 * guess),
             facet_bases: Vec::with_capacity(guess),
             edges: Vec::with_capacity(4 * guess),
             stamp: vec![0; w.len()],
             slack: vec![0.0; w.len()],
             rate: vec![0.0; w.len()],
+            ones: vec![1.0; w.len()],
             scratch: Vec::new(),
             next: Factored {
                 members: [0; 6],
                 inverse: [[0.0; 6]; 6],
-                age: 0,
+                wear: Wear::FRESH,
             },
             triangulation: FacetTriangulation::default(),
             inconsistent: 0,
@@ -404,7 +407,7 @@ impl<'a> Wrap<'a> {
     }
 
     fn push_basis(&mut self, b: &Factored, neighbour: [u32; 6], facet: usize) {
-        self.ages.push(b.age);
+        self.wear.push(b.wear);
         self.bases.push(Basis {
             members: b.members,
             inverse: b.inverse,
@@ -478,7 +481,7 @@ impl<'a> Wrap<'a> {
         let ok = Factored::pivot_from(
             &b.members,
             &b.inverse,
-            self.ages[basis as usize],
+            self.wear[basis as usize],
             slot,
             k as u32,
             &alpha,
@@ -492,7 +495,40 @@ impl<'a> Wrap<'a> {
             ))
             .into());
         }
-        Ok((self.facet_found(self.next.vertex())?, k as u32))
+        // The incidence set of the vertex reached, from its own slacks: the slack update
+        // s_k − t r_k above picks the entering wrench, but it carries the rounding of a
+        // whole step, which near-coincident wrenches (narrow cones) and ill-conditioned
+        // bases (grasps near the edge of force closure) bring up to the tolerance.
+        let mut u = self.next.vertex();
+        self.incidence_at(&u);
+        if !self
+            .next
+            .members
+            .iter()
+            .all(|m| self.scratch.binary_search(m).is_ok())
+        {
+            // A member is tight at its basis's vertex by construction: the updated inverse
+            // has drifted. Recompute it, and the slacks.
+            self.next =
+                Factored::direct(self.next.members, self.w, self.tol.pivot).ok_or_else(|| {
+                    BuildError::Numerical(format!(
+                        "the basis reached by pivoting in {k} is singular"
+                    ))
+                })?;
+            u = self.next.vertex();
+            self.incidence_at(&u);
+        }
+        Ok((self.facet_found(u)?, k as u32))
+    }
+
+    /// The wrenches incident to the point `u` into `self.scratch` (`self.rate` is the
+    /// scratch space for the products `w_k·u`).
+    fn incidence_at(&mut self, u: &Vec6) {
+        self.columns.dots(u, &mut self.rate);
+        self.scratch.clear();
+        let ones = &self.ones[..];
+        self.columns
+            .tight(ones, &self.rate, 1.0, self.tol.incidence, &mut self.scratch);
     }
 
     /// After a step `t` (slacks `s_k − t r_k`): the incident wrenches into `self.scratch`,
