@@ -4,13 +4,16 @@
 //! from the boundary), and otherwise answers with sigma equal to the LP's, every force in
 //! its cone and the wrench balanced.
 //!
-//! 1000 cases by default; set `GRASPFORCE_PROPTEST_CASES` for more.
+//! 1000 cases from a fixed seed by default, so that a run is repeatable; set
+//! `GRASPFORCE_PROPTEST_CASES` for more and `GRASPFORCE_PROPTEST_SEED` to an integer, or
+//! to `random`, for other cases.
 
 mod common;
 
 use common::*;
 use graspforce::{ContactSpec, Error, ForceTable, Grasp, GraspSpec, Solution, Solver};
 use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
 
 fn cases() -> u32 {
     std::env::var("GRASPFORCE_PROPTEST_CASES")
@@ -18,6 +21,21 @@ fn cases() -> u32 {
         .and_then(|s| s.parse().ok())
         .unwrap_or(1000)
 }
+
+fn seed() -> RngSeed {
+    match std::env::var("GRASPFORCE_PROPTEST_SEED").as_deref() {
+        Err(_) => RngSeed::Fixed(20261213),
+        Ok("random") => RngSeed::Random,
+        Ok(n) => RngSeed::Fixed(
+            n.parse()
+                .expect("GRASPFORCE_PROPTEST_SEED is an integer or `random`"),
+        ),
+    }
+}
+
+/// Closure costs (see `lp_closure_cost`) up to this are comfortably force-closure: there
+/// the equilibrium must hold to 1e-9 of the wrench itself.
+const COMFORTABLE: f64 = 1e3;
 
 /// A unit vector from two angles.
 fn unit(theta: f64, phi: f64) -> [f64; 3] {
@@ -99,7 +117,7 @@ fn case() -> impl Strategy<Value = Case> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: cases(), max_shrink_iters: 200, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: cases(), rng_seed: seed(), max_shrink_iters: 200, ..ProptestConfig::default() })]
 
     #[test]
     fn answers_match_the_lp_or_the_grasp_is_refused(c in case()) {
@@ -109,7 +127,7 @@ proptest! {
         match ForceTable::build(&grasp) {
             Err(Error::NotForceClosure { .. }) => {
                 // Only a grasp the LP also finds at or near the boundary may be refused.
-                prop_assert!(cost.is_none_or(|s| s > 1e3), "refused, but the LP margin is {cost:?}");
+                prop_assert!(cost.is_none_or(|s| s > COMFORTABLE), "refused, but the LP margin is {cost:?}");
             }
             Err(e) => prop_assert!(false, "{e}"),
             Ok(table) => {
@@ -123,8 +141,12 @@ proptest! {
                     prop_assert!(!sol.fallback);
                     let v = cone_violation(&c.spec, &sol);
                     prop_assert!(v <= 1e-9, "a force leaves its cone by {v:e} of f_max");
-                    let r = residual(&c.spec, &sol, w_ext, &scale);
-                    prop_assert!(r <= 1e-9, "equilibrium residual {r:e}");
+                    let r = backward_residual(&c.spec, &sol, w_ext, &scale);
+                    prop_assert!(r <= 1e-9, "equilibrium backward error {r:e}");
+                    if cost.is_some_and(|s| s <= COMFORTABLE) {
+                        let r = residual(&c.spec, &sol, w_ext, &scale);
+                        prop_assert!(r <= 1e-9, "equilibrium residual {r:e}");
+                    }
                     let want = lp_sigma(&c.spec, &prim, &w_ext.map(|x| -x));
                     prop_assert!(rel(sol.sigma, want) <= 1e-9, "sigma {} vs LP {want}", sol.sigma);
                 }

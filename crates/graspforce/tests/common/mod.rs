@@ -363,6 +363,26 @@ pub fn residual(spec: &GraspSpec, sol: &Solution, w_ext: &W6, s: &W6) -> f64 {
     (num / den.max(1e-300)).sqrt()
 }
 
+/// The backward error of the equilibrium: `|Σ_i G_i f_i + w_ext|` relative to
+/// `|w_ext| + Σ_i |G_i f_i|` (each wrench measured in the oracle's scale `s`). On a grasp
+/// near the edge of force closure, forces far larger than a small `w_ext` balance it, and
+/// rounding in their sum is relative to them, not to `w_ext`; this measures that.
+pub fn backward_residual(spec: &GraspSpec, sol: &Solution, w_ext: &W6, s: &W6) -> f64 {
+    let norm = |w: &W6| (0..6).map(|i| (w[i] * s[i]).powi(2)).sum::<f64>().sqrt();
+    let mut total = *w_ext;
+    let mut size = norm(w_ext);
+    for (f, c) in sol.forces.iter().zip(&spec.contacts) {
+        let fo = Vector3::from(f.object);
+        let tau = Vector3::from(c.position).cross(&fo);
+        let wi = [fo.x, fo.y, fo.z, tau.x, tau.y, tau.z];
+        for (t, x) in total.iter_mut().zip(wi) {
+            *t += x;
+        }
+        size += norm(&wi);
+    }
+    norm(&total) / size.max(1e-300)
+}
+
 /// `|a - b| / max(|b|, tiny)`.
 pub fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs().max(1e-300)
