@@ -213,7 +213,7 @@ fn walk_is_exact_on_nearly_frictionless_contacts() {
 
 #[test]
 #[ignore = "known limitation: the triangulation of degenerate facets through near-coincident \
-            wrenches (mu = 0.01) is not consistent across facets; 45 faces stay unmatched"]
+            wrenches (mu = 0.01) is not consistent across facets; 61 faces stay unmatched"]
 fn the_polytope_is_consistent_on_nearly_frictionless_contacts() {
     let table =
         ForceTable::build(&Grasp::from_spec(&narrow_cones(), "narrow cones").unwrap()).unwrap();

@@ -397,10 +397,14 @@ impl<'a> Wrap<'a> {
         else {
             return false;
         };
-        debug_assert_eq!(
-            self.bases[basis as usize].neighbour[slot as usize],
-            NO_NEIGHBOUR
-        );
+        if self.bases[basis as usize].neighbour[slot as usize] != NO_NEIGHBOUR
+            || self.bases[first as usize].neighbour[other_slot] != NO_NEIGHBOUR
+        {
+            // Linked already: the facets on either side disagree about this face (a
+            // numerically degenerate grasp). It goes to the face map and, unmatched
+            // there, is counted in `unmatched_faces`.
+            return false;
+        }
         self.bases[basis as usize].neighbour[slot as usize] = first;
         self.bases[first as usize].neighbour[other_slot] = basis;
         true
