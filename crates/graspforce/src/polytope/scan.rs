@@ -51,7 +51,8 @@ impl Columns {
     }
 
     /// After a step `t`, slacks `s_k − t r_k`: pushes the `k` within `tol` of zero onto
-    /// `tight` and returns the least slack (at most 0).
+    /// `tight` and returns the least slack (at most 0) and the least `|s|` beyond `tol`
+    /// (how close the decision came for the wrenches left out).
     pub(super) fn tight(
         &self,
         slack: &[f64],
@@ -59,7 +60,7 @@ impl Columns {
         t: f64,
         tol: f64,
         tight: &mut Vec<u32>,
-    ) -> f64 {
+    ) -> (f64, f64) {
         #[cfg(target_arch = "x86_64")]
         if self.wide {
             // SAFETY: `wide` is set only when the CPU reports AVX2.
@@ -146,30 +147,42 @@ fn min_step_avx2(rate: &[f64], slack: &[f64], weight: &[f64], threshold: f64) ->
 }
 
 #[inline(always)]
-fn tight_portable(slack: &[f64], rate: &[f64], t: f64, tol: f64, tight: &mut Vec<u32>) -> f64 {
+fn tight_portable(
+    slack: &[f64],
+    rate: &[f64],
+    t: f64,
+    tol: f64,
+    tight: &mut Vec<u32>,
+) -> (f64, f64) {
     let rate = &rate[..slack.len()];
     if slack.len() < 64 {
         // Few wrenches: one plain pass.
-        let mut worst = 0.0f64;
+        let (mut worst, mut near) = (0.0f64, f64::INFINITY);
         for (k, (&s, &r)) in slack.iter().zip(rate).enumerate() {
             let s = s - t * r;
             worst = if s < worst { s } else { worst };
             if s.abs() <= tol {
                 tight.push(k as u32);
+            } else {
+                near = near.min(s.abs());
             }
         }
-        return worst;
+        return (worst, near);
     }
     let mut lanes = [0.0f64; 8];
+    let mut near8 = [f64::INFINITY; 8];
     let mut k0 = 0;
     for (s8, r8) in slack.chunks_exact(8).zip(rate.chunks_exact(8)) {
-        let mut near = false;
+        let mut any = false;
         for i in 0..8 {
             let s = s8[i] - t * r8[i];
             lanes[i] = if s < lanes[i] { s } else { lanes[i] };
-            near |= s.abs() <= tol;
+            let inside = s.abs() <= tol;
+            let a = if inside { f64::INFINITY } else { s.abs() };
+            near8[i] = if a < near8[i] { a } else { near8[i] };
+            any |= inside;
         }
-        if near {
+        if any {
             for i in 0..8 {
                 if (s8[i] - t * r8[i]).abs() <= tol {
                     tight.push((k0 + i) as u32);
@@ -183,14 +196,19 @@ fn tight_portable(slack: &[f64], rate: &[f64], t: f64, tol: f64, tight: &mut Vec
         lanes[0] = if s < lanes[0] { s } else { lanes[0] };
         if s.abs() <= tol {
             tight.push(k as u32);
+        } else {
+            near8[0] = near8[0].min(s.abs());
         }
     }
-    lanes.iter().copied().fold(0.0, f64::min)
+    (
+        lanes.iter().copied().fold(0.0, f64::min),
+        near8.iter().copied().fold(f64::INFINITY, f64::min),
+    )
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn tight_avx2(slack: &[f64], rate: &[f64], t: f64, tol: f64, tight: &mut Vec<u32>) -> f64 {
+fn tight_avx2(slack: &[f64], rate: &[f64], t: f64, tol: f64, tight: &mut Vec<u32>) -> (f64, f64) {
     tight_portable(slack, rate, t, tol, tight)
 }
 

@@ -19,6 +19,12 @@ use crate::csr::Csr;
 use crate::linalg::{Mat6, Vec6, invert6, mat_mul6, mat_t_vec6, mat_vec6, norm6};
 use rustc_hash::FxHashMap;
 
+/// A wrench whose updated slack lies within this many incidence tolerances of zero, but
+/// outside one, makes the incidence set of a new vertex worth recomputing from the
+/// vertex itself (the update's rounding reached 6e-9 on grasps with nearly frictionless
+/// contacts).
+const AMBIGUOUS: f64 = 100.0;
+
 /// Builds the polar polytope of `wrenches` (user units).
 pub fn build(wrenches: &[Vec6], tol: &Tolerances, limits: &Limits) -> Result<Polytope, BuildError> {
     build_with_progress(wrenches, tol, limits, &mut |_| {})
@@ -148,6 +154,8 @@ struct Wrap<'a> {
     rate: Vec<f64>,
     /// K ones: the slacks `1 − w_k·u` are `tight(ones, w·u, 1)`.
     ones: Vec<f64>,
+    /// The last tight scan left out a wrench within [`AMBIGUOUS`] tolerances of tight.
+    ambiguous: bool,
     scratch: Vec<u32>,
     /// The basis a ratio test pivots to.
     next: Factored,
@@ -184,6 +192,7 @@ impl<'a> Wrap<'a> {
             slack: vec![0.0; w.len()],
             rate: vec![0.0; w.len()],
             ones: vec![1.0; w.len()],
+            ambiguous: false,
             scratch: Vec::new(),
             next: Factored {
                 members: [0; 6],
@@ -499,30 +508,36 @@ impl<'a> Wrap<'a> {
             ))
             .into());
         }
-        // The incidence set of the vertex reached, from its own slacks: the slack update
-        // s_k − t r_k above picks the entering wrench, but it carries the rounding of a
-        // whole step, which near-coincident wrenches (narrow cones) and ill-conditioned
-        // bases (grasps near the edge of force closure) bring up to the tolerance.
+        // The slack update s_k − t r_k carries the rounding of a whole step, which
+        // near-coincident wrenches (narrow cones) and ill-conditioned bases (grasps near
+        // the edge of force closure) bring up to the tolerance. When a wrench left out
+        // came within AMBIGUOUS tolerances of it, or a member of the basis was left out
+        // (members are tight at their basis's vertex by construction), the incidence set
+        // is taken from the vertex's own slacks instead.
         let mut u = self.next.vertex();
-        self.incidence_at(&u);
-        if !self
-            .next
+        if self.ambiguous || !self.holds_members() {
+            self.incidence_at(&u);
+            if !self.holds_members() {
+                // The updated inverse has drifted: recompute it, and the slacks.
+                self.next = Factored::direct(self.next.members, self.w, self.tol.pivot)
+                    .ok_or_else(|| {
+                        BuildError::Numerical(format!(
+                            "the basis reached by pivoting in {k} is singular"
+                        ))
+                    })?;
+                u = self.next.vertex();
+                self.incidence_at(&u);
+            }
+        }
+        Ok((self.facet_found(u)?, k as u32))
+    }
+
+    /// Whether `self.scratch` holds every member of `self.next`.
+    fn holds_members(&self) -> bool {
+        self.next
             .members
             .iter()
             .all(|m| self.scratch.binary_search(m).is_ok())
-        {
-            // A member is tight at its basis's vertex by construction: the updated inverse
-            // has drifted. Recompute it, and the slacks.
-            self.next =
-                Factored::direct(self.next.members, self.w, self.tol.pivot).ok_or_else(|| {
-                    BuildError::Numerical(format!(
-                        "the basis reached by pivoting in {k} is singular"
-                    ))
-                })?;
-            u = self.next.vertex();
-            self.incidence_at(&u);
-        }
-        Ok((self.facet_found(u)?, k as u32))
     }
 
     /// The wrenches incident to the point `u` into `self.scratch` (`self.rate` is the
@@ -539,7 +554,7 @@ impl<'a> Wrap<'a> {
     /// the newly tight wrench with the largest rate, and the most negative slack.
     fn tight_after(&mut self, t: f64, stamp: u32) -> (Option<usize>, f64) {
         self.scratch.clear();
-        let worst = self.columns.tight(
+        let (worst, near) = self.columns.tight(
             &self.slack,
             &self.rate,
             t,
@@ -552,6 +567,7 @@ impl<'a> Wrap<'a> {
             .map(|&k| k as usize)
             .filter(|&k| self.stamp[k] != stamp)
             .max_by(|&a, &b| self.rate[a].total_cmp(&self.rate[b]));
+        self.ambiguous = near <= AMBIGUOUS * self.tol.incidence;
         (entering, worst)
     }
 
