@@ -5,7 +5,7 @@
 mod common;
 
 use common::*;
-use graspforce::{ContactSpec, ForceTable, Grasp, GraspSpec};
+use graspforce::{ForceTable, Grasp, GraspSpec};
 use std::collections::BTreeSet;
 
 fn compare(name: &str, spec: &GraspSpec) -> usize {
@@ -122,13 +122,7 @@ fn symmetric_grasps_match_qhull() {
 /// qhull's, with every face matched.
 #[test]
 fn a_grasp_at_the_edge_of_force_closure_matches_qhull() {
-    let contact = |position, normal, friction| ContactSpec {
-        position,
-        normal,
-        friction,
-        max_force: 0.5,
-        tangent: None,
-    };
+    let contact = |position, normal, friction| bounded_contact(position, normal, friction, 0.5);
     let spec = GraspSpec {
         friction_sides: 8,
         contacts: vec![

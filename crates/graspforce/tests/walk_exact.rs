@@ -7,8 +7,7 @@ mod common;
 
 use common::*;
 use graspforce::{
-    Certificate, ContactSpec, ForceTable, Grasp, GraspSpec, MethodKind, Solution, Solver,
-    trajectory,
+    Certificate, ForceTable, Grasp, GraspSpec, MethodKind, Solution, Solver, trajectory,
 };
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
@@ -80,13 +79,7 @@ fn walk_is_exact_on_symmetric_grasps() {
 /// the forces must still balance the wrench to 1e-9 of it.
 #[test]
 fn walk_is_exact_on_a_grasp_at_the_edge_of_force_closure() {
-    let contact = |position, normal, friction, max_force| ContactSpec {
-        position,
-        normal,
-        friction,
-        max_force,
-        tangent: None,
-    };
+    let contact = bounded_contact;
     let spec = GraspSpec {
         friction_sides: 5,
         contacts: vec![
@@ -124,13 +117,7 @@ fn walk_is_exact_on_a_grasp_at_the_edge_of_force_closure() {
 /// radius 0.01, and facets through them are coplanar with further wrenches to a few
 /// parts in a billion, at the incidence tolerance.
 fn narrow_cones() -> GraspSpec {
-    let contact = |position, normal, friction, max_force| ContactSpec {
-        position,
-        normal,
-        friction,
-        max_force,
-        tangent: None,
-    };
+    let contact = bounded_contact;
     GraspSpec {
         friction_sides: 12,
         contacts: vec![

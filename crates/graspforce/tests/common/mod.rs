@@ -259,14 +259,24 @@ pub fn random_grasps(count: usize, seed: u64) -> Vec<GraspSpec> {
         .collect()
 }
 
-fn contact(position: [f64; 3], normal: [f64; 3], friction: f64) -> ContactSpec {
+/// A contact with the default tangent frame.
+pub fn bounded_contact(
+    position: [f64; 3],
+    normal: [f64; 3],
+    friction: f64,
+    max_force: f64,
+) -> ContactSpec {
     ContactSpec {
         position,
         normal,
         friction,
-        max_force: 10.0,
+        max_force,
         tangent: None,
     }
+}
+
+fn contact(position: [f64; 3], normal: [f64; 3], friction: f64) -> ContactSpec {
+    bounded_contact(position, normal, friction, 10.0)
 }
 
 /// Symmetric grasps, where facets carry many more wrenches than six.
