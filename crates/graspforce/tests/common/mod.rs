@@ -2,7 +2,7 @@
 //! the library's own algorithms (qhull for hulls, microlp on the dual LP for sigma).
 #![allow(dead_code)]
 
-use graspforce::{ContactSpec, Grasp, GraspSpec, Solution};
+use graspforce::{ContactForce, ContactSpec, Grasp, GraspSpec, Solution};
 use microlp::{ComparisonOp, OptimizationDirection, Problem, SolveOptions};
 use nalgebra::Vector3;
 use rand::rngs::StdRng;
@@ -352,21 +352,26 @@ pub fn grasp_length(spec: &GraspSpec) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// The wrench `[f, r × f]` a contact's force applies to the object, with the contact's
+/// force checked against its local components.
+fn contact_wrench(c: &ContactSpec, f: &ContactForce) -> W6 {
+    let fo = Vector3::from(f.object);
+    let tau = Vector3::from(c.position).cross(&fo);
+    // The normal component is the projection on the normal.
+    let n = Vector3::from(c.normal).normalize();
+    assert!((fo.dot(&n) - f.local[0]).abs() <= 1e-9 * (1.0 + fo.norm()));
+    assert!((Vector3::from(f.local).norm() - fo.norm()).abs() <= 1e-9 * (1.0 + fo.norm()));
+    [fo.x, fo.y, fo.z, tau.x, tau.y, tau.z]
+}
+
 /// `|S(Σ G_i f_i + w_ext)| / |S w_ext|` in the oracle's scaled units, computed here from
 /// the object-frame forces and the contact positions; also checks the local frame.
 pub fn residual(spec: &GraspSpec, sol: &Solution, w_ext: &W6, s: &W6) -> f64 {
     let mut total = [0.0; 6];
     for (f, c) in sol.forces.iter().zip(&spec.contacts) {
-        let fo = Vector3::from(f.object);
-        let tau = Vector3::from(c.position).cross(&fo);
-        for i in 0..3 {
-            total[i] += fo[i];
-            total[i + 3] += tau[i];
+        for (t, x) in total.iter_mut().zip(contact_wrench(c, f)) {
+            *t += x;
         }
-        // The normal component is the projection on the normal.
-        let n = Vector3::from(c.normal).normalize();
-        assert!((fo.dot(&n) - f.local[0]).abs() <= 1e-9 * (1.0 + fo.norm()));
-        assert!((Vector3::from(f.local).norm() - fo.norm()).abs() <= 1e-9 * (1.0 + fo.norm()));
     }
     let num: f64 = (0..6).map(|i| ((total[i] + w_ext[i]) * s[i]).powi(2)).sum();
     let den: f64 = (0..6).map(|i| (w_ext[i] * s[i]).powi(2)).sum();
@@ -382,9 +387,7 @@ pub fn backward_residual(spec: &GraspSpec, sol: &Solution, w_ext: &W6, s: &W6) -
     let mut total = *w_ext;
     let mut size = norm(w_ext);
     for (f, c) in sol.forces.iter().zip(&spec.contacts) {
-        let fo = Vector3::from(f.object);
-        let tau = Vector3::from(c.position).cross(&fo);
-        let wi = [fo.x, fo.y, fo.z, tau.x, tau.y, tau.z];
+        let wi = contact_wrench(c, f);
         for (t, x) in total.iter_mut().zip(wi) {
             *t += x;
         }
