@@ -1,10 +1,11 @@
 //! `graspforce bench`: Table I of the paper, measured here — every online method per
 //! instant, the cold start, and the offline phase.
 
+use crate::timing::{self, Budget, Replay, Timing, Workload};
 use crate::{Failure, WrenchSource};
-use graspforce::baseline::{AllVertices, PaperWalk, Simplex};
-use graspforce::timing::{self, Budget, Timing, Workload};
-use graspforce::{ForceTable, Grasp, Solution, Solver, Vec6};
+use graspforce::{
+    AllVertices, ForceTable, Grasp, MethodKind, PaperWalk, Simplex, Solution, Solver, Vec6,
+};
 use indicatif::{ProgressBar, ProgressStyle};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
@@ -56,11 +57,45 @@ struct Row {
     bases: usize,
     offline_ms: f64,
     qhull_ms: Option<f64>,
-    simplex: Timing,
-    all_vertices: Timing,
-    paper: Timing,
-    walk: Timing,
+    /// Per method, in the order of [`MethodKind::ALL`].
+    online: [Timing; 4],
     cold: Timing,
+}
+
+impl Row {
+    fn online(&self, kind: MethodKind) -> &Timing {
+        let i = MethodKind::ALL.iter().position(|&k| k == kind);
+        &self.online[i.expect("every kind is in ALL")]
+    }
+
+    fn walk(&self) -> &Timing {
+        self.online(MethodKind::Walk)
+    }
+}
+
+/// A method of `kind` over `table` whose warm start the harness can replay.
+fn replayable(kind: MethodKind, table: &ForceTable) -> Box<dyn Replay + '_> {
+    match kind {
+        MethodKind::Walk => Box::new(Solver::new(table)),
+        MethodKind::Paper => Box::new(PaperWalk::new(table)),
+        MethodKind::AllVertices => Box::new(AllVertices::new(table)),
+        MethodKind::Simplex => Box::new(Simplex::new(table)),
+    }
+}
+
+/// The JSON key of a method: `all_vertices` for `all-vertices`.
+fn key(kind: MethodKind) -> String {
+    kind.name().replace('-', "_")
+}
+
+/// The method's line in Table I.
+fn label(kind: MethodKind) -> &'static str {
+    match kind {
+        MethodKind::Simplex => "1) simplex method, an LP per instant",
+        MethodKind::AllVertices => "2) comparing all inner products (eq. 17)",
+        MethodKind::Paper => "3) the paper's walk (Section IV-B)",
+        MethodKind::Walk => "   exact walk over bases (default)",
+    }
 }
 
 pub fn run(args: &Args) -> Result<(), Failure> {
@@ -133,41 +168,25 @@ fn measure(g: &Grasp, wrenches: &[Vec6], cold: usize, budget: &Budget) -> graspf
     let (offline_ms, qhull_ms) = offline_medians(g, &offline_budget);
     let mut out = Solution::new(&table);
     let random = random_wrenches(wrenches, cold);
-    let (mut simplex, mut all, mut paper) = (
-        Simplex::new(&table),
-        AllVertices::new(&table),
-        PaperWalk::new(&table),
-    );
-    let (mut walk, mut cold_walk) = (Solver::new(&table), Solver::new(&table));
-    let mut workloads = [
-        Workload {
-            method: &mut simplex,
+    let mut methods: Vec<Box<dyn Replay + '_>> = MethodKind::ALL
+        .iter()
+        .map(|&kind| replayable(kind, &table))
+        .collect();
+    let mut cold_walk = Solver::new(&table);
+    let mut workloads: Vec<Workload<'_, '_>> = methods
+        .iter_mut()
+        .map(|m| Workload {
+            method: m.as_mut(),
             wrenches,
             cold: false,
-        },
-        Workload {
-            method: &mut all,
-            wrenches,
-            cold: false,
-        },
-        Workload {
-            method: &mut paper,
-            wrenches,
-            cold: false,
-        },
-        Workload {
-            method: &mut walk,
-            wrenches,
-            cold: false,
-        },
-        Workload {
-            method: &mut cold_walk,
-            wrenches: &random,
-            cold: true,
-        },
-    ];
+        })
+        .collect();
+    workloads.push(Workload {
+        method: &mut cold_walk,
+        wrenches: &random,
+        cold: true,
+    });
     let t = timing::time_interleaved(&mut workloads, &mut out, budget)?;
-    let (simplex, all_vertices, paper, walk, cold) = (t[0], t[1], t[2], t[3], t[4]);
     Ok(Row {
         sides: g.friction_sides,
         wrenches: table.wrenches().len(),
@@ -175,11 +194,8 @@ fn measure(g: &Grasp, wrenches: &[Vec6], cold: usize, budget: &Budget) -> graspf
         bases: table.bases().len(),
         offline_ms,
         qhull_ms,
-        simplex,
-        all_vertices,
-        paper,
-        walk,
-        cold,
+        online: [t[0], t[1], t[2], t[3]],
+        cold: t[4],
     })
 }
 
@@ -196,21 +212,12 @@ fn offline_medians(g: &Grasp, budget: &Budget) -> (f64, Option<f64>) {
         if let Some(q) = qhull_ms(&wrenches) {
             theirs.push(q);
         }
-        ours.push(timing::median_ms(
-            &Budget {
-                time: Duration::ZERO,
-                min_passes: 1,
-                max_passes: 1,
-            },
-            || ForceTable::build(g).map(|t| t.vertices().len()),
-        ));
+        let a = std::time::Instant::now();
+        std::hint::black_box(ForceTable::build(g).map(|t| t.vertices().len()).ok());
+        ours.push(a.elapsed().as_secs_f64() * 1e3);
     }
-    let median = |v: &mut Vec<f64>| {
-        v.sort_by(f64::total_cmp);
-        v[v.len() / 2]
-    };
-    let q = (!theirs.is_empty()).then(|| median(&mut theirs));
-    (median(&mut ours), q)
+    let q = (!theirs.is_empty()).then(|| timing::median(&mut theirs));
+    (timing::median(&mut ours), q)
 }
 
 /// One run of qhull (`Qt`, triangulated output, through the qhull crate, with nothing
@@ -260,22 +267,25 @@ fn timing_json(t: &Timing) -> Value {
 }
 
 fn row_json(r: &Row) -> Value {
+    let mut online = serde_json::Map::new();
+    let mut ratios = serde_json::Map::new();
+    for kind in MethodKind::ALL {
+        let t = r.online(kind);
+        online.insert(key(kind), timing_json(t));
+        if kind != MethodKind::Walk {
+            ratios.insert(
+                format!("{}_over_walk", key(kind)),
+                json!(t.median_ns / r.walk().median_ns),
+            );
+        }
+    }
     json!({
         "friction_sides": r.sides,
         "primitive_wrenches": r.wrenches,
         "vertices": r.vertices,
         "bases": r.bases,
-        "online": {
-            "simplex": timing_json(&r.simplex),
-            "all_vertices": timing_json(&r.all_vertices),
-            "paper": timing_json(&r.paper),
-            "walk": timing_json(&r.walk),
-        },
-        "ratios": {
-            "simplex_over_walk": r.simplex.median_ns / r.walk.median_ns,
-            "all_vertices_over_walk": r.all_vertices.median_ns / r.walk.median_ns,
-            "paper_over_walk": r.paper.median_ns / r.walk.median_ns,
-        },
+        "online": online,
+        "ratios": ratios,
         "cold_start": {
             "median_ns": r.cold.median_ns,
             "max_ns": r.cold.max_ns,
@@ -323,23 +333,19 @@ fn print_table(args: &Args, machine: &Value, instants: usize, r: &Row) {
         "grasp: {} cone sides, K = {} primitive wrenches, L = {} vertices, {} bases\n",
         r.sides, r.wrenches, r.vertices, r.bases
     );
-    let rows = [
-        ("1) simplex method, an LP per instant", &r.simplex),
-        ("2) comparing all inner products (eq. 17)", &r.all_vertices),
-        ("3) the paper's walk (Section IV-B)", &r.paper),
-        ("   exact walk over bases (default)", &r.walk),
-    ];
     println!(
         "{:<42} {:>10} {:>10} {:>10} {:>14}",
         "method (per instant, Table I)", "median", "p99", "max", "median / walk"
     );
-    for (name, t) in rows {
+    for kind in MethodKind::ALL {
+        let t = r.online(kind);
         println!(
-            "{name:<42} {:>10} {:>10} {:>10} {:>14}",
+            "{:<42} {:>10} {:>10} {:>10} {:>14}",
+            label(kind),
             duration(t.median_ns),
             duration(t.p99_ns),
             duration(t.max_ns),
-            ratio(t.median_ns, r.walk.median_ns)
+            ratio(t.median_ns, r.walk().median_ns)
         );
     }
     println!(
@@ -403,13 +409,16 @@ fn print_sizes(args: &Args, machine: &Value, instants: usize, rows: &[Row]) {
             r.offline_ms,
             qhull,
             qratio,
-            duration(r.simplex.median_ns),
-            duration(r.all_vertices.median_ns),
-            duration(r.paper.median_ns),
-            duration(r.walk.median_ns),
+            duration(r.online(MethodKind::Simplex).median_ns),
+            duration(r.online(MethodKind::AllVertices).median_ns),
+            duration(r.online(MethodKind::Paper).median_ns),
+            duration(r.walk().median_ns),
             duration(r.cold.max_ns),
-            ratio(r.simplex.median_ns, r.walk.median_ns),
-            ratio(r.all_vertices.median_ns, r.walk.median_ns),
+            ratio(r.online(MethodKind::Simplex).median_ns, r.walk().median_ns),
+            ratio(
+                r.online(MethodKind::AllVertices).median_ns,
+                r.walk().median_ns
+            ),
         );
     }
     println!(

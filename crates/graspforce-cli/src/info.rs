@@ -88,7 +88,7 @@ impl Summary {
             degenerate: (0..p.len()).filter(|&l| t.incident(l).len() > 6).count(),
             bases: t.bases().len(),
             histogram,
-            unmatched: p.unmatched_faces + p.unmatched_ridges,
+            unmatched: p.unmatched_faces() + p.unmatched_ridges(),
             offline_ms: t.offline_time().as_secs_f64() * 1e3,
             bytes: t.heap_bytes(),
             quality: Quality::of(t),
@@ -176,7 +176,7 @@ impl Summary {
                 format!(
                     "{} bytes ({})",
                     self.bytes,
-                    graspforce::size::human_bytes(self.bytes)
+                    graspforce::budget::human_bytes(self.bytes)
                 ),
             ),
         ];

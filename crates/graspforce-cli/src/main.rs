@@ -10,6 +10,7 @@ mod info;
 mod offline;
 mod plot;
 mod solve;
+mod timing;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -71,14 +72,26 @@ pub struct Failure(pub String);
 
 impl From<graspforce::Error> for Failure {
     fn from(e: graspforce::Error) -> Self {
-        Failure(e.to_string())
+        Failure(phrase(&e))
     }
 }
 
 impl Failure {
     /// A library error about one file.
     pub fn about(path: &std::path::Path, e: graspforce::Error) -> Failure {
-        Failure(format!("{}: {e}", path.display()))
+        Failure(format!("{}: {}", path.display(), phrase(&e)))
+    }
+}
+
+/// A library error in the command line's words: the flag or command that changes it.
+fn phrase(e: &graspforce::Error) -> String {
+    use graspforce::Error;
+    match e {
+        Error::OverBudget { .. } | Error::BudgetReached { .. } | Error::TableTooLarge { .. } => {
+            format!("{e} (--max-memory)")
+        }
+        Error::TableFile { .. } => format!("{e}; `graspforce build GRASP -o TABLE` writes one"),
+        _ => e.to_string(),
     }
 }
 

@@ -24,7 +24,7 @@ pub struct Args {
     #[arg(long, value_name = "T", requires = "view")]
     at: Option<f64>,
     /// The online method that computes the forces.
-    #[arg(long, default_value = "walk", value_parser = parse_method)]
+    #[arg(long, default_value = "walk")]
     method: MethodKind,
     /// The figure to write: FILE.svg or FILE.png.
     #[arg(long, short, value_name = "FILE", value_parser = parse_figure)]
@@ -40,10 +40,6 @@ pub struct Args {
     time_unit: String,
     #[command(flatten)]
     build: BuildArgs,
-}
-
-fn parse_method(s: &str) -> Result<MethodKind, String> {
-    s.parse().map_err(|e: graspforce::Error| e.to_string())
 }
 
 fn parse_figure(s: &str) -> Result<PathBuf, String> {

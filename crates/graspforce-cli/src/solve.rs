@@ -2,7 +2,7 @@
 
 use crate::offline::BuildArgs;
 use crate::{Failure, WrenchSource};
-use graspforce::{Certificate, ForceTable, Grasp, MethodKind, Solution, WrenchSample};
+use graspforce::{Certificate, ForceTable, Grasp, MethodKind, Solution, Status, WrenchSample};
 use serde_json::json;
 use std::io::Write;
 use std::path::PathBuf;
@@ -20,7 +20,7 @@ pub struct Args {
     source: WrenchSource,
     /// The online method: walk (exact, the default), paper (Section IV as published),
     /// all-vertices (eq. 17), simplex (an LP per instant).
-    #[arg(long, default_value = "walk", value_parser = parse_method)]
+    #[arg(long, default_value = "walk")]
     method: MethodKind,
     /// Write the CSV here instead of standard output.
     #[arg(long, short, value_name = "CSV")]
@@ -31,10 +31,6 @@ pub struct Args {
     certificate: Option<PathBuf>,
     #[command(flatten)]
     build: BuildArgs,
-}
-
-fn parse_method(s: &str) -> Result<MethodKind, String> {
-    s.parse().map_err(|e: graspforce::Error| e.to_string())
 }
 
 pub fn run(args: &Args) -> Result<(), Failure> {
@@ -207,7 +203,7 @@ impl Stats {
         if v > 1e-9 {
             self.outside += 1;
         }
-        if sol.fallback {
+        if sol.status == Status::Fallback {
             self.fallbacks += 1;
         }
     }

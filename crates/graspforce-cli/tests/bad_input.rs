@@ -1,30 +1,17 @@
 //! Every kind of bad input, through the real binary: exit code 1 (bad input) or 2 (bad
 //! usage), a message that names the problem, and never a panic (101) or a hang.
 
+mod common;
+
+use common::run;
 use std::path::PathBuf;
-use std::process::{Command, Output, Stdio};
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("bad_input");
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
+    common::scratch_in("bad_input", name)
 }
 
 fn example(name: &str) -> String {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../examples")
-        .join(name)
-        .display()
-        .to_string()
-}
-
-/// Runs the binary to completion, capturing both streams.
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_graspforce"))
-        .args(args)
-        .stdin(Stdio::null())
-        .output()
-        .unwrap()
+    common::example(name).display().to_string()
 }
 
 /// Expects `code` and a message on standard error containing every one of `words`.

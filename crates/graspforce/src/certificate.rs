@@ -7,7 +7,7 @@
 //! residuals below from the primitive wrenches.
 
 use crate::linalg::{Vec6, dot6, mat_vec6, norm6};
-use crate::solution::{NO_BASIS, Solution};
+use crate::solution::Solution;
 use crate::table::ForceTable;
 
 /// The evidence that an answer is optimal, with its residuals.
@@ -34,9 +34,7 @@ impl Certificate {
     /// The certificate of a solution for the external wrench `w_ext`, or `None` when the
     /// solution carries no basis (methods other than the walk).
     pub fn of(table: &ForceTable, w_ext: &Vec6, sol: &Solution) -> Option<Certificate> {
-        if sol.basis == NO_BASIS {
-            return None;
-        }
+        sol.basis?;
         let w = w_ext.map(|x| -x);
         let p = table.polytope();
         let u = table.vertices()[sol.vertex as usize];
@@ -47,8 +45,8 @@ impl Certificate {
                 *ri += l * x;
             }
         }
-        let scale = norm6(&mat_vec6(&p.whitening, &w)).max(f64::MIN_POSITIVE);
-        let primal_residual = norm6(&mat_vec6(&p.whitening, &r)) / scale;
+        let scale = norm6(&mat_vec6(p.whitening(), &w)).max(f64::MIN_POSITIVE);
+        let primal_residual = norm6(&mat_vec6(p.whitening(), &r)) / scale;
         let dual_residual = table
             .wrenches()
             .wrench

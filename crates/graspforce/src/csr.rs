@@ -1,22 +1,14 @@
 //! Compressed sparse rows: one contiguous array of items and the offsets of each row.
 
 /// Rows of `u32` items stored contiguously (adjacency lists, incidence sets).
-#[derive(Debug, Clone, Default, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Csr {
     offsets: Vec<u32>,
     items: Vec<u32>,
 }
 
 impl Csr {
-    /// An empty table with no rows.
-    pub fn new() -> Csr {
-        Csr {
-            offsets: vec![0],
-            items: Vec::new(),
-        }
-    }
-
-    /// An empty table with room for `rows` rows and `items` items.
+    /// An empty table with capacity for `rows` rows and `items` items.
     pub fn with_capacity(rows: usize, items: usize) -> Csr {
         let mut offsets = Vec::with_capacity(rows + 1);
         offsets.push(0);

@@ -1,5 +1,6 @@
 //! The library's error type: every message says what is wrong, where, and what would be valid.
 
+use crate::budget::human_bytes;
 use std::path::PathBuf;
 
 /// Everything that can go wrong between a grasp file and a force.
@@ -61,9 +62,63 @@ pub enum Error {
         unresisted: Option<[f64; 6]>,
     },
 
-    /// The offline phase would be larger than the limits allow; nothing was built.
-    #[error("{0}")]
-    TooLarge(String),
+    /// The grasp has more primitive wrenches than the offline phase takes; nothing was built.
+    #[error(
+        "{contacts} contacts with {friction_sides}-sided cones make {wrenches} primitive \
+         wrenches, more than the {max} the offline phase takes; nothing was built. Use fewer \
+         friction cone sides (`friction_sides`) or fewer contacts"
+    )]
+    TooManyWrenches {
+        /// Contacts `m`.
+        contacts: usize,
+        /// Cone sides `n`.
+        friction_sides: usize,
+        /// `K = m n`.
+        wrenches: usize,
+        /// The most the offline phase takes.
+        max: usize,
+    },
+
+    /// The table's estimated size exceeds the memory budget; nothing was built.
+    #[error(
+        "the offline table would have about {vertices} vertices and need about {} (estimated \
+         from a pilot build with {pilot_sides}-sided cones, which has {pilot_vertices} \
+         vertices), more than the memory budget of {}; nothing was built. To fit, {}, or \
+         raise the memory budget",
+        human_bytes(*bytes),
+        human_bytes(*budget),
+        fit_advice(*max_sides)
+    )]
+    OverBudget {
+        /// Predicted vertices.
+        vertices: usize,
+        /// Predicted peak bytes of the build.
+        bytes: usize,
+        /// Vertices of the pilot build.
+        pilot_vertices: usize,
+        /// Cone sides of the pilot build.
+        pilot_sides: usize,
+        /// The memory budget, in bytes.
+        budget: usize,
+        /// The most cone sides predicted to fit, when fewer than the grasp has.
+        max_sides: Option<usize>,
+    },
+
+    /// The build outgrew its memory budget and stopped.
+    #[error(
+        "the build stopped at {vertices} vertices, the most that fit in the memory budget of \
+         {} for {contacts} contacts; use fewer friction cone sides or fewer contacts, or \
+         raise the memory budget",
+        human_bytes(*budget)
+    )]
+    BudgetReached {
+        /// The vertex limit that stopped it.
+        vertices: usize,
+        /// The memory budget, in bytes.
+        budget: usize,
+        /// Contacts `m`.
+        contacts: usize,
+    },
 
     /// A wrench stream has a bad line.
     #[error("{origin}: line {line}: {problem}")]
@@ -76,13 +131,27 @@ pub enum Error {
         problem: String,
     },
 
-    /// A table file is not one, is of another version, or is damaged.
+    /// A table file is not one, is of another version, or is damaged: rebuild it.
     #[error("{origin}: the table file {problem}")]
     TableFile {
         /// The file name.
         origin: String,
-        /// What is wrong and what to do.
+        /// What is wrong.
         problem: String,
+    },
+
+    /// A table file is larger than the memory budget; nothing was read.
+    #[error(
+        "{origin}: the table file is {bytes} bytes, more than the memory budget of {budget} \
+         bytes; raise the memory budget"
+    )]
+    TableTooLarge {
+        /// The file name.
+        origin: String,
+        /// The file's size.
+        bytes: u64,
+        /// The memory budget, in bytes.
+        budget: usize,
     },
 
     /// A trajectory name that is not built in.
@@ -109,6 +178,15 @@ pub enum Error {
     /// The offline phase met a numerical inconsistency it could not resolve.
     #[error("offline phase: {0}")]
     Numerical(String),
+}
+
+fn fit_advice(max_sides: Option<usize>) -> String {
+    match max_sides {
+        Some(n) => {
+            format!("use at most {n} friction cone sides (`friction_sides`), fewer contacts")
+        }
+        None => "use fewer contacts".to_owned(),
+    }
 }
 
 fn unresisted_text(w: &Option<[f64; 6]>) -> String {

@@ -1,6 +1,6 @@
 //! Contacts, grasps, tangent frames and primitive wrenches (paper Section II, eq. 1–9).
 //!
-//! This room knows nothing of polytopes: it turns a grasp description into the `K = m n`
+//! This module knows nothing of polytopes: it turns a grasp description into the `K = m n`
 //! primitive wrenches `w_ij = G_i s_ij` that the offline phase works on.
 
 use crate::cone;
@@ -37,7 +37,7 @@ pub struct GraspSpec {
 }
 
 /// A validated contact with its orthonormal frame `{n_i, o_i, t_i}`, `n_i = o_i × t_i`.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Contact {
     /// Contact point `r_i`.
     pub position: [f64; 3],
@@ -118,7 +118,7 @@ impl PrimitiveWrenches {
 const PARALLEL_TOL: f64 = 1e-9;
 const ZERO_NORMAL: f64 = 1e-12;
 
-/// Default first tangent (DESIGN conventions): `o = normalize(z × n)`, or `x` when `n ∥ z`.
+/// Default first tangent: `o = normalize(z × n)`, or `x` when `n ∥ z`.
 pub fn default_tangent(normal: &[f64; 3]) -> [f64; 3] {
     let zxn = cross3(&[0.0, 0.0, 1.0], normal);
     if norm3(&zxn) <= PARALLEL_TOL {

@@ -82,40 +82,44 @@
 //! so a controller need not run the offline phase at start-up. A non-finite wrench (a
 //! glitched sensor sample) is an error value, and the solver keeps its warm start.
 //!
-//! ## Rooms
+//! ## Layout
 //!
-//! - [`grasp`]: contacts, tangent frames, primitive wrenches (eq. 1–9);
-//! - [`polytope`]: the offline search (knows wrenches, not contacts);
-//! - [`table`]: the offline product that the online methods read;
-//! - [`online`]: the exact walk; [`baseline`]: the methods it is compared with;
-//! - [`certificate`], [`quality`], [`trajectory`], [`table_file`], [`timing`].
+//! One way through, each module using only those before it: [`Grasp`] (contacts, tangent
+//! frames, primitive wrenches, eq. 1–9) → [`polytope`] (the offline search; knows
+//! wrenches, not contacts) → [`budget`] (how large a table will be) → the offline
+//! pipeline ([`ForceTable::build`]: polytope, force maps `D_{i,l}` of eq. 11, seeds) →
+//! [`ForceTable`] (the data the online phase reads; saved and loaded by [`table_file`])
+//! → [`methods`] (the exact walk, and the methods it is compared with) → [`Solution`] and
+//! its [`Certificate`]. Beside them: [`Quality`] (the Ferrari–Canny epsilon) and
+//! [`trajectory`] (the paper's wrench stream, CSV streams).
 
 #![warn(missing_docs)]
 
-pub mod baseline;
-pub mod certificate;
-pub mod cone;
-pub mod csr;
-pub mod error;
-pub mod grasp;
-pub mod linalg;
-pub mod online;
+pub mod budget;
+mod build;
+mod certificate;
+mod cone;
+mod csr;
+mod error;
+mod force_map;
+mod grasp;
+mod linalg;
+pub mod methods;
 pub mod polytope;
-pub mod quality;
-pub mod size;
-pub mod solution;
-pub mod table;
+mod quality;
+mod solution;
+mod table;
 pub mod table_file;
-pub mod timing;
 pub mod trajectory;
-pub mod vertex_blocks;
+mod vertex_blocks;
 
+pub use build::BuildOptions;
 pub use certificate::Certificate;
 pub use error::{Error, Result};
-pub use grasp::{Contact, ContactSpec, Grasp, GraspSpec, PrimitiveWrenches};
-pub use linalg::Vec6;
-pub use online::Solver;
+pub use grasp::{Contact, ContactSpec, Grasp, GraspSpec, PrimitiveWrenches, default_tangent};
+pub use linalg::{Mat6, Vec6};
+pub use methods::{AllVertices, Method, MethodKind, PaperWalk, Simplex, Solver};
 pub use quality::Quality;
-pub use solution::{ContactForce, Method, MethodKind, Solution};
-pub use table::{BuildOptions, ForceTable};
+pub use solution::{ContactForce, Solution, Status};
+pub use table::{Edge, ForceMap, ForceTable, Seed};
 pub use trajectory::WrenchSample;

@@ -38,13 +38,14 @@ pub fn mat_t_vec6(m: &Mat6, v: &Vec6) -> Vec6 {
     out
 }
 
-/// Defines `pub fn $name` that runs `$body` (an `#[inline(always)]` function) compiled
-/// for AVX2 when the CPU has it, and portably otherwise. No operation is fused, so both
-/// give the same result bit for bit; only the offline phase uses these.
+/// Defines `fn $name` that runs `$body` (an `#[inline(always)]` function) compiled for
+/// AVX2 when the CPU has it, and portably otherwise: the one way this crate dispatches to
+/// SIMD. No operation is fused, so both give the same result bit for bit; only the
+/// offline phase uses these.
 macro_rules! wide {
-    ($(#[$doc:meta])* $name:ident / $avx2:ident => $body:ident ($($arg:ident: $ty:ty),*) -> $ret:ty) => {
+    ($(#[$doc:meta])* $vis:vis $name:ident / $avx2:ident => $body:ident ($($arg:ident: $ty:ty),*) -> $ret:ty) => {
         $(#[$doc])*
-        pub fn $name($($arg: $ty),*) -> $ret {
+        $vis fn $name($($arg: $ty),*) -> $ret {
             #[cfg(target_arch = "x86_64")]
             if std::arch::is_x86_feature_detected!("avx2") {
                 // SAFETY: the CPU reports AVX2.
@@ -61,9 +62,11 @@ macro_rules! wide {
     };
 }
 
+pub(crate) use wide;
+
 wide! {
     /// Matrix product `a b`.
-    mat_mul6 / mat_mul6_avx2 => mat_mul6_portable(a: &Mat6, b: &Mat6) -> Mat6
+    pub mat_mul6 / mat_mul6_avx2 => mat_mul6_portable(a: &Mat6, b: &Mat6) -> Mat6
 }
 
 #[inline(always)]
@@ -102,7 +105,7 @@ wide! {
     /// than `rel_tol` times the largest entry of its column before elimination. Columns
     /// are the natural scale here (each is a wrench), so the test is scale-aware per
     /// column.
-    invert6 / invert6_avx2 => invert6_portable(m: &Mat6, rel_tol: f64) -> Option<Mat6>
+    pub invert6 / invert6_avx2 => invert6_portable(m: &Mat6, rel_tol: f64) -> Option<Mat6>
 }
 
 #[inline(always)]
@@ -155,18 +158,13 @@ fn invert6_portable(m: &Mat6, rel_tol: f64) -> Option<Mat6> {
     Some(inv)
 }
 
-/// The inverse after replacing column `slot` of `M` by a vector whose coordinates in the
-/// old basis are `alpha = M^{-1} v` (a simplex pivot, in product form): with
-/// `M' = M + (v − M e_slot) e_slotᵀ`, `M'^{-1} = E^{-1} M^{-1}` where row `slot` of the
-/// result is `row_slot / α_slot` and every other row `i` is `row_i − α_i row'_slot`.
-/// The caller ensures `alpha[slot]` is not small.
-pub fn pivot_inverse(inv: &Mat6, alpha: &Vec6, slot: usize) -> Mat6 {
-    pivot_inverse_wide(inv, alpha, slot)
-}
-
 wide! {
-    /// [`pivot_inverse`], wide.
-    pivot_inverse_wide / pivot_inverse_avx2 => pivot_inverse_portable(inv: &Mat6, alpha: &Vec6, slot: usize) -> Mat6
+    /// The inverse after replacing column `slot` of `M` by a vector whose coordinates in the
+    /// old basis are `alpha = M^{-1} v` (a simplex pivot, in product form): with
+    /// `M' = M + (v − M e_slot) e_slotᵀ`, `M'^{-1} = E^{-1} M^{-1}` where row `slot` of the
+    /// result is `row_slot / α_slot` and every other row `i` is `row_i − α_i row'_slot`.
+    /// The caller ensures `alpha[slot]` is not small.
+    pub pivot_inverse / pivot_inverse_avx2 => pivot_inverse_portable(inv: &Mat6, alpha: &Vec6, slot: usize) -> Mat6
 }
 
 #[inline(always)]

@@ -23,7 +23,7 @@ fn compare(name: &str, spec: &GraspSpec) -> usize {
     }
     let q = qhull_hull(spec, &theirs);
     let p = table.polytope();
-    let facets: BTreeSet<Vec<u32>> = (0..p.len()).map(|l| p.incidence.row(l).to_vec()).collect();
+    let facets: BTreeSet<Vec<u32>> = (0..p.len()).map(|l| p.incident(l).to_vec()).collect();
     assert_eq!(
         facets.len(),
         p.len(),
@@ -42,11 +42,8 @@ fn compare(name: &str, spec: &GraspSpec) -> usize {
     );
     let mut adjacency = BTreeSet::new();
     for l in 0..p.len() {
-        for &g in p.adjacency.row(l) {
-            let (a, b) = (
-                p.incidence.row(l).to_vec(),
-                p.incidence.row(g as usize).to_vec(),
-            );
+        for &g in p.neighbours(l) {
+            let (a, b) = (p.incident(l).to_vec(), p.incident(g as usize).to_vec());
             adjacency.insert(if a < b { (a, b) } else { (b, a) });
         }
     }
@@ -54,11 +51,11 @@ fn compare(name: &str, spec: &GraspSpec) -> usize {
         adjacency, q.adjacency,
         "{name}: adjacency differs from qhull's"
     );
-    assert_eq!(p.unmatched_faces, 0, "{name}");
-    assert_eq!(p.unmatched_ridges, 0, "{name}");
-    let degenerate = (0..p.len())
-        .filter(|&l| p.incidence.row(l).len() > 6)
-        .count();
+    p.validate(&ours.wrench)
+        .unwrap_or_else(|e| panic!("{name}: {e}"));
+    assert_eq!(p.unmatched_faces(), 0, "{name}");
+    assert_eq!(p.unmatched_ridges(), 0, "{name}");
+    let degenerate = (0..p.len()).filter(|&l| p.incident(l).len() > 6).count();
     eprintln!(
         "{name}: {} contacts, {} sides, {} vertices ({degenerate} degenerate), {} bases",
         spec.contacts.len(),

@@ -11,7 +11,7 @@
 mod common;
 
 use common::*;
-use graspforce::{ContactSpec, Error, ForceTable, Grasp, GraspSpec, Solution, Solver};
+use graspforce::{ContactSpec, Error, ForceTable, Grasp, GraspSpec, Solution, Solver, Status};
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
 
@@ -132,13 +132,13 @@ proptest! {
             Err(e) => prop_assert!(false, "{e}"),
             Ok(table) => {
                 prop_assert!(cost.is_none_or(|s| s.is_finite()), "built, but the LP says not force-closure");
-                prop_assert_eq!(table.polytope().unmatched_faces, 0);
+                prop_assert_eq!(table.polytope().unmatched_faces(), 0);
                 let scale = oracle_scale(&c.spec);
                 let mut solver = Solver::new(&table);
                 let mut sol = Solution::new(&table);
                 for w_ext in &c.wrenches {
                     solver.solve(w_ext, &mut sol).unwrap();
-                    prop_assert!(!sol.fallback);
+                    prop_assert_ne!(sol.status, Status::Fallback);
                     let v = cone_violation(&c.spec, &sol);
                     prop_assert!(v <= 1e-9, "a force leaves its cone by {v:e} of f_max");
                     let r = backward_residual(&c.spec, &sol, w_ext, &scale);

@@ -7,7 +7,7 @@ mod common;
 
 use common::*;
 use graspforce::{
-    Certificate, ForceTable, Grasp, GraspSpec, MethodKind, Solution, Solver, trajectory,
+    Certificate, ForceTable, Grasp, GraspSpec, MethodKind, Solution, Solver, Status, trajectory,
 };
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
@@ -21,7 +21,11 @@ fn check_walk(name: &str, spec: &GraspSpec, wrenches: &[W6]) -> usize {
     let mut sol = Solution::new(&table);
     for w_ext in wrenches {
         solver.solve(w_ext, &mut sol).unwrap();
-        assert!(!sol.fallback, "{name}: the walk needed its fallback");
+        assert_ne!(
+            sol.status,
+            Status::Fallback,
+            "{name}: the walk needed its fallback"
+        );
         let v = cone_violation(spec, &sol);
         assert!(
             v <= 1e-9,
@@ -204,8 +208,8 @@ fn walk_is_exact_on_nearly_frictionless_contacts() {
 fn the_polytope_is_consistent_on_nearly_frictionless_contacts() {
     let table =
         ForceTable::build(&Grasp::from_spec(&narrow_cones(), "narrow cones").unwrap()).unwrap();
-    assert_eq!(table.polytope().unmatched_faces, 0);
-    assert_eq!(table.polytope().unmatched_ridges, 0);
+    assert_eq!(table.polytope().unmatched_faces(), 0);
+    assert_eq!(table.polytope().unmatched_ridges(), 0);
 }
 
 #[test]
@@ -271,7 +275,11 @@ fn the_walk_never_cycles_through_degenerate_facets() {
         let (mut max_steps, mut degenerate) = (0, 0);
         for w in drifting_wrenches(&mut rng, 20_000, 10.0, grasp_length(&spec)) {
             solver.solve(&w, &mut sol).unwrap();
-            assert!(!sol.fallback, "{name}: the step bound was hit");
+            assert_ne!(
+                sol.status,
+                Status::Fallback,
+                "{name}: the step bound was hit"
+            );
             max_steps = max_steps.max(sol.steps);
             degenerate += usize::from(table.incident(sol.vertex as usize).len() > 6);
         }
@@ -279,8 +287,9 @@ fn the_walk_never_cycles_through_degenerate_facets() {
         for w in random_wrenches(&mut rng, 5_000, 10.0, grasp_length(&spec)) {
             solver.reset_warm_start();
             solver.solve(&w, &mut sol).unwrap();
-            assert!(
-                !sol.fallback,
+            assert_ne!(
+                sol.status,
+                Status::Fallback,
                 "{name}: the step bound was hit from a cold start"
             );
             max_steps = max_steps.max(sol.steps);

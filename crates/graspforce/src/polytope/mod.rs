@@ -8,8 +8,10 @@
 //! facets read off their lexicographic triangulation (module `triangulate`). The same
 //! triangulation provides the simplicial *bases* that the exact online walk uses.
 //!
-//! This room knows wrenches, not contacts.
+//! This module knows wrenches, not contacts.
 
+mod basis;
+mod check;
 mod scan;
 mod start;
 mod triangulate;
@@ -19,11 +21,9 @@ mod wrap;
 use crate::csr::Csr;
 use crate::linalg::{Mat6, Vec6};
 
-pub use wrap::{build, build_with_progress};
-
-/// Marks a basis face whose neighbour could not be matched (never expected; counted in
-/// [`Polytope::unmatched_faces`]).
-pub const NO_NEIGHBOUR: u32 = u32::MAX;
+pub use basis::{Basis, NO_NEIGHBOUR};
+pub use check::Inconsistency;
+pub(crate) use wrap::{build, build_with_progress};
 
 /// Numerical tolerances of the offline phase, all relative to the whitened wrench space
 /// (see [`Polytope::whitening`]), where the wrenches have unit covariance.
@@ -72,22 +72,6 @@ impl Default for Limits {
     }
 }
 
-/// A simplicial basis: six incident wrenches of one facet with a nonsingular matrix
-/// `M_B = [w_b1 … w_b6]`, the cells of the lexicographic triangulation.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Basis {
-    /// Wrench indices, ascending.
-    pub members: [u32; 6],
-    /// `M_B^{-1}` in the user's wrench units: `λ_B = M_B^{-1} w` (the `W_1^+` of eq. 10 for
-    /// a simplicial basis).
-    pub inverse: Mat6,
-    /// For each slot `j`, the basis across the face opposite `members[j]`: where the
-    /// dual simplex step that drops `members[j]` lands. Its ratio test is done offline.
-    pub neighbour: [u32; 6],
-    /// The facet (vertex of the polar polytope) the basis belongs to.
-    pub facet: u32,
-}
-
 /// How far a build has come: vertices processed (their ridges wrapped) of those found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Progress {
@@ -99,7 +83,7 @@ pub struct Progress {
 
 /// Why an offline build failed.
 #[derive(Debug, Clone, PartialEq)]
-pub enum BuildError {
+pub(crate) enum BuildError {
     /// The wrenches do not span R⁶; `direction` is orthogonal to all of them.
     RankDeficient {
         /// A unit dual direction `g` with `g·w_k ≈ 0` for every `k`.
@@ -130,24 +114,23 @@ pub enum BuildError {
 #[derive(Debug, Clone)]
 pub struct Polytope {
     /// `Φ`: internal coordinates are `Φ w`.
-    pub whitening: Mat6,
+    pub(crate) whitening: Mat6,
     /// The wrenches in internal coordinates.
-    pub internal: Vec<Vec6>,
+    pub(crate) internal: Vec<Vec6>,
     /// The vertices `u_l` in the user's units, so that `p(w) = max_l w·u_l` (eq. 17).
-    pub vertices: Vec<Vec6>,
+    pub(crate) vertices: Vec<Vec6>,
     /// `W_{l,1}`: the wrenches incident to each vertex, ascending.
-    pub incidence: Csr,
+    pub(crate) incidence: Csr,
     /// `U_l`: the vertices adjacent to each vertex, ascending.
-    pub adjacency: Csr,
-    /// The simplicial bases, grouped by facet.
-    pub bases: Vec<Basis>,
-    /// `(first, count)` of each vertex's bases, which are contiguous in
-    /// [`Polytope::bases`].
-    pub facet_bases: Vec<[u32; 2]>,
+    pub(crate) adjacency: Csr,
+    /// The simplicial bases, grouped by facet, in the online walk's layout.
+    pub(crate) bases: Vec<Basis>,
+    /// `(first, count)` of each vertex's bases, which are contiguous in `bases`.
+    pub(crate) facet_bases: Vec<[u32; 2]>,
     /// Basis faces left without a neighbour (0 unless the tolerances were defeated).
-    pub unmatched_faces: usize,
+    pub(crate) unmatched_faces: usize,
     /// Ridges seen from only one side (0 unless the tolerances were defeated).
-    pub unmatched_ridges: usize,
+    pub(crate) unmatched_ridges: usize,
 }
 
 impl Polytope {
@@ -161,9 +144,46 @@ impl Polytope {
         self.vertices.is_empty()
     }
 
+    /// `Φ`, the whitening of wrench space the offline phase works in: internal
+    /// coordinates are `Φ w`, where the primitive wrenches have unit covariance.
+    pub fn whitening(&self) -> &Mat6 {
+        &self.whitening
+    }
+
+    /// The vertices `u_l`, in the user's units (`p(w) = max_l w·u_l`, eq. 17).
+    pub fn vertices(&self) -> &[Vec6] {
+        &self.vertices
+    }
+
+    /// `W_{l,1}`: the wrenches incident to vertex `l` (tight at `u_l`), ascending.
+    pub fn incident(&self, l: usize) -> &[u32] {
+        self.incidence.row(l)
+    }
+
+    /// `U_l`: the vertices adjacent to vertex `l` (their facets share a ridge), ascending.
+    pub fn neighbours(&self, l: usize) -> &[u32] {
+        self.adjacency.row(l)
+    }
+
+    /// The simplicial bases, grouped by facet.
+    pub fn bases(&self) -> &[Basis] {
+        &self.bases
+    }
+
     /// The indices of vertex `l`'s bases.
     pub fn bases_of(&self, l: usize) -> std::ops::Range<usize> {
         let [first, count] = self.facet_bases[l];
         first as usize..(first + count) as usize
+    }
+
+    /// Basis faces left without a neighbour: 0 unless the tolerances were defeated (the
+    /// walk then answers through its exact fallback).
+    pub fn unmatched_faces(&self) -> usize {
+        self.unmatched_faces
+    }
+
+    /// Ridges seen from only one side: 0 unless the tolerances were defeated.
+    pub fn unmatched_ridges(&self) -> usize {
+        self.unmatched_ridges
     }
 }

@@ -1,32 +1,24 @@
 //! Scans over every wrench: the wrenches stored coordinate by coordinate, so that `K`
 //! inner products are six vector multiply-adds, and fingerprints of index sets.
 
-use crate::linalg::Vec6;
+use crate::linalg::{Vec6, wide};
 
-/// The wrenches, coordinate-major.
+/// The wrenches, coordinate-major. The scans run four lanes wide on machines with AVX2
+/// (no FMA, so the results equal the portable ones bit for bit).
 pub(super) struct Columns {
     c: [Vec<f64>; 6],
-    /// The machine has AVX2: the scans run four lanes wide (no FMA, so the results equal
-    /// the portable ones bit for bit).
-    wide: bool,
 }
 
 impl Columns {
     pub(super) fn new(w: &[Vec6]) -> Columns {
         Columns {
             c: std::array::from_fn(|i| w.iter().map(|wk| wk[i]).collect()),
-            wide: has_avx2(),
         }
     }
 
     /// `out[k] = v·w_k`, summed in the same order as [`crate::linalg::dot6`].
     pub(super) fn dots(&self, v: &Vec6, out: &mut [f64]) {
-        #[cfg(target_arch = "x86_64")]
-        if self.wide {
-            // SAFETY: `wide` is set only when the CPU reports AVX2.
-            return unsafe { dots_avx2(&self.c, v, out) };
-        }
-        dots_portable(&self.c, v, out);
+        dots(&self.c, v, out);
     }
 
     /// The ratio test along an edge `d = −row`: stores the rates `r_k = w_k·d` in `rate`
@@ -42,12 +34,7 @@ impl Columns {
         rate: &mut [f64],
     ) -> (f64, usize) {
         self.dots(&row.map(|x| -x), rate);
-        #[cfg(target_arch = "x86_64")]
-        if self.wide {
-            // SAFETY: `wide` is set only when the CPU reports AVX2.
-            return unsafe { min_step_avx2(rate, slack, weight, threshold) };
-        }
-        min_step_portable(rate, slack, weight, threshold)
+        min_step(rate, slack, weight, threshold)
     }
 
     /// After a step `t`, slacks `s_k − t r_k`: pushes the `k` within `tol` of zero onto
@@ -61,23 +48,7 @@ impl Columns {
         tol: f64,
         tight: &mut Vec<u32>,
     ) -> (f64, f64) {
-        #[cfg(target_arch = "x86_64")]
-        if self.wide {
-            // SAFETY: `wide` is set only when the CPU reports AVX2.
-            return unsafe { tight_avx2(slack, rate, t, tol, tight) };
-        }
-        tight_portable(slack, rate, t, tol, tight)
-    }
-}
-
-fn has_avx2() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::arch::is_x86_feature_detected!("avx2")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
+        tight_scan(slack, rate, t, tol, tight)
     }
 }
 
@@ -92,10 +63,8 @@ fn dots_portable(c: &[Vec<f64>; 6], v: &Vec6, out: &mut [f64]) {
     }
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn dots_avx2(c: &[Vec<f64>; 6], v: &Vec6, out: &mut [f64]) {
-    dots_portable(c, v, out)
+wide! {
+    dots / dots_avx2 => dots_portable(c: &[Vec<f64>; 6], v: &Vec6, out: &mut [f64]) -> ()
 }
 
 #[inline(always)]
@@ -140,10 +109,8 @@ fn min_step_portable(rate: &[f64], slack: &[f64], weight: &[f64], threshold: f64
     best
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn min_step_avx2(rate: &[f64], slack: &[f64], weight: &[f64], threshold: f64) -> (f64, usize) {
-    min_step_portable(rate, slack, weight, threshold)
+wide! {
+    min_step / min_step_avx2 => min_step_portable(rate: &[f64], slack: &[f64], weight: &[f64], threshold: f64) -> (f64, usize)
 }
 
 #[inline(always)]
@@ -206,10 +173,8 @@ fn tight_portable(
     )
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn tight_avx2(slack: &[f64], rate: &[f64], t: f64, tol: f64, tight: &mut Vec<u32>) -> (f64, f64) {
-    tight_portable(slack, rate, t, tol, tight)
+wide! {
+    tight_scan / tight_avx2 => tight_portable(slack: &[f64], rate: &[f64], t: f64, tol: f64, tight: &mut Vec<u32>) -> (f64, f64)
 }
 
 /// The hash-map key of a sorted set of indices: exact for up to ten indices below 4096
@@ -282,23 +247,22 @@ mod tests {
         let w: Vec<Vec6> = (0..37)
             .map(|k| std::array::from_fn(|i| ((k * 5 + i * 3) % 11) as f64 * 0.37 - 1.5))
             .collect();
-        let mut cols = Columns::new(&w);
+        let cols = Columns::new(&w);
         let v = [0.3, -1.0, 2.0, 0.5, -0.25, 1.5];
         let slack: Vec<f64> = (0..37).map(|k| ((k * 7) % 5) as f64 * 0.1).collect();
         let weight = vec![1.0; 37];
-        let run = |cols: &Columns| {
-            let mut rate = vec![0.0; 37];
-            let (t, at) = cols.ratio_test(&v, &slack, &weight, 1e-10, &mut rate);
-            assert_eq!(slack[at].max(0.0) / rate[at], t);
-            let mut tight = Vec::new();
-            let worst = cols.tight(&slack, &rate, t, 1e-9, &mut tight);
-            (rate, t, tight, worst)
-        };
-        let a = run(&cols);
-        cols.wide = false;
-        let b = run(&cols);
+        let mut rate = vec![0.0; 37];
+        let (t, at) = cols.ratio_test(&v, &slack, &weight, 1e-10, &mut rate);
+        assert_eq!(slack[at].max(0.0) / rate[at], t);
+        let mut portable_rate = vec![0.0; 37];
+        dots_portable(&cols.c, &v.map(|x| -x), &mut portable_rate);
+        assert_eq!(rate, portable_rate);
+        assert_eq!(min_step_portable(&rate, &slack, &weight, 1e-10), (t, at));
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        let wide = cols.tight(&slack, &rate, t, 1e-9, &mut a);
+        assert_eq!(tight_portable(&slack, &rate, t, 1e-9, &mut b), wide);
         assert_eq!(a, b);
-        assert!(!a.2.is_empty());
+        assert!(!a.is_empty());
     }
 
     #[test]

@@ -12,162 +12,13 @@
 //! Every predicate is a sign of the coordinates `α = M_B^{-1} w_k` of incident wrenches;
 //! the zero tests are the only tolerances.
 
+use super::basis::{Cell, Factored};
 use super::scan::set_key;
-use crate::linalg::{Mat6, Vec6, dot6, from_columns, invert6, mat_vec6, norm6, pivot_inverse};
+use crate::linalg::{Vec6, dot6, mat_vec6, norm6};
 use rustc_hash::FxHashMap;
 
 /// Marks a face of a basis that lies on the facet's boundary (a ridge of conv{w_k}).
 pub(super) const BOUNDARY: u32 = u32::MAX;
-
-/// Product-form updates of an inverse before it is recomputed from its matrix.
-pub(super) const MAX_AGE: u8 = 8;
-
-/// The error growth ([`Wear::growth`]) past which an inverse is recomputed from its matrix
-/// instead of updated: below it, every inverse (and so every vertex, slack and the online
-/// `λ = M_B^{-1} w`) is within a decimal digit of a fresh one. Allowing more lets
-/// rounding on ill-conditioned bases (grasps near the edge of force closure) reach the
-/// incidence tolerance, and the polytope lose its consistency.
-pub(super) const MAX_GROWTH: f32 = 10.0;
-
-/// How far an inverse has drifted from its matrix through product-form updates.
-#[derive(Clone, Copy, Default)]
-pub(super) struct Wear {
-    /// Pivots since the inverse was last computed from the matrix.
-    pub age: u8,
-    /// A bound on how much those pivots amplified rounding errors: the product of
-    /// `max_i |α_i| / |α_slot|` over them (1 for a fresh inverse).
-    pub growth: f32,
-}
-
-impl Wear {
-    pub(super) const FRESH: Wear = Wear {
-        age: 0,
-        growth: 1.0,
-    };
-}
-
-/// A basis with its inverse `M_B^{-1}` (row `j` gives the `j`-th coordinate).
-#[derive(Clone, Copy)]
-pub(super) struct Factored {
-    /// Wrench indices, ascending.
-    pub members: [u32; 6],
-    /// `M_B^{-1}` in internal coordinates.
-    pub inverse: Mat6,
-    /// The updates behind `inverse`.
-    pub wear: Wear,
-}
-
-impl Factored {
-    /// The basis's inverse computed directly.
-    pub(super) fn direct(members: [u32; 6], w: &[Vec6], pivot_tol: f64) -> Option<Factored> {
-        let cols = members.map(|k| w[k as usize]);
-        Some(Factored {
-            members,
-            inverse: invert6(&from_columns(&cols), pivot_tol)?,
-            wear: Wear::FRESH,
-        })
-    }
-
-    /// Writes into `out` the basis with `members[slot]` replaced by `k`, whose
-    /// coordinates are `alpha`: a product-form update, or a fresh inverse when the update
-    /// has aged or its error growth would pass [`MAX_GROWTH`]. False when the new basis is
-    /// singular.
-    pub(super) fn pivot_into(
-        &self,
-        slot: usize,
-        k: u32,
-        alpha: &Vec6,
-        w: &[Vec6],
-        pivot_tol: f64,
-        out: &mut Factored,
-    ) -> bool {
-        Factored::pivot_from(
-            &self.members,
-            &self.inverse,
-            self.wear,
-            slot,
-            k,
-            alpha,
-            w,
-            pivot_tol,
-            out,
-        )
-    }
-
-    /// [`Factored::pivot_into`] from a basis given by its parts.
-    #[allow(clippy::too_many_arguments)]
-    pub(super) fn pivot_from(
-        members: &[u32; 6],
-        inverse: &Mat6,
-        wear: Wear,
-        slot: usize,
-        k: u32,
-        alpha: &Vec6,
-        w: &[Vec6],
-        pivot_tol: f64,
-        out: &mut Factored,
-    ) -> bool {
-        out.members = *members;
-        out.members[slot] = k;
-        let largest = alpha.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        let growth = wear.growth * (largest / alpha[slot].abs()) as f32;
-        if wear.age < MAX_AGE && growth <= MAX_GROWTH {
-            out.inverse = pivot_inverse(inverse, alpha, slot);
-            out.wear = Wear {
-                age: wear.age + 1,
-                growth,
-            };
-        } else {
-            let cols = out.members.map(|m| w[m as usize]);
-            match invert6(&from_columns(&cols), pivot_tol) {
-                Some(inv) => out.inverse = inv,
-                None => return false,
-            }
-            out.wear = Wear::FRESH;
-        }
-        out.sort(slot);
-        true
-    }
-
-    /// Restores ascending order after `members[slot]` changed, moving its row of the
-    /// inverse with it (the other members are still in order).
-    fn sort(&mut self, slot: usize) {
-        let k = self.members[slot];
-        let mut to = slot;
-        while to > 0 && self.members[to - 1] > k {
-            to -= 1;
-        }
-        while to < 5 && self.members[to + 1] < k {
-            to += 1;
-        }
-        if to < slot {
-            self.members[to..=slot].rotate_right(1);
-            self.inverse[to..=slot].rotate_right(1);
-        } else if to > slot {
-            self.members[slot..=to].rotate_left(1);
-            self.inverse[slot..=to].rotate_left(1);
-        }
-    }
-
-    /// The vertex `u = M_B^{-T} 1`: the sum of the rows of `M_B^{-1}`.
-    pub(super) fn vertex(&self) -> Vec6 {
-        let mut u = [0.0; 6];
-        for row in &self.inverse {
-            for (ui, x) in u.iter_mut().zip(row) {
-                *ui += x;
-            }
-        }
-        u
-    }
-}
-
-/// One simplex of a facet's triangulation.
-pub(super) struct LocalBasis {
-    pub basis: Factored,
-    /// For each slot `j`, the local basis across the face opposite `members[j]`, or
-    /// [`BOUNDARY`].
-    pub neighbour: [u32; 6],
-}
 
 /// A face of the triangulation on the facet's boundary.
 pub(super) struct BoundaryFace {
@@ -182,7 +33,8 @@ pub(super) struct BoundaryFace {
 /// The split of one facet, with scratch space reused from facet to facet.
 #[derive(Default)]
 pub(super) struct FacetTriangulation {
-    pub bases: Vec<LocalBasis>,
+    /// The cells of the split, linked by local index (their `facet` is left 0).
+    pub bases: Vec<Cell>,
     pub boundary: Vec<BoundaryFace>,
     index: FxHashMap<[u32; 6], u32>,
     others: Vec<(u32, Vec6)>,
@@ -224,9 +76,10 @@ impl FacetTriangulation {
                 .ok_or_else(|| format!("facet {points:?} does not span wrench space"))?,
         };
         self.index.insert(start.members, 0);
-        self.bases.push(LocalBasis {
+        self.bases.push(Cell {
             basis: start,
             neighbour: [BOUNDARY; 6],
+            facet: 0,
         });
         let mut next = 0;
         while next < self.bases.len() {
@@ -292,9 +145,10 @@ impl FacetTriangulation {
                             Some(&id) => id,
                             None => {
                                 let id = self.bases.len() as u32;
-                                self.bases.push(LocalBasis {
+                                self.bases.push(Cell {
                                     basis: current,
                                     neighbour: [BOUNDARY; 6],
+                                    facet: 0,
                                 });
                                 let out = &mut self.bases[id as usize].basis;
                                 if !current.pivot_into(slot, k, &alpha, w, pivot_tol, out) {

@@ -8,30 +8,35 @@
 //! become tight (the ratio test) is the sixth wrench of the neighbouring vertex
 //! (Proposition 3). Vertices are identified by their incidence sets, which are computed
 //! geometrically from the slacks `1 − w_k·u` with a tolerance, never by the basis that
-//! reached them. Inverses follow the pivots in product form (see [`Factored::pivot`]).
+//! reached them. Inverses follow the pivots in product form (see [`Factored::pivot_into`]).
 
+use super::basis::{Basis, Cell, Factored, NO_NEIGHBOUR, Wear};
 use super::scan::{Columns, key_is_exact, set_key};
 use super::start::{Start, first_vertex};
-use super::triangulate::{BOUNDARY, FacetTriangulation, Factored, Wear};
+use super::triangulate::{BOUNDARY, FacetTriangulation};
 use super::whiten::whitening;
-use super::{Basis, BuildError, Limits, NO_NEIGHBOUR, Polytope, Progress, Tolerances};
+use super::{BuildError, Limits, Polytope, Progress, Tolerances};
 use crate::csr::Csr;
-use crate::linalg::{Mat6, Vec6, invert6, mat_mul6, mat_t_vec6, mat_vec6, norm6};
+use crate::linalg::{Mat6, Vec6, invert6, mat_t_vec6, mat_vec6, norm6};
 use rustc_hash::FxHashMap;
 
 /// A wrench whose updated slack lies within this many incidence tolerances of zero, but
 /// outside one, makes the incidence set of a new vertex worth recomputing from the
-/// vertex itself (the update's rounding reached 6e-9 on grasps with nearly frictionless
-/// contacts).
+/// vertex itself: the rounding of a slack update can reach several tolerances on grasps
+/// with nearly frictionless contacts.
 const AMBIGUOUS: f64 = 100.0;
 
 /// Builds the polar polytope of `wrenches` (user units).
-pub fn build(wrenches: &[Vec6], tol: &Tolerances, limits: &Limits) -> Result<Polytope, BuildError> {
+pub(crate) fn build(
+    wrenches: &[Vec6],
+    tol: &Tolerances,
+    limits: &Limits,
+) -> Result<Polytope, BuildError> {
     build_with_progress(wrenches, tol, limits, &mut |_| {})
 }
 
 /// [`build`], reporting progress about every thousand vertices.
-pub fn build_with_progress(
+pub(crate) fn build_with_progress(
     wrenches: &[Vec6],
     tol: &Tolerances,
     limits: &Limits,
@@ -141,10 +146,9 @@ struct Wrap<'a> {
     face_map: FxHashMap<u128, (u32, u8)>,
     /// The basis that reached each degenerate vertex not yet split.
     entry_bases: FxHashMap<u32, Factored>,
-    bases: Vec<Basis>,
-    /// The product-form updates behind each basis's inverse.
-    wear: Vec<Wear>,
-    /// `(first, count)` of each vertex's bases, which are contiguous in `bases`: a
+    /// The bases found so far, with the inverses in whitened coordinates.
+    cells: Vec<Cell>,
+    /// `(first, count)` of each vertex's bases, which are contiguous in `cells`: a
     /// simplicial vertex's one basis is stored when the vertex is found, a degenerate
     /// vertex's when it is split.
     facet_bases: Vec<[u32; 2]>,
@@ -165,7 +169,7 @@ struct Wrap<'a> {
 
 impl<'a> Wrap<'a> {
     fn new(w: &'a [Vec6], tol: Tolerances, limits: Limits) -> Self {
-        // Room for a typical polytope (fewer than K² vertices) so that the arrays rarely
+        // Capacity for a typical polytope (fewer than K² vertices) so that the arrays rarely
         // grow; reserving touches no memory.
         let guess = (w.len() * w.len()).clamp(64, limits.max_vertices.max(64));
         Wrap {
@@ -184,8 +188,7 @@ impl<'a> Wrap<'a> {
             ridge_map: FxHashMap::with_capacity_and_hasher(guess / 2, Default::default()),
             face_map: FxHashMap::with_capacity_and_hasher(guess / 2, Default::default()),
             entry_bases: FxHashMap::default(),
-            bases: Vec::with_capacity(2 * guess),
-            wear: Vec::with_capacity(2 * guess),
+            cells: Vec::with_capacity(2 * guess),
             facet_bases: Vec::with_capacity(guess),
             edges: Vec::with_capacity(4 * guess),
             stamp: vec![0; w.len()],
@@ -251,7 +254,7 @@ impl<'a> Wrap<'a> {
                     self.next.members, self.scratch
                 )));
             }
-            self.facet_bases.push([self.bases.len() as u32, 1]);
+            self.facet_bases.push([self.cells.len() as u32, 1]);
             let next = self.next;
             self.push_basis(&next, [NO_NEIGHBOUR; 6], id as usize);
         } else {
@@ -300,7 +303,7 @@ impl<'a> Wrap<'a> {
                 // A simplicial vertex: its basis is stored, and each face is a ridge.
                 let base = self.facet_bases[f][0];
                 for slot in 0..6u8 {
-                    let face = face_of(&self.bases[base as usize].members, slot as usize);
+                    let face = face_of(&self.cells[base as usize].basis.members, slot as usize);
                     let key = set_key(&face);
                     // A ridge the other side has wrapped is linked already (this side is
                     // simplicial, so that side linked it directly).
@@ -312,7 +315,7 @@ impl<'a> Wrap<'a> {
                     self.wrapped(f, key, g);
                 }
             } else {
-                let base = self.bases.len() as u32;
+                let base = self.cells.len() as u32;
                 let mut tri = std::mem::take(&mut self.triangulation);
                 let entry = self.entry_bases.remove(&(f as u32));
                 tri.split(
@@ -399,31 +402,30 @@ impl<'a> Wrap<'a> {
         if count != 1 || self.incidence.row(g as usize).len() != 6 {
             return false;
         }
-        let Some(other_slot) = self.bases[first as usize]
+        let Some(other_slot) = self.cells[first as usize]
+            .basis
             .members
             .iter()
             .position(|&m| m == entering)
         else {
             return false;
         };
-        if self.bases[basis as usize].neighbour[slot as usize] != NO_NEIGHBOUR
-            || self.bases[first as usize].neighbour[other_slot] != NO_NEIGHBOUR
+        if self.cells[basis as usize].neighbour[slot as usize] != NO_NEIGHBOUR
+            || self.cells[first as usize].neighbour[other_slot] != NO_NEIGHBOUR
         {
             // Linked already: the facets on either side disagree about this face (a
             // numerically degenerate grasp). It goes to the face map and, unmatched
             // there, is counted in `unmatched_faces`.
             return false;
         }
-        self.bases[basis as usize].neighbour[slot as usize] = first;
-        self.bases[first as usize].neighbour[other_slot] = basis;
+        self.cells[basis as usize].neighbour[slot as usize] = first;
+        self.cells[first as usize].neighbour[other_slot] = basis;
         true
     }
 
     fn push_basis(&mut self, b: &Factored, neighbour: [u32; 6], facet: usize) {
-        self.wear.push(b.wear);
-        self.bases.push(Basis {
-            members: b.members,
-            inverse: b.inverse,
+        self.cells.push(Cell {
+            basis: *b,
             neighbour,
             facet: facet as u32,
         });
@@ -432,11 +434,14 @@ impl<'a> Wrap<'a> {
     /// Pairs a boundary face of one facet's triangulation with the same face seen from the
     /// neighbouring facet; returns the face's key.
     fn match_face(&mut self, basis: u32, slot: u8) -> u128 {
-        let key = set_key(&face_of(&self.bases[basis as usize].members, slot as usize));
+        let key = set_key(&face_of(
+            &self.cells[basis as usize].basis.members,
+            slot as usize,
+        ));
         match self.face_map.remove(&key) {
             Some((other, other_slot)) => {
-                self.bases[basis as usize].neighbour[slot as usize] = other;
-                self.bases[other as usize].neighbour[other_slot as usize] = basis;
+                self.cells[basis as usize].neighbour[slot as usize] = other;
+                self.cells[other as usize].neighbour[other_slot as usize] = basis;
             }
             None => {
                 self.face_map.insert(key, (basis, slot));
@@ -449,7 +454,7 @@ impl<'a> Wrap<'a> {
     /// whose slacks are in `self.slack`): the neighbouring facet across that ridge, and
     /// the wrench that entered.
     fn across(&mut self, f: usize, basis: u32, slot: usize) -> Result<(u32, u32), Failure> {
-        let row = self.bases[basis as usize].inverse[slot];
+        let row = self.cells[basis as usize].basis.inverse[slot];
         let rn = norm6(&row);
         // Along d = −row, w_k·d = −row·w_k: wrench k blocks when that rate is positive.
         let stamp = f as u32 + 1;
@@ -465,7 +470,7 @@ impl<'a> Wrap<'a> {
         }
         // Most edges lead to a simplicial vertex found already: the basis with `first`
         // pivoted in is then that vertex's incidence set, and its point is the vertex.
-        let mut pivoted = self.bases[basis as usize].members;
+        let mut pivoted = self.cells[basis as usize].basis.members;
         pivoted[slot] = first as u32;
         pivoted.sort_unstable();
         if let Some(&g) = self.facet_map.get(&set_key(&pivoted)) {
@@ -489,12 +494,9 @@ impl<'a> Wrap<'a> {
         if let Some(g) = self.known(set_key(&self.scratch))? {
             return Ok((g, k as u32));
         }
-        let b = &self.bases[basis as usize];
+        let b = &self.cells[basis as usize].basis;
         let alpha = mat_vec6(&b.inverse, &self.w[k]);
-        let ok = Factored::pivot_from(
-            &b.members,
-            &b.inverse,
-            self.wear[basis as usize],
+        let ok = b.pivot_into(
             slot,
             k as u32,
             &alpha,
@@ -594,10 +596,7 @@ impl<'a> Wrap<'a> {
         }
         let adjacency = Csr::from_parts(degree, items).expect("offsets built from degrees");
         let vertices = self.vertices.iter().map(|u| mat_t_vec6(&phi, u)).collect();
-        let mut bases = self.bases;
-        for b in bases.iter_mut() {
-            b.inverse = mat_mul6(&b.inverse, &phi);
-        }
+        let bases = self.cells.iter().map(|c| Basis::of_cell(c, &phi)).collect();
         Polytope {
             whitening: phi,
             internal,

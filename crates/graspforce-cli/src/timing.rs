@@ -1,4 +1,4 @@
-//! Per-instant timing of online methods, for `graspforce bench`.
+//! Per-instant timing of online methods: `graspforce bench`'s harness.
 //!
 //! Performance lives in benchmarks, never in tests: nothing here asserts a time.
 //!
@@ -11,11 +11,49 @@
 //! sequential passes, timed as one, give the mean. Several methods are measured
 //! interleaved, round by round.
 
-use crate::error::Result;
-use crate::linalg::Vec6;
-use crate::solution::{Method, Solution};
+use graspforce::{AllVertices, Method, PaperWalk, Result, Simplex, Solution, Solver, Vec6};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
+
+/// A method whose warm start can be saved and restored, so that each instant can be timed
+/// alone from the state the sequence leaves it in.
+pub trait Replay: Method {
+    /// The warm start the next instant begins from (a basis or a vertex index).
+    fn state(&self) -> Option<u32>;
+    /// Restores a state returned by [`Replay::state`].
+    fn restore(&mut self, state: Option<u32>);
+}
+
+impl Replay for Solver<'_> {
+    fn state(&self) -> Option<u32> {
+        self.warm_start()
+    }
+    fn restore(&mut self, state: Option<u32>) {
+        self.set_warm_start(state);
+    }
+}
+
+impl Replay for PaperWalk<'_> {
+    fn state(&self) -> Option<u32> {
+        Some(self.warm_start())
+    }
+    fn restore(&mut self, state: Option<u32>) {
+        self.set_warm_start(state.unwrap_or(0));
+    }
+}
+
+/// Methods that keep no state between instants.
+macro_rules! stateless {
+    ($($t:ident),*) => {$(
+        impl Replay for $t<'_> {
+            fn state(&self) -> Option<u32> {
+                None
+            }
+            fn restore(&mut self, _: Option<u32>) {}
+        }
+    )*};
+}
+stateless!(AllVertices, Simplex);
 
 /// Per-instant times of one method, in nanoseconds.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -57,7 +95,7 @@ impl Default for Budget {
 /// (no warm start) or from the state the sequence leaves it in.
 pub struct Workload<'m, 'w> {
     /// The method.
-    pub method: &'m mut dyn Method,
+    pub method: &'m mut dyn Replay,
     /// The wrenches, in order.
     pub wrenches: &'w [Vec6],
     /// True: forget the warm start before every solve.
@@ -86,7 +124,7 @@ pub fn time_interleaved(
             }
             let mut states = Vec::with_capacity(wl.wrenches.len());
             for w in wl.wrenches {
-                states.push(wl.method.warm_state());
+                states.push(wl.method.state());
                 wl.method.solve(w, out)?;
             }
             states
@@ -95,7 +133,7 @@ pub fn time_interleaved(
         let probe = wl.wrenches.len().clamp(1, 50);
         let a = Instant::now();
         for (w, &s) in wl.wrenches.iter().zip(&states).take(probe) {
-            wl.method.set_warm_state(s);
+            wl.method.restore(s);
             wl.method.solve(w, out)?;
         }
         let each = a.elapsed().as_nanos() as f64 / probe as f64;
@@ -111,7 +149,7 @@ pub fn time_interleaved(
             for ((w, &s), samples) in wl.wrenches.iter().zip(states.iter()).zip(samples) {
                 let a = Instant::now();
                 for _ in 0..*reps {
-                    wl.method.set_warm_state(s);
+                    wl.method.restore(s);
                     wl.method.solve(black_box(w), out)?;
                     black_box(&out.sigma);
                 }
@@ -149,21 +187,8 @@ pub fn time_interleaved(
     Ok(timings)
 }
 
-/// Times `f` (which does one thing) by its median over repeated runs, in milliseconds.
-pub fn median_ms<T>(budget: &Budget, mut f: impl FnMut() -> T) -> f64 {
-    let mut times = Vec::new();
-    let start = Instant::now();
-    while times.len() < budget.min_passes
-        || (start.elapsed() < budget.time && times.len() < budget.max_passes)
-    {
-        let a = Instant::now();
-        black_box(f());
-        times.push(a.elapsed().as_secs_f64() * 1e3);
-    }
-    median(&mut times)
-}
-
-fn median(v: &mut [f64]) -> f64 {
+/// The median of `v` (sorted in place).
+pub fn median(v: &mut [f64]) -> f64 {
     v.sort_by(f64::total_cmp);
     percentile(v, 0.5)
 }

@@ -8,7 +8,9 @@
 //! memory budget is refused before it starts; a build that outgrows the budget anyway stops
 //! at a hard vertex limit derived from it, so memory is never exhausted.
 
+use crate::error::{Error, Result};
 use crate::grasp::Grasp;
+use crate::polytope::{self, Limits, Tolerances};
 
 /// The most primitive wrenches `K = m n` the offline phase takes (ten contacts with 64
 /// sides are 640).
@@ -82,6 +84,53 @@ pub fn sides_within(estimate: &SizeEstimate, contacts: usize, max_bytes: usize) 
     let n = n0 as f64 * (budget / l0 as f64).powf(1.0 / GROWTH);
     let n = n.floor() as usize;
     (n >= 3).then_some(n)
+}
+
+/// The vertex limit of a build of `grasp` within `max_bytes`, after refusing one whose
+/// estimated size exceeds the budget before it starts. Small grasps skip the estimate
+/// (the vertex limit still guards them).
+pub(crate) fn limits(
+    grasp: &Grasp,
+    tolerances: &Tolerances,
+    limits: &Limits,
+    max_bytes: usize,
+) -> Result<Limits> {
+    let limits = Limits {
+        max_vertices: limits
+            .max_vertices
+            .min(vertex_budget(grasp.len(), max_bytes)),
+    };
+    let wrenches = grasp.len().saturating_mul(grasp.friction_sides);
+    if wrenches > MAX_WRENCHES {
+        return Err(Error::TooManyWrenches {
+            contacts: grasp.len(),
+            friction_sides: grasp.friction_sides,
+            wrenches,
+            max: MAX_WRENCHES,
+        });
+    }
+    let k = wrenches as f64;
+    let plausible = k.powf(2.5) / 4.0 * bytes_per_vertex(grasp.len()) as f64;
+    if plausible <= max_bytes as f64 / 8.0 {
+        return Ok(limits);
+    }
+    let e = estimate(grasp, |pilot| {
+        let w = pilot.primitive_wrenches();
+        polytope::build(&w.wrench, tolerances, &limits)
+            .ok()
+            .map(|p| p.len())
+    });
+    if e.pilot.0 == 0 || e.bytes <= max_bytes {
+        return Ok(limits);
+    }
+    Err(Error::OverBudget {
+        vertices: e.vertices,
+        bytes: e.bytes,
+        pilot_vertices: e.pilot.0,
+        pilot_sides: e.pilot.1,
+        budget: max_bytes,
+        max_sides: sides_within(&e, grasp.len(), max_bytes).filter(|&n| n < grasp.friction_sides),
+    })
 }
 
 /// `1.5 GiB`, `310 MiB`, `12 KiB`.

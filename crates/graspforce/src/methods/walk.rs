@@ -10,11 +10,12 @@
 //!
 //! Reads a [`ForceTable`] and nothing else; never allocates.
 
+use super::{Method, MethodKind, hand_wrench};
 use crate::error::Result;
-use crate::linalg::{Vec6, dot6, invert6, mat_vec6};
+use crate::linalg::{Vec6, dot6};
 use crate::polytope::NO_NEIGHBOUR;
-use crate::solution::{ContactForce, Method, Solution, hand_wrench};
-use crate::table::{ForceTable, Seed};
+use crate::solution::{ContactForce, Solution, Status};
+use crate::table::ForceTable;
 
 /// `λ_j` counts as negative below `−NEGATIVE · Σ|λ|`.
 const NEGATIVE: f64 = 1e-12;
@@ -58,6 +59,12 @@ impl<'t> Solver<'t> {
         self.current = None;
     }
 
+    /// Sets the basis the next instant starts from, as [`Solver::warm_start`] returned it
+    /// (`None`, or a basis the table does not have: a cold start).
+    pub fn set_warm_start(&mut self, basis: Option<u32>) {
+        self.current = basis.filter(|&b| (b as usize) < self.table.bases().len());
+    }
+
     /// Solves one instant: `w = −w_ext`, walk to the optimal basis, then the forces.
     pub fn solve(&mut self, w_ext: &Vec6, out: &mut Solution) -> Result<()> {
         let w = hand_wrench(w_ext)?;
@@ -70,29 +77,23 @@ impl<'t> Solver<'t> {
             basis: b,
             lambda,
             steps,
-            fallback,
+            status,
         } = walk(t, b, &w, self.max_steps);
         self.current = Some(b);
-        write_solution(t, b, &lambda, steps, fallback, out);
+        write_solution(t, b, &lambda, steps, status, out);
         Ok(())
     }
 }
 
 impl Method for Solver<'_> {
     fn name(&self) -> &'static str {
-        "walk"
+        MethodKind::Walk.name()
     }
     fn solve(&mut self, w_ext: &Vec6, out: &mut Solution) -> Result<()> {
         Solver::solve(self, w_ext, out)
     }
     fn reset(&mut self) {
         self.reset_warm_start();
-    }
-    fn warm_state(&self) -> Option<u32> {
-        self.current
-    }
-    fn set_warm_state(&mut self, state: Option<u32>) {
-        self.current = state.filter(|&b| (b as usize) < self.table.bases().len());
     }
 }
 
@@ -101,7 +102,7 @@ struct Walked {
     basis: u32,
     lambda: Vec6,
     steps: u32,
-    fallback: bool,
+    status: Status,
 }
 
 /// The walk from basis `b` to a basis whose coordinates of `w` are all nonnegative; past
@@ -118,7 +119,7 @@ fn walk(t: &ForceTable, mut b: u32, w: &Vec6, max_steps: u32) -> Walked {
                 basis: b,
                 lambda,
                 steps,
-                fallback: false,
+                status: Status::Optimal,
             };
         }
         let j = most_negative(&lambda);
@@ -128,60 +129,23 @@ fn walk(t: &ForceTable, mut b: u32, w: &Vec6, max_steps: u32) -> Walked {
                 basis: b,
                 lambda,
                 steps,
-                fallback: false,
+                status: Status::Optimal,
             };
         }
         let next = basis.neighbour[j];
         if next == NO_NEIGHBOUR || steps >= max_steps {
-            let b = exact_basis(t, w);
+            let b = t.optimal_basis(w);
             let lambda = bases[b as usize].coordinates(w);
             return Walked {
                 basis: b,
                 lambda,
                 steps,
-                fallback: true,
+                status: Status::Fallback,
             };
         }
         b = next;
         steps += 1;
     }
-}
-
-/// Seeds for a cold start: for each of the 72 directions `±e_i` and `±e_i ± e_j` of
-/// whitened wrench space (the 12 `±e_i` for tables of fewer than 2000 bases, where walks
-/// are short anyway), the optimal basis, found by walking from the previous one.
-pub(crate) fn seeds(t: &ForceTable) -> Vec<Seed> {
-    let p = t.polytope();
-    let Some(phi_inv) = invert6(&p.whitening, 1e-14) else {
-        return Vec::new();
-    };
-    let pairs = t.bases().len() >= 2000;
-    let mut seeds: Vec<Seed> = Vec::new();
-    let mut b = 0;
-    for i in 0..6 {
-        for j in i..if pairs { 6 } else { i + 1 } {
-            let signs: &[(f64, f64)] = if i == j {
-                &[(1.0, 0.0), (-1.0, 0.0)]
-            } else {
-                &[(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)]
-            };
-            for &(si, sj) in signs {
-                let mut d = [0.0; 6];
-                d[i] += si;
-                d[j] += sj;
-                let w = mat_vec6(&phi_inv, &d);
-                b = walk(t, b, &w, default_step_bound(t)).basis;
-                if !seeds.iter().any(|s| s.basis == b) {
-                    let facet = t.bases()[b as usize].facet as usize;
-                    seeds.push(Seed {
-                        vertex: t.vertices()[facet],
-                        basis: b,
-                    });
-                }
-            }
-        }
-    }
-    seeds
 }
 
 /// A bound no walk should reach: every basis at most once, and never more than 4096.
@@ -213,21 +177,6 @@ fn cold_start(t: &ForceTable, w: &Vec6) -> u32 {
     best.0
 }
 
-/// Exact without walking: the optimal vertex by eq. 17, then its basis whose smallest
-/// coordinate is largest (nonnegative, since the bases cover the facet).
-fn exact_basis(t: &ForceTable, w: &Vec6) -> u32 {
-    let (l, _) = t.best_vertex(w);
-    let mut best = (0, f64::NEG_INFINITY);
-    for b in t.bases_of(l as usize) {
-        let lambda = t.bases()[b].coordinates(w);
-        let min = lambda[most_negative(&lambda)];
-        if min > best.1 {
-            best = (b as u32, min);
-        }
-    }
-    best.0
-}
-
 /// Forces from basis coordinates: `f_i = Σ_{k ∈ B, contact i} λ_k s_k` (eq. 6).
 ///
 /// Basis members are sorted by wrench index and wrench indices are grouped by contact
@@ -239,7 +188,7 @@ fn write_solution(
     b: u32,
     lambda: &Vec6,
     steps: u32,
-    fallback: bool,
+    status: Status,
     out: &mut Solution,
 ) {
     let basis = &t.bases()[b as usize];
@@ -247,7 +196,7 @@ fn write_solution(
     let mut j = 0;
     for (c, f) in out.forces.iter_mut().enumerate() {
         let mut sum = [0.0; 6];
-        while j < 6 && basis.contacts[j] as usize == c {
+        while j < 6 && edges[basis.members[j] as usize].contact as usize == c {
             let e = &edges[basis.members[j] as usize].force;
             for (s, x) in sum.iter_mut().zip(e) {
                 *s += lambda[j] * x;
@@ -262,9 +211,9 @@ fn write_solution(
     debug_assert_eq!(j, 6, "basis members must be grouped by contact");
     out.sigma = lambda.iter().sum();
     out.vertex = basis.facet;
-    out.basis = b;
+    out.basis = Some(b);
     out.support = basis.members;
     out.lambda = *lambda;
     out.steps = steps;
-    out.fallback = fallback;
+    out.status = status;
 }

@@ -1,123 +1,13 @@
-//! Methods to compare against: the paper's walk as published (Section IV-B with eq. 11),
-//! the maximum over every vertex (eq. 17), and a linear program per instant (eq. 14 by
-//! the simplex method, the paper's method 1).
+//! A linear program per instant (eq. 14 by the simplex method, the paper's method 1): the
+//! baseline the table-based methods are measured against.
 
+use super::{Method, MethodKind, hand_wrench};
 use crate::error::{Error, Result};
-use crate::linalg::{Vec6, dot6};
-use crate::solution::{ContactForce, Method, NO_BASIS, Solution, hand_wrench};
+use crate::linalg::Vec6;
+use crate::solution::{ContactForce, Solution, Status};
 use crate::table::ForceTable;
 use microlp::{ComparisonOp, OptimizationDirection, Problem, SolveOptions};
 use nalgebra::{DMatrix, DVector};
-
-/// Section IV-B as published: from the previous solution vertex, move to the first
-/// neighbour with a larger `w·u_l` until none is larger; then `f_i = D_{i,l} w` (eq. 11).
-/// At a degenerate vertex eq. 11 is the least-norm split, which can leave a friction cone.
-#[derive(Debug, Clone)]
-pub struct PaperWalk<'t> {
-    table: &'t ForceTable,
-    current: u32,
-}
-
-impl<'t> PaperWalk<'t> {
-    /// Starts at vertex 0 (step 4 allows any).
-    pub fn new(table: &'t ForceTable) -> Self {
-        PaperWalk { table, current: 0 }
-    }
-}
-
-impl Method for PaperWalk<'_> {
-    fn name(&self) -> &'static str {
-        "paper"
-    }
-
-    fn solve(&mut self, w_ext: &Vec6, out: &mut Solution) -> Result<()> {
-        let w = hand_wrench(w_ext)?;
-        let t = self.table;
-        let vertices = t.vertices();
-        let mut l1 = self.current as usize;
-        let mut v1 = dot6(&w, &vertices[l1]);
-        let mut steps = 0;
-        'walk: loop {
-            for &l2 in t.neighbours(l1) {
-                let v2 = dot6(&w, &vertices[l2 as usize]);
-                if v2 > v1 {
-                    l1 = l2 as usize;
-                    v1 = v2;
-                    steps += 1;
-                    continue 'walk;
-                }
-            }
-            break;
-        }
-        self.current = l1 as u32;
-        write_mapped(t, l1, &w, v1, steps, out);
-        Ok(())
-    }
-
-    fn reset(&mut self) {
-        self.current = 0;
-    }
-
-    fn warm_state(&self) -> Option<u32> {
-        Some(self.current)
-    }
-
-    fn set_warm_state(&mut self, state: Option<u32>) {
-        self.current = state
-            .filter(|&l| (l as usize) < self.table.vertices().len())
-            .unwrap_or(0);
-    }
-}
-
-/// Eq. 17: `p(w) = max_l w·u_l` over every vertex, then `f_i = D_{i,l} w` (eq. 11).
-#[derive(Debug, Clone)]
-pub struct AllVertices<'t> {
-    table: &'t ForceTable,
-}
-
-impl<'t> AllVertices<'t> {
-    /// The method over `table`.
-    pub fn new(table: &'t ForceTable) -> Self {
-        AllVertices { table }
-    }
-}
-
-impl Method for AllVertices<'_> {
-    fn name(&self) -> &'static str {
-        "all-vertices"
-    }
-
-    fn solve(&mut self, w_ext: &Vec6, out: &mut Solution) -> Result<()> {
-        let w = hand_wrench(w_ext)?;
-        let (l, sigma) = self.table.best_vertex(&w);
-        write_mapped(self.table, l as usize, &w, sigma, 0, out);
-        Ok(())
-    }
-
-    fn reset(&mut self) {}
-}
-
-/// Forces by the precomputed maps of vertex `l`: `f_i = D_{i,l} w` (eq. 11).
-#[inline]
-fn write_mapped(t: &ForceTable, l: usize, w: &Vec6, sigma: f64, steps: u32, out: &mut Solution) {
-    for ((f, d), c) in out
-        .forces
-        .iter_mut()
-        .zip(t.force_maps(l))
-        .zip(&t.grasp().contacts)
-    {
-        let local = [dot6(&d[0], w), dot6(&d[1], w), dot6(&d[2], w)];
-        *f = ContactForce {
-            local,
-            object: c.to_object(&local),
-        };
-    }
-    out.sigma = sigma;
-    out.vertex = l as u32;
-    out.basis = NO_BASIS;
-    out.steps = steps;
-    out.fallback = false;
-}
 
 /// A linear program per instant, solved from scratch by the simplex method (microlp):
 /// minimize `Σ λ_k` subject to `Σ λ_k w_k = w`, `λ >= 0` (eq. 7–8). Each equality row is
@@ -211,7 +101,7 @@ fn polish(rows: &[Vec<f64>; 6], rhs: &Vec6, lambda: &mut [f64]) {
 
 impl Method for Simplex<'_> {
     fn name(&self) -> &'static str {
-        "simplex"
+        MethodKind::Simplex.name()
     }
 
     fn solve(&mut self, w_ext: &Vec6, out: &mut Solution) -> Result<()> {
@@ -227,9 +117,9 @@ impl Method for Simplex<'_> {
         out.sigma = sigma;
         // The LP does not name a vertex; locate one that attains p(w) (eq. 17).
         out.vertex = t.best_vertex(&w).0;
-        out.basis = NO_BASIS;
+        out.basis = None;
         out.steps = 0;
-        out.fallback = false;
+        out.status = Status::LinearProgram;
         Ok(())
     }
 

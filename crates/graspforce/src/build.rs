@@ -1,0 +1,142 @@
+//! The offline pipeline (Section IV-C, steps 1–3): grasp → memory budget → primitive
+//! wrenches (eq. 9) → polar polytope with its vertices, adjacency and bases (eq. 12) →
+//! force maps `D_{i,l}` (eq. 11) → seeds for cold starts → [`ForceTable`].
+
+use crate::budget;
+use crate::error::{Error, Result};
+use crate::force_map::force_maps;
+use crate::grasp::Grasp;
+use crate::linalg::{invert6, mat_vec6};
+use crate::polytope::{self, BuildError, Limits, Progress, Tolerances};
+use crate::table::{ForceTable, Seed};
+use std::time::{Duration, Instant};
+
+/// Options of the offline phase.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BuildOptions {
+    /// Numerical tolerances.
+    pub tolerances: Tolerances,
+    /// Size limits.
+    pub limits: Limits,
+    /// Memory budget of a build, in bytes (default 4 GiB): a build estimated to need more
+    /// is refused before it starts, and one that grows past it stops.
+    pub max_bytes: usize,
+}
+
+impl Default for BuildOptions {
+    fn default() -> Self {
+        BuildOptions {
+            tolerances: Tolerances::default(),
+            limits: Limits::default(),
+            max_bytes: 4 << 30,
+        }
+    }
+}
+
+impl ForceTable {
+    /// Runs the offline phase with default options.
+    pub fn build(grasp: &Grasp) -> Result<ForceTable> {
+        ForceTable::build_with(grasp, &BuildOptions::default())
+    }
+
+    /// Runs the offline phase: primitive wrenches (eq. 9), the polar polytope with its
+    /// vertices, incidence sets and adjacency, the force maps `D_{i,l}`, and the bases.
+    pub fn build_with(grasp: &Grasp, options: &BuildOptions) -> Result<ForceTable> {
+        ForceTable::build_with_progress(grasp, options, &mut |_| {})
+    }
+
+    /// [`ForceTable::build_with`], reporting progress of the polytope search.
+    pub fn build_with_progress(
+        grasp: &Grasp,
+        options: &BuildOptions,
+        progress: &mut dyn FnMut(Progress),
+    ) -> Result<ForceTable> {
+        let start = Instant::now();
+        let limits = budget::limits(
+            grasp,
+            &options.tolerances,
+            &options.limits,
+            options.max_bytes,
+        )?;
+        let wrenches = grasp.primitive_wrenches();
+        let polytope =
+            polytope::build_with_progress(&wrenches.wrench, &options.tolerances, &limits, progress)
+                .map_err(|e| build_error(e, grasp, options))?;
+        let maps = force_maps(grasp.len(), &wrenches, &polytope)?;
+        let mut table = ForceTable::assemble(
+            grasp.clone(),
+            wrenches,
+            polytope,
+            maps,
+            Vec::new(),
+            Duration::ZERO,
+        );
+        table.seeds = seeds(&table);
+        table.offline = start.elapsed();
+        Ok(table)
+    }
+}
+
+/// Seeds for a cold start: for each of the 72 directions `±e_i` and `±e_i ± e_j` of
+/// whitened wrench space (the 12 `±e_i` for tables of fewer than 2000 bases, where walks
+/// are short anyway), an optimal basis ([`ForceTable::optimal_basis`]).
+fn seeds(t: &ForceTable) -> Vec<Seed> {
+    let Some(phi_inv) = invert6(t.polytope().whitening(), 1e-14) else {
+        return Vec::new();
+    };
+    let pairs = t.bases().len() >= 2000;
+    let mut seeds: Vec<Seed> = Vec::new();
+    for i in 0..6 {
+        for j in i..if pairs { 6 } else { i + 1 } {
+            let signs: &[(f64, f64)] = if i == j {
+                &[(1.0, 0.0), (-1.0, 0.0)]
+            } else {
+                &[(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)]
+            };
+            for &(si, sj) in signs {
+                let mut d = [0.0; 6];
+                d[i] += si;
+                d[j] += sj;
+                let b = t.optimal_basis(&mat_vec6(&phi_inv, &d));
+                if !seeds.iter().any(|s| s.basis == b) {
+                    let facet = t.bases()[b as usize].facet as usize;
+                    seeds.push(Seed {
+                        vertex: t.vertices()[facet],
+                        basis: b,
+                    });
+                }
+            }
+        }
+    }
+    seeds
+}
+
+/// The library error for a failed polytope build.
+fn build_error(e: BuildError, grasp: &Grasp, options: &BuildOptions) -> Error {
+    match e {
+        BuildError::RankDeficient { direction } => Error::NotForceClosure {
+            reason: "the primitive wrenches do not span the six dimensions of wrench space"
+                .to_owned(),
+            unresisted: Some(direction),
+        },
+        BuildError::Unbounded { unresisted, .. } => Error::NotForceClosure {
+            reason: "the origin is not strictly inside the convex hull of the primitive \
+                     wrenches, so the linear program (eq. 14) is unbounded"
+                .to_owned(),
+            unresisted: Some(unresisted),
+        },
+        BuildError::NearBoundary { margin, unresisted } => Error::NotForceClosure {
+            reason: format!(
+                "the origin lies within {margin:.1e} of the boundary of the convex hull of the \
+                 primitive wrenches (in whitened units), too close to balance wrenches reliably"
+            ),
+            unresisted: Some(unresisted),
+        },
+        BuildError::TooManyVertices(n) => Error::BudgetReached {
+            vertices: n,
+            budget: options.max_bytes,
+            contacts: grasp.len(),
+        },
+        BuildError::Numerical(m) => Error::Numerical(m),
+    }
+}

@@ -1,0 +1,127 @@
+//! The online methods (Section IV-B and Table I), one per file behind one trait: each maps
+//! the external wrench at one instant to optimal contact forces, reading only a
+//! [`ForceTable`].
+//!
+//! - [`walk`]: the exact, warm-started walk over simplicial bases (the default);
+//! - [`paper_walk`]: Section IV-B with eq. 11, as published;
+//! - [`all_vertices`]: `max_l w·u_l` over every vertex (eq. 17) and eq. 11;
+//! - [`simplex`]: a linear program per instant (eq. 14 by the simplex method, the
+//!   paper's method 1).
+
+pub mod all_vertices;
+pub mod paper_walk;
+pub mod simplex;
+pub mod walk;
+
+pub use all_vertices::AllVertices;
+pub use paper_walk::PaperWalk;
+pub use simplex::Simplex;
+pub use walk::Solver;
+
+use crate::error::{Error, Result};
+use crate::linalg::{Vec6, dot6};
+use crate::solution::{ContactForce, Solution, Status};
+use crate::table::ForceTable;
+use std::fmt;
+use std::str::FromStr;
+
+/// An online method: maps the external wrench at one instant to optimal contact forces.
+pub trait Method {
+    /// The method's name, as [`MethodKind::name`] writes it.
+    fn name(&self) -> &'static str;
+    /// Solves for the external wrench `w_ext` (the hand produces `w = −w_ext`, eq. 4).
+    fn solve(&mut self, w_ext: &Vec6, out: &mut Solution) -> Result<()>;
+    /// Forgets what the previous instants taught (the warm start).
+    fn reset(&mut self);
+}
+
+/// The online methods, by name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum MethodKind {
+    /// The exact walk over simplicial bases (the default).
+    Walk,
+    /// Section IV-B and eq. 11 as published.
+    Paper,
+    /// `max_l w·u_l` over every vertex (eq. 17) and eq. 11.
+    AllVertices,
+    /// A linear program per instant.
+    Simplex,
+}
+
+impl MethodKind {
+    /// Every method, in the order of Table I plus the exact walk.
+    pub const ALL: [MethodKind; 4] = [
+        MethodKind::Simplex,
+        MethodKind::AllVertices,
+        MethodKind::Paper,
+        MethodKind::Walk,
+    ];
+
+    /// The method's name: `walk`, `paper`, `all-vertices`, `simplex`.
+    pub fn name(self) -> &'static str {
+        match self {
+            MethodKind::Walk => "walk",
+            MethodKind::Paper => "paper",
+            MethodKind::AllVertices => "all-vertices",
+            MethodKind::Simplex => "simplex",
+        }
+    }
+
+    /// A solver of this kind over `table`.
+    pub fn solver<'t>(self, table: &'t ForceTable) -> Box<dyn Method + 't> {
+        match self {
+            MethodKind::Walk => Box::new(Solver::new(table)),
+            MethodKind::Paper => Box::new(PaperWalk::new(table)),
+            MethodKind::AllVertices => Box::new(AllVertices::new(table)),
+            MethodKind::Simplex => Box::new(Simplex::new(table)),
+        }
+    }
+}
+
+impl fmt::Display for MethodKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for MethodKind {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        MethodKind::ALL
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| Error::UnknownMethod(s.to_owned()))
+    }
+}
+
+/// `w = −w_ext` (eq. 4), or an error if a component is not finite.
+#[inline]
+pub(crate) fn hand_wrench(w_ext: &Vec6) -> Result<Vec6> {
+    if w_ext.iter().all(|x| x.is_finite()) {
+        Ok(w_ext.map(|x| -x))
+    } else {
+        Err(Error::NonFiniteWrench(*w_ext))
+    }
+}
+
+/// Forces by the precomputed maps of vertex `l`: `f_i = D_{i,l} w` (eq. 11).
+#[inline]
+fn write_mapped(t: &ForceTable, l: usize, w: &Vec6, sigma: f64, steps: u32, out: &mut Solution) {
+    for ((f, d), c) in out
+        .forces
+        .iter_mut()
+        .zip(t.force_maps(l))
+        .zip(&t.grasp().contacts)
+    {
+        let local = [dot6(&d[0], w), dot6(&d[1], w), dot6(&d[2], w)];
+        *f = ContactForce {
+            local,
+            object: c.to_object(&local),
+        };
+    }
+    out.sigma = sigma;
+    out.vertex = l as u32;
+    out.basis = None;
+    out.steps = steps;
+    out.status = Status::ForceMap;
+}

@@ -1,0 +1,212 @@
+//! Validation of a polar polytope against its primitive wrenches: every index the online
+//! methods follow, and the numbers they rely on.
+//!
+//! The online answers are exact because of three facts, each checked here: a basis's
+//! stored inverse inverts the matrix of its members (so `λ = M_B^{-1} w` solves
+//! `W λ = w`, eq. 7), its vertex `u_l = M_B^{-T} 1` is the stored one, and every vertex is
+//! feasible for the dual (`w_k·u_l <= 1` for every `k`, eq. 12), with its incident
+//! wrenches tight. With them, a walk that stops at `λ >= 0` has sigma `Σ λ = w·u_l`, the
+//! optimum by weak duality (see [`crate::Certificate`]). The offline build and the table
+//! file loader use the same checks; the tests run them on every table they build.
+
+use super::Polytope;
+use super::basis::NO_NEIGHBOUR;
+use crate::linalg::{Vec6, dot6, mat_vec6};
+use std::fmt;
+
+/// Slack or identity error allowed in a check, relative to the size of the terms that
+/// produce it (the build itself keeps these near 1e-12).
+const RELATIVE: f64 = 1e-7;
+/// Absolute slack a vertex may exceed its constraints by (the build refuses a vertex past
+/// 1e-6 in whitened units).
+const ABSOLUTE: f64 = 1e-6;
+
+/// What is wrong with a polytope.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Inconsistency(pub String);
+
+impl fmt::Display for Inconsistency {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for Inconsistency {}
+
+fn fail<T>(message: String) -> Result<T, Inconsistency> {
+    Err(Inconsistency(message))
+}
+
+impl Polytope {
+    /// Checks the polytope against its primitive wrenches `w_k` (user units): the sizes and
+    /// order of every array, every index in range, each basis's members incident to its
+    /// facet, each stored inverse against its members, each vertex against its bases, and
+    /// each vertex feasible with its incident wrenches tight (`O(L K)` inner products).
+    pub fn validate(&self, wrenches: &[Vec6]) -> Result<(), Inconsistency> {
+        self.check_structure(wrenches.len())?;
+        self.check_whitening(wrenches)?;
+        self.check_bases(wrenches)?;
+        self.check_vertices(wrenches)
+    }
+
+    fn check_structure(&self, k: usize) -> Result<(), Inconsistency> {
+        let l = self.vertices.len();
+        if l == 0 {
+            return fail("the polytope has no vertices".into());
+        }
+        if self.internal.len() != k {
+            return fail(format!(
+                "{} whitened wrenches for {k} primitive wrenches",
+                self.internal.len()
+            ));
+        }
+        if self.incidence.rows() != l || self.adjacency.rows() != l || self.facet_bases.len() != l {
+            return fail(format!("{l} vertices but other row counts"));
+        }
+        for v in 0..l {
+            let inc = self.incidence.row(v);
+            if inc.len() < 6 || !ascending(inc) || inc.last().is_some_and(|&x| x as usize >= k) {
+                return fail(format!(
+                    "vertex {v}: its incident wrenches are not six or more ascending indices below {k}"
+                ));
+            }
+            let adj = self.adjacency.row(v);
+            if !ascending(adj) || adj.iter().any(|&g| g as usize >= l || g as usize == v) {
+                return fail(format!("vertex {v}: a neighbour that does not exist"));
+            }
+        }
+        let nb = self.bases.len();
+        let mut total = 0usize;
+        for (v, &[first, count]) in self.facet_bases.iter().enumerate() {
+            let end = (first as usize).checked_add(count as usize);
+            if count == 0 || end.is_none_or(|e| e > nb) {
+                return fail(format!("vertex {v}: its bases lie outside the basis array"));
+            }
+            total += count as usize;
+        }
+        if total != nb {
+            return fail(format!("the vertices list {total} bases of {nb}"));
+        }
+        for v in 0..l {
+            if self.bases_of(v).any(|b| self.bases[b].facet as usize != v) {
+                return fail(format!(
+                    "vertex {v}: one of its bases belongs to another vertex"
+                ));
+            }
+        }
+        for (i, b) in self.bases.iter().enumerate() {
+            let facet = b.facet as usize;
+            if facet >= l {
+                return fail(format!("basis {i}: its facet does not exist"));
+            }
+            let inc = self.incidence.row(facet);
+            if !ascending(&b.members) || b.members.iter().any(|m| inc.binary_search(m).is_err()) {
+                return fail(format!(
+                    "basis {i}: its members are not ascending wrenches incident to vertex {facet}"
+                ));
+            }
+            if b.neighbour
+                .iter()
+                .any(|&x| x != NO_NEIGHBOUR && x as usize >= nb)
+            {
+                return fail(format!("basis {i}: a neighbour that does not exist"));
+            }
+        }
+        Ok(())
+    }
+
+    fn check_whitening(&self, wrenches: &[Vec6]) -> Result<(), Inconsistency> {
+        for (k, (w, wi)) in wrenches.iter().zip(&self.internal).enumerate() {
+            let phi_w = mat_vec6(&self.whitening, w);
+            for r in 0..6 {
+                let size: f64 = (0..6).map(|c| (self.whitening[r][c] * w[c]).abs()).sum();
+                if !within(phi_w[r] - wi[r], RELATIVE * size.max(f64::MIN_POSITIVE)) {
+                    return fail(format!(
+                        "wrench {k}: its whitened copy is not the whitening of it"
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn check_bases(&self, wrenches: &[Vec6]) -> Result<(), Inconsistency> {
+        for (i, b) in self.bases.iter().enumerate() {
+            // M_B^{-1} M_B = I, entry by entry, relative to the size of each product's terms.
+            let mut u = [0.0; 6];
+            for r in 0..6 {
+                let row = b.inverse_row(r);
+                for (c, &m) in b.members.iter().enumerate() {
+                    let w = &wrenches[m as usize];
+                    let size: f64 = row.iter().zip(w).map(|(a, x)| (a * x).abs()).sum();
+                    let want = if r == c { 1.0 } else { 0.0 };
+                    if !within(dot6(&row, w) - want, RELATIVE * size.max(1.0)) {
+                        return fail(format!(
+                            "basis {i}: its stored inverse does not invert its members' matrix"
+                        ));
+                    }
+                }
+                for (ui, x) in u.iter_mut().zip(row) {
+                    *ui += x;
+                }
+            }
+            // u_B = M_B^{-T} 1 is the facet's vertex.
+            let v = &self.vertices[b.facet as usize];
+            for m in &b.members {
+                let w = &wrenches[*m as usize];
+                let size: f64 = v.iter().zip(w).map(|(a, x)| (a * x).abs()).sum();
+                if !within(dot6(&u, w) - dot6(v, w), RELATIVE * size.max(1.0)) {
+                    return fail(format!(
+                        "basis {i}: its vertex M_B^-T 1 is not vertex {}",
+                        b.facet
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn check_vertices(&self, wrenches: &[Vec6]) -> Result<(), Inconsistency> {
+        for (v, u) in self.vertices.iter().enumerate() {
+            if !u.iter().all(|x| x.is_finite()) {
+                return fail(format!("vertex {v} is not finite"));
+            }
+            let inc = self.incidence.row(v);
+            let mut next = 0;
+            for (k, w) in wrenches.iter().enumerate() {
+                let size: f64 = u.iter().zip(w).map(|(a, x)| (a * x).abs()).sum();
+                let slack = 1.0 - dot6(u, w);
+                let tol = ABSOLUTE + RELATIVE * size;
+                let incident = inc.get(next) == Some(&(k as u32));
+                if incident {
+                    next += 1;
+                }
+                let ok = if incident {
+                    slack.abs() <= tol
+                } else {
+                    slack >= -tol
+                };
+                if !ok {
+                    return fail(format!(
+                        "vertex {v}: wrench {k} has slack {slack:e} ({})",
+                        if incident {
+                            "listed as incident, so it must be tight"
+                        } else {
+                            "a vertex must satisfy every constraint w_k·u <= 1"
+                        }
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// `|error| <= tol`, false for NaN.
+fn within(error: f64, tol: f64) -> bool {
+    error.abs() <= tol
+}
+
+fn ascending(xs: &[u32]) -> bool {
+    xs.windows(2).all(|w| w[0] < w[1])
+}
