@@ -1,6 +1,9 @@
 //! The offline polytope against qhull: the same vertices (facets of conv{w_k}, each as its
 //! set of incident wrenches) and the same adjacency, on the paper's grasps, on random
-//! force-closure grasps and on symmetric ones.
+//! force-closure grasps and on symmetric ones. Built with the `qhull-compare` feature
+//! (qhull's bindings need libclang); `hull_vs_oracle.rs` makes the same comparisons in the
+//! default build against an enumeration of 6-subsets.
+#![cfg(feature = "qhull-compare")]
 
 mod common;
 

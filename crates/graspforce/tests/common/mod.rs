@@ -1,12 +1,16 @@
 //! Shared helpers for the integration tests: grasps to test on, and oracles that do not use
-//! the library's own algorithms (qhull for hulls, microlp on the dual LP for sigma).
+//! the library's own algorithms (an enumeration of 6-subsets, and qhull with the
+//! `qhull-compare` feature, for hulls; microlp on the dual LP for sigma).
 #![allow(dead_code)]
+
+pub mod subset_hull;
 
 use graspforce::{ContactForce, ContactSpec, Grasp, GraspSpec, Solution};
 use microlp::{ComparisonOp, OptimizationDirection, Problem, SolveOptions};
 use nalgebra::Vector3;
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
+#[cfg(feature = "qhull-compare")]
 use std::collections::BTreeSet;
 use std::path::PathBuf;
 
@@ -159,11 +163,13 @@ pub fn lp_force_closure(spec: &GraspSpec, wrenches: &[W6]) -> Option<bool> {
 
 /// Facets of conv{w_k} by qhull, each as its set of incident wrenches (merged by that set),
 /// and the adjacency between them from qhull's facet neighbours.
+#[cfg(feature = "qhull-compare")]
 pub struct QhullHull {
     pub facets: BTreeSet<Vec<u32>>,
     pub adjacency: BTreeSet<(Vec<u32>, Vec<u32>)>,
 }
 
+#[cfg(feature = "qhull-compare")]
 pub fn qhull_hull(spec: &GraspSpec, wrenches: &[W6]) -> QhullHull {
     let s = oracle_scale(spec);
     let pts: Vec<W6> = wrenches.iter().map(|w| scaled(w, &s)).collect();
@@ -171,7 +177,7 @@ pub fn qhull_hull(spec: &GraspSpec, wrenches: &[W6]) -> QhullHull {
         .compute(true)
         .build_from_iter(pts.iter().map(|p| p.to_vec()))
         .expect("qhull computes the hull");
-    let incidence = |f: &qhull::Facet| -> Vec<u32> {
+    let incidence = |f: &qhull::Facet<'_>| -> Vec<u32> {
         let n = f.normal().expect("facet normal");
         let off = f.offset();
         pts.iter()
