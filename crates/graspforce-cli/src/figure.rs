@@ -43,8 +43,8 @@ fn err<E: std::fmt::Debug>(e: E) -> String {
 pub fn draw(
     path: &Path,
     size: (u32, u32),
-    paint: impl Fn(DrawingArea<SVGBackend, Shift>) -> Result<()>,
-    paint_png: impl Fn(DrawingArea<BitMapBackend, Shift>) -> Result<()>,
+    paint: impl Fn(DrawingArea<SVGBackend<'_>, Shift>) -> Result<()>,
+    paint_png: impl Fn(DrawingArea<BitMapBackend<'_>, Shift>) -> Result<()>,
 ) -> Result<()> {
     match path.extension().and_then(|e| e.to_str()) {
         Some(e) if e.eq_ignore_ascii_case("svg") => {

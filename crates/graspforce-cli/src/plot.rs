@@ -162,10 +162,10 @@ fn write(
     path: &Path,
     size: (u32, u32),
     svg: impl Fn(
-        plotters::drawing::DrawingArea<plotters::prelude::SVGBackend, plotters::coord::Shift>,
+        plotters::drawing::DrawingArea<plotters::prelude::SVGBackend<'_>, plotters::coord::Shift>,
     ) -> Result<(), String>,
     png: impl Fn(
-        plotters::drawing::DrawingArea<plotters::prelude::BitMapBackend, plotters::coord::Shift>,
+        plotters::drawing::DrawingArea<plotters::prelude::BitMapBackend<'_>, plotters::coord::Shift>,
     ) -> Result<(), String>,
 ) -> Result<(), Failure> {
     if let Some(dir) = path

@@ -8,6 +8,7 @@
 //! memory budget is refused before it starts; a build that outgrows the budget anyway stops
 //! at a hard vertex limit derived from it, so memory is never exhausted.
 
+pub use crate::error::human_bytes;
 use crate::error::{Error, Result};
 use crate::grasp::Grasp;
 use crate::polytope::{self, Limits, Tolerances};
@@ -131,18 +132,6 @@ pub(crate) fn limits(
         budget: max_bytes,
         max_sides: sides_within(&e, grasp.len(), max_bytes).filter(|&n| n < grasp.friction_sides),
     })
-}
-
-/// `1.5 GiB`, `310 MiB`, `12 KiB`.
-pub fn human_bytes(bytes: usize) -> String {
-    let b = bytes as f64;
-    if b >= (1u64 << 30) as f64 {
-        format!("{:.1} GiB", b / (1u64 << 30) as f64)
-    } else if b >= (1u64 << 20) as f64 {
-        format!("{:.0} MiB", b / (1u64 << 20) as f64)
-    } else {
-        format!("{:.0} KiB", b / 1024.0)
-    }
 }
 
 #[cfg(test)]

@@ -1,6 +1,5 @@
 //! The library's error type: every message says what is wrong, where, and what would be valid.
 
-use crate::budget::human_bytes;
 use std::path::PathBuf;
 
 /// Everything that can go wrong between a grasp file and a force.
@@ -201,3 +200,15 @@ fn unresisted_text(w: &Option<[f64; 6]>) -> String {
 
 /// Shorthand for results of this crate.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// `1.5 GiB`, `310 MiB`, `12 KiB`.
+pub fn human_bytes(bytes: usize) -> String {
+    let b = bytes as f64;
+    if b >= (1u64 << 30) as f64 {
+        format!("{:.1} GiB", b / (1u64 << 30) as f64)
+    } else if b >= (1u64 << 20) as f64 {
+        format!("{:.0} MiB", b / (1u64 << 20) as f64)
+    } else {
+        format!("{:.0} KiB", b / 1024.0)
+    }
+}

@@ -421,44 +421,32 @@ tangent = [0.0, 0.0, 3.0]
 
     #[test]
     fn bad_fields_name_contact_and_field() {
-        let bad = TWO.replacen("normal = [0.0, 0.0, 2.0]", "normal = [0.0, 0.0, 0.0]", 1);
-        let e = Grasp::from_toml_str(&bad, "g.toml")
-            .unwrap_err()
-            .to_string();
+        let refused = |from: &str, to: &str| {
+            let bad = TWO.replacen(from, to, 1);
+            Grasp::from_toml_str(&bad, "g.toml")
+                .unwrap_err()
+                .to_string()
+        };
+        let e = refused("normal = [0.0, 0.0, 2.0]", "normal = [0.0, 0.0, 0.0]");
         assert!(
             e.contains("g.toml: contact 1: `normal`") && e.contains("nonzero"),
             "{e}"
         );
-        let bad = TWO.replacen("friction = 0.5", "friction = -0.1", 1);
-        let e = Grasp::from_toml_str(&bad, "g.toml")
-            .unwrap_err()
-            .to_string();
+        let e = refused("friction = 0.5", "friction = -0.1");
         assert!(e.contains("`friction`") && e.contains(">= 0"), "{e}");
-        let bad = TWO.replacen("tangent = [0.0, 0.0, 3.0]", "tangent = [-2.0, 0.0, 0.0]", 1);
-        let e = Grasp::from_toml_str(&bad, "g.toml")
-            .unwrap_err()
-            .to_string();
+        let e = refused("tangent = [0.0, 0.0, 3.0]", "tangent = [-2.0, 0.0, 0.0]");
         assert!(
             e.contains("contact 2: `tangent`") && e.contains("parallel"),
             "{e}"
         );
-        let bad = TWO.replacen("max_force = 5.0", "maxforce = 5.0", 1);
-        let e = Grasp::from_toml_str(&bad, "g.toml")
-            .unwrap_err()
-            .to_string();
+        let e = refused("max_force = 5.0", "maxforce = 5.0");
         assert!(e.contains("unknown field `maxforce`"), "{e}");
-        let bad = TWO.replacen("friction_sides = 4", "friction_sides = 2", 1);
-        let e = Grasp::from_toml_str(&bad, "g.toml")
-            .unwrap_err()
-            .to_string();
+        let e = refused("friction_sides = 4", "friction_sides = 2");
         assert!(
             e.contains("`friction_sides`") && e.contains("at least 3"),
             "{e}"
         );
-        let bad = TWO.replacen("max_force = 10.0", "max_force = nan", 1);
-        let e = Grasp::from_toml_str(&bad, "g.toml")
-            .unwrap_err()
-            .to_string();
+        let e = refused("max_force = 10.0", "max_force = nan");
         assert!(e.contains("`max_force`") && e.contains("finite"), "{e}");
     }
 }

@@ -140,7 +140,7 @@ impl ForceTable {
                     .to_owned(),
             ));
         }
-        let data: TableData = postcard::from_bytes(payload).map_err(|e| {
+        let data: TableData<'_> = postcard::from_bytes(payload).map_err(|e| {
             fail(format!(
                 "has table data that does not decode ({e}); rebuild it from its grasp"
             ))

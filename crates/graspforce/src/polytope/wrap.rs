@@ -51,19 +51,32 @@ pub(crate) fn build_with_progress(
     let phi_inv = invert6(&phi, 1e-14)
         .ok_or_else(|| BuildError::Numerical("the whitening transform is singular".into()))?;
     let internal: Vec<Vec6> = wrenches.iter().map(|w| mat_vec6(&phi, w)).collect();
+    // An internal direction d as the external wrench to resist, in user units and of
+    // unit length: −Φ^{-1} d.
+    let external = |d: &Vec6| {
+        let ext = mat_vec6(&phi_inv, d).map(|x| -x);
+        let n = norm6(&ext);
+        ext.map(|x| x / n)
+    };
     let unbounded = |d: Vec6| {
         // Internal dual direction d: g = Φᵀ d in user units; the unresisted external
         // wrench is −Φ^{-1} d (then g·w_ext = −|d|² < 0 while every producible w has
         // g·w <= 0).
         let g = mat_t_vec6(&phi, &d);
-        let mut ext = mat_vec6(&phi_inv, &d).map(|x| -x);
-        let n = norm6(&ext);
-        ext = ext.map(|x| x / n);
         let gn = norm6(&g);
         BuildError::Unbounded {
             direction: g.map(|x| x / gn),
-            unresisted: ext,
+            unresisted: external(&d),
         }
+    };
+    // Internal direction u of a facet too near the origin: the hand wrench Φ^{-1} u is the
+    // hardest to make, and the external wrench to resist is its opposite.
+    let fix = |e: BuildError| match e {
+        BuildError::NearBoundary { margin, unresisted } => BuildError::NearBoundary {
+            margin,
+            unresisted: external(&unresisted),
+        },
+        other => other,
     };
     let first = match first_vertex(&internal, tol.ray) {
         Start::Vertex(b) => {
@@ -76,33 +89,7 @@ pub(crate) fn build_with_progress(
     let mut wrap = Wrap::new(&internal, *tol, *limits);
     let entry = Factored::direct(first, &internal, tol.pivot)
         .ok_or_else(|| BuildError::Numerical("the first vertex is singular".into()))?;
-    wrap.first_facet(entry).map_err(|e| match e {
-        BuildError::NearBoundary { margin, unresisted } => {
-            let mut ext = mat_vec6(&phi_inv, &unresisted).map(|x| -x);
-            let n = norm6(&ext);
-            ext = ext.map(|x| x / n);
-            BuildError::NearBoundary {
-                margin,
-                unresisted: ext,
-            }
-        }
-        other => other,
-    })?;
-    let near = |margin: f64, u: Vec6| {
-        // Internal direction u: the hand wrench Φ^{-1} u costs sigma = |u|² / |u|; the
-        // external wrench to resist is its opposite.
-        let mut ext = mat_vec6(&phi_inv, &u).map(|x| -x);
-        let n = norm6(&ext);
-        ext = ext.map(|x| x / n);
-        BuildError::NearBoundary {
-            margin,
-            unresisted: ext,
-        }
-    };
-    let fix = |e: BuildError| match e {
-        BuildError::NearBoundary { margin, unresisted } => near(margin, unresisted),
-        other => other,
-    };
+    wrap.first_facet(entry).map_err(fix)?;
     wrap.run(progress).map_err(|e| match e {
         Failure::Recession(d) => unbounded(d),
         Failure::Build(b) => fix(b),
