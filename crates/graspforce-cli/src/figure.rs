@@ -3,6 +3,7 @@
 
 use graspforce::{ContactForce, Grasp};
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::full_palette::{
     BLUE_700, GREEN_700, GREY_500, ORANGE_700, PURPLE_500, RED_700,
@@ -98,20 +99,15 @@ pub fn forces<DB: DrawingBackend>(
     let time_label = format!("time [{}]", units.time);
 
     // Normal forces.
-    let mut chart = ChartBuilder::on(&top)
-        .margin(10)
-        .x_label_area_size(30)
-        .y_label_area_size(70)
-        .caption("normal force of each contact", ("sans-serif", 17))
-        .build_cartesian_2d(t0..t1, 0.0..fmax)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .y_desc(format!("f_n [{}]", units.force))
-        .x_desc(time_label.as_str())
-        .light_line_style(WHITE.mix(0.0))
-        .draw()
-        .map_err(err)?;
+    let mut chart = panel(
+        &top,
+        "normal force of each contact",
+        30,
+        (t0, t1),
+        fmax,
+        &format!("f_n [{}]", units.force),
+        &time_label,
+    )?;
     for i in 0..m {
         let c = colour(i);
         let peak = series
@@ -143,23 +139,15 @@ pub fn forces<DB: DrawingBackend>(
         .map_err(err)?;
 
     // Tangential forces against the friction limit mu f_n.
-    let mut chart = ChartBuilder::on(&middle)
-        .margin(10)
-        .x_label_area_size(30)
-        .y_label_area_size(70)
-        .caption(
-            "tangential force (solid) and its friction limit mu f_n (dashed)",
-            ("sans-serif", 17),
-        )
-        .build_cartesian_2d(t0..t1, 0.0..tmax)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .y_desc(format!("|f_t| [{}]", units.force))
-        .x_desc(time_label.as_str())
-        .light_line_style(WHITE.mix(0.0))
-        .draw()
-        .map_err(err)?;
+    let mut chart = panel(
+        &middle,
+        "tangential force (solid) and its friction limit mu f_n (dashed)",
+        30,
+        (t0, t1),
+        tmax,
+        &format!("|f_t| [{}]", units.force),
+        &time_label,
+    )?;
     for (i, c) in grasp.contacts.iter().enumerate() {
         let col = colour(i);
         chart
@@ -192,26 +180,18 @@ pub fn forces<DB: DrawingBackend>(
         .filter(|w| w[0].vertex != w[1].vertex)
         .map(|w| w[1].t)
         .collect();
-    let mut chart = ChartBuilder::on(&bottom)
-        .margin(10)
-        .x_label_area_size(40)
-        .y_label_area_size(70)
-        .caption(
-            format!(
-                "sigma = sum of f_n / f_max; grey ticks: the solution vertex changes ({} times)",
-                changes.len()
-            ),
-            ("sans-serif", 17),
-        )
-        .build_cartesian_2d(t0..t1, 0.0..smax)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .y_desc("sigma")
-        .x_desc(time_label.as_str())
-        .light_line_style(WHITE.mix(0.0))
-        .draw()
-        .map_err(err)?;
+    let mut chart = panel(
+        &bottom,
+        &format!(
+            "sigma = sum of f_n / f_max; grey ticks: the solution vertex changes ({} times)",
+            changes.len()
+        ),
+        40,
+        (t0, t1),
+        smax,
+        "sigma",
+        &time_label,
+    )?;
     chart
         .draw_series(
             changes.iter().map(|&t| {
@@ -226,6 +206,34 @@ pub fn forces<DB: DrawingBackend>(
         ))
         .map_err(err)?;
     Ok(())
+}
+
+/// One panel of the force figure: time along x over `t`, `[0, ymax]` along y, with its
+/// caption and mesh drawn.
+fn panel<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    caption: &str,
+    x_label_area: u32,
+    t: (f64, f64),
+    ymax: f64,
+    y_desc: &str,
+    x_desc: &str,
+) -> Result<ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>> {
+    let mut chart = ChartBuilder::on(area)
+        .margin(10)
+        .x_label_area_size(x_label_area)
+        .y_label_area_size(70)
+        .caption(caption, ("sans-serif", 17))
+        .build_cartesian_2d(t.0..t.1, 0.0..ymax)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .y_desc(y_desc)
+        .x_desc(x_desc)
+        .light_line_style(WHITE.mix(0.0))
+        .draw()
+        .map_err(err)?;
+    Ok(chart)
 }
 
 /// The grasp in three orthographic views: contact points, inward normals, the edges of

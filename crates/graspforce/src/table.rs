@@ -46,11 +46,11 @@ pub struct ForceTable {
 }
 
 impl ForceTable {
-    /// A table from its parts; the edges and the blocked vertices are derived.
+    /// A table from its parts; edges, vertex blocks and basis members' contacts derived.
     pub(crate) fn assemble(
         grasp: Grasp,
         wrenches: PrimitiveWrenches,
-        polytope: Polytope,
+        mut polytope: Polytope,
         force_maps: Vec<ForceMap>,
         seeds: Vec<Seed>,
         offline: Duration,
@@ -64,6 +64,7 @@ impl ForceTable {
                 }
             })
             .collect();
+        polytope.assign_contacts(&wrenches.contact);
         ForceTable {
             grasp,
             wrenches,

@@ -196,7 +196,7 @@ fn write_solution(
     let mut j = 0;
     for (c, f) in out.forces.iter_mut().enumerate() {
         let mut sum = [0.0; 6];
-        while j < 6 && edges[basis.members[j] as usize].contact as usize == c {
+        while j < 6 && basis.contacts[j] as usize == c {
             let e = &edges[basis.members[j] as usize].force;
             for (s, x) in sum.iter_mut().zip(e) {
                 *s += lambda[j] * x;

@@ -158,6 +158,11 @@ pub struct Basis {
     pub members: [u32; 6],
     /// The vertex of the polar polytope (facet of conv{w_k}) the basis belongs to.
     pub facet: u32,
+    /// The contact (0-based) of each member, nondecreasing: the walk's force pass reads it
+    /// beside the members. The polytope knows wrenches, not contacts, so the table fills
+    /// it when it is assembled; table files do not store it.
+    #[serde(skip)]
+    pub contacts: [u32; 6],
 }
 
 impl Basis {
@@ -176,6 +181,7 @@ impl Basis {
             neighbour: cell.neighbour,
             members: cell.basis.members,
             facet: cell.facet,
+            contacts: [0; 6],
         }
     }
 

@@ -176,6 +176,13 @@ impl Polytope {
         first as usize..(first + count) as usize
     }
 
+    /// Records the contact of each basis member, from the contact of each wrench.
+    pub(crate) fn assign_contacts(&mut self, contact_of: &[u32]) {
+        for b in &mut self.bases {
+            b.contacts = b.members.map(|k| contact_of[k as usize]);
+        }
+    }
+
     /// Basis faces left without a neighbour: 0 unless the tolerances were defeated (the
     /// walk then answers through its exact fallback).
     pub fn unmatched_faces(&self) -> usize {
