@@ -109,20 +109,22 @@ impl ForceTable {
 
     /// Decodes the bytes of a table file; `origin` names them in messages.
     pub fn from_bytes(bytes: &[u8], origin: &str) -> Result<ForceTable> {
-        let fail = |problem: String| bad(origin, problem);
         if bytes.len() < HEADER || bytes[..8] != MAGIC {
-            return Err(fail(
+            return Err(bad(
+                origin,
                 "is not a graspforce table file (it does not start with GRSPFTAB); a table file \
                  is written from a grasp by the offline phase"
                     .to_owned(),
             ));
         }
+        // Every other problem is a table file that must be rebuilt.
+        let fail = |problem: String| bad(origin, format!("{problem}; rebuild it from its grasp"));
         let word = |at: usize| u32::from_le_bytes(bytes[at..at + 4].try_into().expect("4 bytes"));
         let version = word(8);
         if version != VERSION {
             return Err(fail(format!(
                 "is a table file of format version {version}; this graspforce reads version \
-                 {VERSION}; rebuild it from its grasp"
+                 {VERSION}"
             )));
         }
         let declared = u64::from_le_bytes(bytes[12..20].try_into().expect("8 bytes"));
@@ -130,26 +132,18 @@ impl ForceTable {
         if declared != payload.len() as u64 {
             return Err(fail(format!(
                 "is truncated or padded: its header promises {declared} bytes of table data \
-                 but {} follow; rebuild it from its grasp",
+                 but {} follow",
                 payload.len()
             )));
         }
         if crc32fast::hash(payload) != word(20) {
             return Err(fail(
-                "is corrupted: its checksum does not match its contents; rebuild it from its grasp"
-                    .to_owned(),
+                "is corrupted: its checksum does not match its contents".to_owned(),
             ));
         }
-        let data: TableData<'_> = postcard::from_bytes(payload).map_err(|e| {
-            fail(format!(
-                "has table data that does not decode ({e}); rebuild it from its grasp"
-            ))
-        })?;
-        assemble(data).map_err(|p| {
-            fail(format!(
-                "has inconsistent table data: {p}; rebuild it from its grasp"
-            ))
-        })
+        let data: TableData<'_> = postcard::from_bytes(payload)
+            .map_err(|e| fail(format!("has table data that does not decode ({e})")))?;
+        assemble(data).map_err(|p| fail(format!("has inconsistent table data: {p}")))
     }
 }
 

@@ -81,6 +81,10 @@ fn compare(name: &str, spec: &GraspSpec) -> usize {
 fn compare_with(name: &str, spec: &GraspSpec, perturb: impl FnOnce(&mut Hull)) -> usize {
     let grasp = Grasp::from_spec(spec, name).unwrap();
     let table = ForceTable::build(&grasp).unwrap_or_else(|e| panic!("{name}: {e}"));
+    table
+        .polytope()
+        .validate(&table.wrenches().wrench)
+        .unwrap_or_else(|e| panic!("{name}: {e}"));
     let theirs = independent_wrenches(spec);
     let library_wrenches = &table.wrenches().wrench;
     assert_eq!(

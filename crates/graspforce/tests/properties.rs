@@ -133,6 +133,8 @@ proptest! {
             Ok(table) => {
                 prop_assert!(cost.is_none_or(|s| s.is_finite()), "built, but the LP says not force-closure");
                 prop_assert_eq!(table.polytope().unmatched_faces(), 0);
+                let valid = table.polytope().validate(&table.wrenches().wrench);
+                prop_assert!(valid.is_ok(), "{valid:?}");
                 let scale = oracle_scale(&c.spec);
                 let mut solver = Solver::new(&table);
                 let mut sol = Solution::new(&table);

@@ -20,7 +20,7 @@ const MAX_AGE: u8 = 8;
 const MAX_GROWTH: f32 = 10.0;
 
 /// How far an inverse has drifted from its matrix through product-form updates.
-#[derive(Clone, Copy, Default)]
+#[derive(Clone, Copy)]
 pub(super) struct Wear {
     /// Pivots since the inverse was last computed from the matrix.
     pub age: u8,

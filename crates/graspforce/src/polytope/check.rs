@@ -6,8 +6,8 @@
 //! `W λ = w`, eq. 7), its vertex `u_l = M_B^{-T} 1` is the stored one, and every vertex is
 //! feasible for the dual (`w_k·u_l <= 1` for every `k`, eq. 12), with its incident
 //! wrenches tight. With them, a walk that stops at `λ >= 0` has sigma `Σ λ = w·u_l`, the
-//! optimum by weak duality (see [`crate::Certificate`]). The offline build and the table
-//! file loader use the same checks; the tests run them on every table they build.
+//! optimum by weak duality (see [`crate::Certificate`]). The table file loader runs these
+//! checks on every table it reads, and the tests on the tables they build.
 
 use super::Polytope;
 use super::basis::NO_NEIGHBOUR;
@@ -209,4 +209,60 @@ fn within(error: f64, tol: f64) -> bool {
 
 fn ascending(xs: &[u32]) -> bool {
     xs.windows(2).all(|w| w[0] < w[1])
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::{ForceTable, Grasp};
+
+    /// A box held at two antipodal pairs of faces.
+    fn table() -> ForceTable {
+        let contact = |p: [f64; 3], n: [f64; 3]| {
+            format!(
+                "[[contacts]]\nposition = {p:?}\nnormal = {n:?}\nfriction = 0.5\nmax_force = 10.0\n"
+            )
+        };
+        let text = [
+            "friction_sides = 4\n".to_owned(),
+            contact([1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]),
+            contact([-1.0, 0.0, 0.0], [1.0, 0.0, 0.0]),
+            contact([0.0, 2.0, 0.5], [0.0, -1.0, 0.0]),
+            contact([0.0, -2.0, -0.5], [0.0, 1.0, 0.0]),
+        ]
+        .concat();
+        ForceTable::build(&Grasp::from_toml_str(&text, "box").unwrap()).unwrap()
+    }
+
+    #[test]
+    fn a_built_polytope_is_valid_and_each_kind_of_damage_is_found() {
+        let t = table();
+        let w = &t.wrenches().wrench;
+        let p = t.polytope();
+        assert_eq!(p.validate(w), Ok(()));
+        let refused = |damage: &dyn Fn(&mut super::Polytope), words: &str| {
+            let mut q = p.clone();
+            damage(&mut q);
+            let e = q.validate(w).expect_err(words).to_string();
+            assert!(e.contains(words), "`{words}` not in: {e}");
+        };
+        // Row 0 of the first basis's inverse, moved in every coordinate.
+        refused(
+            &|q| q.bases[0].columns.iter_mut().for_each(|c| c[0] += 1e-3),
+            "does not invert",
+        );
+        refused(&|q| q.vertices[1][0] += 1e-3, "is not vertex 1");
+        // Feasibility: with one wrench twice as long, some vertex violates its constraint
+        // and the vertices it was tight at no longer have it tight.
+        let mut longer = w.clone();
+        longer[3] = longer[3].map(|x| 2.0 * x);
+        let e = p.check_vertices(&longer).unwrap_err().to_string();
+        assert!(e.contains("wrench 3 has slack"), "{e}");
+        refused(
+            &|q| q.bases[0].neighbour[0] = q.bases.len() as u32,
+            "neighbour",
+        );
+        refused(&|q| q.bases[0].facet += 1, "belongs to another vertex");
+        refused(&|q| q.internal[0][0] += 1.0, "whitened");
+        refused(&|q| q.facet_bases[0][1] = 0, "outside the basis array");
+    }
 }

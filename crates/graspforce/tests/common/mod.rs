@@ -91,36 +91,42 @@ fn scaled(w: &W6, s: &W6) -> W6 {
     std::array::from_fn(|i| w[i] * s[i])
 }
 
-fn options() -> SolveOptions {
+/// microlp's options for every LP of the tests: feasibility to 1e-10.
+pub fn lp_options() -> SolveOptions {
     let mut o = SolveOptions::default();
     o.tolerances.feasibility = 1e-10;
     o
 }
 
-/// sigma by the dual LP (eq. 14): maximize `w·u` subject to `w_k·u <= 1`, `u` free.
-pub fn lp_sigma(spec: &GraspSpec, wrenches: &[W6], w: &W6) -> f64 {
-    let s = oracle_scale(spec);
-    // In scaled coordinates w' = S w and u' = S^{-1} u, so w·u = w'·u'.
-    let ws = scaled(w, &s);
+/// The dual LP (eq. 14), `max d·u` subject to `w_k·u <= 1` with `u` free, by microlp:
+/// its optimum and an optimal `u`.
+pub fn dual_lp<'a>(wrenches: impl IntoIterator<Item = &'a W6>, d: &W6) -> (f64, W6) {
     let mut lp = Problem::new(OptimizationDirection::Maximize);
-    let u: Vec<_> = ws
+    let u: Vec<_> = d
         .iter()
         .map(|&c| lp.add_var(c, (f64::NEG_INFINITY, f64::INFINITY)))
         .collect();
     for wk in wrenches {
-        let wk = scaled(wk, &s);
         lp.add_constraint(
-            u.iter().zip(wk).map(|(&v, c)| (v, c)),
+            u.iter().zip(wk).map(|(&v, &c)| (v, c)),
             ComparisonOp::Le,
             1.0,
         );
     }
     let sol = lp
-        .solve_with(options())
-        .expect("dual LP solves")
+        .solve_with(lp_options())
+        .expect("the dual LP solves")
         .into_solution()
-        .expect("dual LP has a solution");
-    sol.objective()
+        .expect("the dual LP has a solution");
+    (sol.objective(), std::array::from_fn(|i| sol[u[i]]))
+}
+
+/// sigma by the dual LP (eq. 14), in the oracle's scaled coordinates `w' = S w` and
+/// `u' = S^{-1} u`, where `w·u = w'·u'`.
+pub fn lp_sigma(spec: &GraspSpec, wrenches: &[W6], w: &W6) -> f64 {
+    let s = oracle_scale(spec);
+    let scaled_wrenches: Vec<W6> = wrenches.iter().map(|wk| scaled(wk, &s)).collect();
+    dual_lp(&scaled_wrenches, &scaled(w, &s)).0
 }
 
 /// The force-closure margin by LPs: the largest least sigma among the twelve wrenches
@@ -144,7 +150,7 @@ pub fn lp_closure_cost(spec: &GraspSpec, wrenches: &[W6]) -> Option<f64> {
                 rhs,
             );
         }
-        match lp.solve_with(options()) {
+        match lp.solve_with(lp_options()) {
             Err(microlp::Error::Infeasible) => return Some(f64::INFINITY),
             Err(_) => return None,
             Ok(outcome) => worst = worst.max(outcome.into_solution().ok()?.objective()),

@@ -16,8 +16,7 @@
 //! the face lattice: every ridge lies on exactly two facets, and every facet has at least
 //! six ridges.
 
-use super::W6;
-use microlp::{ComparisonOp, OptimizationDirection, Problem, SolveOptions};
+use super::{W6, dual_lp};
 use nalgebra::{DMatrix, DVector, Matrix6, Vector6};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
@@ -313,33 +312,11 @@ fn next_subset(c: &mut [usize; 6], k: usize) -> bool {
     false
 }
 
-fn lp_options() -> SolveOptions {
-    let mut o = SolveOptions::default();
-    o.tolerances.feasibility = 1e-10;
-    o
-}
-
-/// The LP (eq. 14) `max d·u` subject to `w_k·u <= 1`, by microlp: its optimum and an
-/// optimal `u`.
+/// The LP (eq. 14) `max d·u` subject to `w_k·u <= 1`: its optimum and an optimal `u`.
 fn lp(w: &[Vector6<f64>], d: &Vector6<f64>) -> (f64, Vector6<f64>) {
-    let mut p = Problem::new(OptimizationDirection::Maximize);
-    let u: Vec<_> = d
-        .iter()
-        .map(|&c| p.add_var(c, (f64::NEG_INFINITY, f64::INFINITY)))
-        .collect();
-    for wk in w {
-        p.add_constraint(
-            u.iter().zip(wk.iter()).map(|(&v, &c)| (v, c)),
-            ComparisonOp::Le,
-            1.0,
-        );
-    }
-    let sol = p
-        .solve_with(lp_options())
-        .expect("the dual LP solves")
-        .into_solution()
-        .expect("the dual LP has a solution");
-    (sol.objective(), Vector6::from_fn(|i, _| sol[u[i]]))
+    let rows: Vec<W6> = w.iter().map(|wk| (*wk).into()).collect();
+    let (value, u) = dual_lp(&rows, &(*d).into());
+    (value, Vector6::from(u))
 }
 
 /// The centroid `c` of a facet's incident wrenches lies in the facet's relative interior,
