@@ -103,7 +103,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     let samples = args.source.load()?;
     let wrenches: Vec<Vec6> = samples.iter().map(|s| s.w_ext).collect();
     if wrenches.is_empty() {
-        return Err(Failure(
+        return Err(Failure::Bad(
             "the wrench stream has no instants to time".to_owned(),
         ));
     }

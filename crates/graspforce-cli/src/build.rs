@@ -24,7 +24,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         .map_err(|e| Failure::about(&args.grasp, e))?;
     let bytes = table.to_bytes();
     std::fs::write(&args.out, &bytes).map_err(|e| {
-        Failure(format!(
+        Failure::Bad(format!(
             "{}: cannot write the table file: {e}",
             args.out.display()
         ))

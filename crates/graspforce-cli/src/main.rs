@@ -8,6 +8,7 @@ mod build;
 mod figure;
 mod info;
 mod offline;
+mod output;
 mod plot;
 mod solve;
 mod timing;
@@ -66,20 +67,27 @@ impl WrenchSource {
     }
 }
 
-/// A failure to report: the message, printed after `error: `, and exit code 1.
+/// How a command ends when it does not succeed.
 #[derive(Debug)]
-pub struct Failure(pub String);
+pub enum Failure {
+    /// Bad input or an infeasible request: the message, printed after `error: `; exit 1.
+    Bad(String),
+    /// Arguments that do not fit together: the message; exit 2, as clap's own usage errors.
+    Usage(String),
+    /// Standard output was closed by its reader (`| head`): nothing to say; exit 0.
+    ReaderGone,
+}
 
 impl From<graspforce::Error> for Failure {
     fn from(e: graspforce::Error) -> Self {
-        Failure(phrase(&e))
+        Failure::Bad(phrase(&e))
     }
 }
 
 impl Failure {
     /// A library error about one file.
     pub fn about(path: &std::path::Path, e: graspforce::Error) -> Failure {
-        Failure(format!("{}: {}", path.display(), phrase(&e)))
+        Failure::Bad(format!("{}: {}", path.display(), phrase(&e)))
     }
 }
 
@@ -105,10 +113,14 @@ fn main() -> ExitCode {
         Command::Plot(args) => plot::run(args),
     };
     match result {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(Failure(message)) => {
-            eprintln!("error: {message}");
+        Ok(()) | Err(Failure::ReaderGone) => ExitCode::SUCCESS,
+        Err(Failure::Bad(message)) => {
+            note!("error: {message}");
             ExitCode::from(1)
+        }
+        Err(Failure::Usage(message)) => {
+            note!("error: {message}\n\nFor more information, try '--help'.");
+            ExitCode::from(2)
         }
     }
 }

@@ -84,7 +84,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         Some(s) => {
             let samples = s.load()?;
             if samples.is_empty() {
-                return Err(Failure(
+                return Err(Failure::Bad(
                     "the wrench stream has no instants to plot".to_owned(),
                 ));
             }
@@ -94,7 +94,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
             for s in &samples {
                 solver
                     .solve(&s.w_ext, &mut sol)
-                    .map_err(|e| Failure(format!("at t = {}: {e}", s.t)))?;
+                    .map_err(|e| Failure::Bad(format!("at t = {}: {e}", s.t)))?;
                 out.push(Instant {
                     t: s.t,
                     sigma: sol.sigma,
@@ -172,11 +172,11 @@ fn write(
         .parent()
         .filter(|d| !d.as_os_str().is_empty() && !d.is_dir())
     {
-        return Err(Failure(format!(
+        return Err(Failure::Bad(format!(
             "{}: cannot write the figure: the folder {} does not exist",
             path.display(),
             dir.display()
         )));
     }
-    figure::draw(path, size, svg, png).map_err(|e| Failure(format!("{}: {e}", path.display())))
+    figure::draw(path, size, svg, png).map_err(|e| Failure::Bad(format!("{}: {e}", path.display())))
 }

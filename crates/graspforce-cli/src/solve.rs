@@ -35,7 +35,7 @@ pub struct Args {
 
 pub fn run(args: &Args) -> Result<(), Failure> {
     if args.certificate.is_some() && args.method != MethodKind::Walk {
-        return Err(Failure(format!(
+        return Err(Failure::Bad(format!(
             "--certificate needs --method walk: the {} method gives no basis to certify",
             args.method
         )));
@@ -60,7 +60,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     for s in &samples {
         solver
             .solve(&s.w_ext, &mut sol)
-            .map_err(|e| Failure(format!("at t = {}: {e}", s.t)))?;
+            .map_err(|e| Failure::Bad(format!("at t = {}: {e}", s.t)))?;
         stats.add(&table, s, &sol);
         rows.push(csv_row(s.t, &sol));
         if args.certificate.is_some() {
@@ -151,14 +151,14 @@ fn write_out(path: &std::path::Path, text: &str, what: &str) -> Result<(), Failu
     if path == std::path::Path::new("-") {
         return match std::io::stdout().write_all(text.as_bytes()) {
             // A reader that stops early (`| head`) is not an error.
-            Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(Failure(format!(
+            Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(Failure::Bad(format!(
                 "cannot write {what} to standard output: {e}"
             ))),
             _ => Ok(()),
         };
     }
     std::fs::write(path, text)
-        .map_err(|e| Failure(format!("{}: cannot write {what}: {e}", path.display())))
+        .map_err(|e| Failure::Bad(format!("{}: cannot write {what}: {e}", path.display())))
 }
 
 /// What `solve` reports on standard error when it is done.
