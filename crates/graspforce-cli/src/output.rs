@@ -13,6 +13,7 @@
 use crate::Failure;
 use std::fmt;
 use std::io::{self, BufWriter, IsTerminal, Write};
+use std::os::unix::fs::PermissionsExt;
 use std::path::{Path, PathBuf};
 
 /// Writes a diagnostic line to standard error; a closed or full standard error is ignored,
@@ -38,8 +39,19 @@ pub struct Output {
 
 enum Sink {
     Stdout(BufWriter<io::Stdout>),
+    /// A temporary file beside `target`, renamed over it on commit (and removed when
+    /// dropped before). `path` is the name the user gave, for messages; `target` is the
+    /// file it names, through symbolic links.
     File {
-        file: BufWriter<tempfile::NamedTempFile>,
+        file: BufWriter<std::fs::File>,
+        temp: tempfile::TempPath,
+        target: PathBuf,
+        path: PathBuf,
+    },
+    /// Something that is not a regular file (`/dev/null`, a FIFO, a terminal): written
+    /// directly, since renaming over it would replace the device with a file.
+    Direct {
+        file: BufWriter<std::fs::File>,
         target: PathBuf,
     },
 }
@@ -49,38 +61,60 @@ impl Output {
     ///
     /// A file is created as a temporary file in the target's directory; nothing replaces
     /// `path` until [`Output::commit`]. Dropping an uncommitted output removes the temporary.
+    /// The new file keeps the permissions of the file it replaces (a new one gets the usual
+    /// ones, 0666 less the umask); a symbolic link stays a link, and the file it points to
+    /// is replaced.
     pub fn create(path: &Path, what: &'static str) -> Result<Output, Failure> {
-        if is_dash(path) {
-            return Ok(Output::stdout(what));
-        }
-        let fail =
-            |e: io::Error| Failure::Bad(format!("{}: cannot write {what}: {e}", path.display()));
-        if path.is_dir() {
-            return Err(fail(io::Error::new(
-                io::ErrorKind::IsADirectory,
-                "it is a directory; give a file name",
-            )));
-        }
-        let dir = match path.parent() {
-            Some(d) if !d.as_os_str().is_empty() => d,
-            _ => Path::new("."),
+        let fail = |e: io::Error| cannot_write(path, what, e);
+        let (target, existing) = match plan(path, what)? {
+            Plan::Stdout => return Ok(Output::stdout(what)),
+            Plan::Direct => {
+                let file = std::fs::OpenOptions::new()
+                    .write(true)
+                    .open(path)
+                    .map_err(fail)?;
+                return Ok(Output {
+                    sink: Sink::Direct {
+                        file: BufWriter::with_capacity(1 << 16, file),
+                        target: path.to_owned(),
+                    },
+                    what,
+                });
+            }
+            Plan::File { target, existing } => (target, existing),
         };
-        let name = path
+        let dir = parent(&target);
+        let name = target
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default();
         let tmp = tempfile::Builder::new()
             .prefix(&format!(".{name}."))
             .suffix(".tmp")
+            .permissions(std::fs::Permissions::from_mode(0o666))
             .tempfile_in(dir)
-            .map_err(fail)?;
+            .map_err(|e| fail(plain(e)))?;
+        if let Some(m) = &existing {
+            tmp.as_file()
+                .set_permissions(m.permissions())
+                .map_err(fail)?;
+        }
+        let (file, temp) = tmp.into_parts();
         Ok(Output {
             sink: Sink::File {
-                file: BufWriter::with_capacity(1 << 16, tmp),
-                target: path.to_owned(),
+                file: BufWriter::with_capacity(1 << 16, file),
+                temp,
+                target,
+                path: path.to_owned(),
             },
             what,
         })
+    }
+
+    /// Refuses early, before any work, an output [`Output::create`] would refuse: a
+    /// directory, or a file in a folder that does not exist.
+    pub fn check(path: &Path, what: &'static str) -> Result<(), Failure> {
+        plan(path, what).map(|_| ())
     }
 
     /// `what` written to standard output.
@@ -97,19 +131,28 @@ impl Output {
     }
 
     /// Writes `text`.
+    #[allow(dead_code, reason = "for solve's rows")]
     pub fn write_str(&mut self, text: &str) -> Result<(), Failure> {
+        self.write_bytes(text.as_bytes())
+    }
+
+    /// Writes `bytes`.
+    pub fn write_bytes(&mut self, bytes: &[u8]) -> Result<(), Failure> {
         let r = match &mut self.sink {
-            Sink::Stdout(w) => w.write_all(text.as_bytes()),
-            Sink::File { file, .. } => file.write_all(text.as_bytes()),
+            Sink::Stdout(w) => w.write_all(bytes),
+            Sink::File { file, .. } => file.write_all(bytes),
+            Sink::Direct { file, .. } => file.write_all(bytes),
         };
         r.map_err(|e| self.failure(e))
     }
 
     /// Hands buffered bytes to the operating system (per row, for a live stream).
+    #[allow(dead_code, reason = "for solve's live stream")]
     pub fn flush(&mut self) -> Result<(), Failure> {
         let r = match &mut self.sink {
             Sink::Stdout(w) => w.flush(),
             Sink::File { file, .. } => file.flush(),
+            Sink::Direct { file, .. } => file.flush(),
         };
         r.map_err(|e| self.failure(e))
     }
@@ -120,14 +163,21 @@ impl Output {
         let what = self.what;
         match self.sink {
             Sink::Stdout(mut w) => w.flush().map_err(|e| stdout_failure(e, what)),
-            Sink::File { file, target } => {
-                let fail = |e: io::Error| {
-                    Failure::Bad(format!("{}: cannot write {what}: {e}", target.display()))
-                };
-                let tmp = file.into_inner().map_err(|e| fail(e.into_error()))?;
-                tmp.as_file().sync_all().map_err(fail)?;
-                tmp.persist(&target).map_err(|e| fail(e.error))?;
+            Sink::File {
+                file,
+                temp,
+                target,
+                path,
+            } => {
+                let fail = |e: io::Error| cannot_write(&path, what, e);
+                let file = file.into_inner().map_err(|e| fail(e.into_error()))?;
+                file.sync_all().map_err(fail)?;
+                drop(file);
+                temp.persist(&target).map_err(|e| fail(plain(e.error)))?;
                 Ok(())
+            }
+            Sink::Direct { mut file, target } => {
+                file.flush().map_err(|e| cannot_write(&target, what, e))
             }
         }
     }
@@ -135,13 +185,88 @@ impl Output {
     fn failure(&self, e: io::Error) -> Failure {
         match &self.sink {
             Sink::Stdout(_) => stdout_failure(e, self.what),
-            Sink::File { target, .. } => Failure::Bad(format!(
-                "{}: cannot write {}: {e}",
-                target.display(),
-                self.what
-            )),
+            Sink::File { path, .. } | Sink::Direct { target: path, .. } => {
+                cannot_write(path, self.what, e)
+            }
         }
     }
+}
+
+/// How an output path is written.
+enum Plan {
+    Stdout,
+    /// Not a regular file: written in place.
+    Direct,
+    /// A regular file, new or replacing `existing`, through symbolic links.
+    File {
+        target: PathBuf,
+        existing: Option<std::fs::Metadata>,
+    },
+}
+
+fn plan(path: &Path, what: &str) -> Result<Plan, Failure> {
+    if is_dash(path) {
+        return Ok(Plan::Stdout);
+    }
+    let existing = std::fs::metadata(path).ok();
+    match &existing {
+        Some(m) if m.is_dir() => {
+            return Err(cannot_write(
+                path,
+                what,
+                io::Error::new(
+                    io::ErrorKind::IsADirectory,
+                    "it is a directory; give a file name",
+                ),
+            ));
+        }
+        Some(m) if !m.is_file() => return Ok(Plan::Direct),
+        _ => {}
+    }
+    let target = match existing {
+        Some(_) => std::fs::canonicalize(path).unwrap_or_else(|_| path.to_owned()),
+        None => path.to_owned(),
+    };
+    let dir = parent(&target);
+    if !dir.is_dir() {
+        return Err(Failure::Bad(format!(
+            "{}: cannot write {what}: the folder {} does not exist",
+            path.display(),
+            dir.display()
+        )));
+    }
+    Ok(Plan::File { target, existing })
+}
+
+/// The folder of `path` (`.` for a bare name).
+fn parent(path: &Path) -> &Path {
+    match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    }
+}
+
+/// An error of the tempfile crate without the temporary's name, which means nothing to
+/// the user.
+fn plain(e: io::Error) -> io::Error {
+    if e.get_ref().is_some() {
+        io::Error::from(e.kind())
+    } else {
+        e
+    }
+}
+
+fn cannot_write(path: &Path, what: &str, e: io::Error) -> Failure {
+    let hint = match e.kind() {
+        io::ErrorKind::StorageFull => "; free some space or write elsewhere",
+        io::ErrorKind::PermissionDenied => "; choose a file and folder you may write",
+        io::ErrorKind::FileTooLarge => "; it is over the file size limit (ulimit -f)",
+        _ => "",
+    };
+    Failure::Bad(format!(
+        "{}: cannot write {what}: {e}{hint}",
+        path.display()
+    ))
 }
 
 fn stdout_failure(e: io::Error, what: &str) -> Failure {
@@ -155,11 +280,7 @@ fn stdout_failure(e: io::Error, what: &str) -> Failure {
 /// Writes `bytes` to `path` atomically (see [`Output`]).
 pub fn write_file(path: &Path, bytes: &[u8], what: &'static str) -> Result<(), Failure> {
     let mut out = Output::create(path, what)?;
-    let r = match &mut out.sink {
-        Sink::Stdout(w) => w.write_all(bytes),
-        Sink::File { file, .. } => file.write_all(bytes),
-    };
-    r.map_err(|e| out.failure(e))?;
+    out.write_bytes(bytes)?;
     out.commit()
 }
 
@@ -204,11 +325,7 @@ fn same_file(a: &Path, b: &Path) -> bool {
 }
 
 fn resolved(p: &Path) -> Option<PathBuf> {
-    let dir = match p.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    Some(std::fs::canonicalize(dir).ok()?.join(p.file_name()?))
+    Some(std::fs::canonicalize(parent(p)).ok()?.join(p.file_name()?))
 }
 
 /// An `f64` printed in the shortest form that reads back to the same number: plain
