@@ -1,6 +1,7 @@
 //! `graspforce bench`: Table I of the paper, measured here — every online method per
 //! instant, the cold start, and the offline phase.
 
+use crate::output;
 use crate::timing::{self, Budget, Replay, Timing, Workload};
 use crate::{Failure, WrenchSource};
 use graspforce::{
@@ -10,6 +11,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use serde_json::{Value, json};
+use std::fmt::Write as _;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::Duration;
@@ -23,19 +25,28 @@ pub struct Args {
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
-    /// Repeat for each of these cone sizes (comma-separated), one row each.
-    #[arg(long, value_delimiter = ',', value_name = "N,N,...")]
-    sides: Option<Vec<usize>>,
+    /// Repeat for each of these cone sizes (comma-separated, each 3 to 1000), one row each.
+    #[arg(long, value_delimiter = ',', value_name = "N,N,...",
+          value_parser = clap::value_parser!(u16).range(3..=MAX_SIDES))]
+    sides: Option<Vec<u16>>,
     /// Measuring time for all methods together, in milliseconds (at least three rounds).
     #[arg(long, default_value_t = 1500, value_name = "MS")]
     time: u64,
-    /// Random wrenches for the cold-start measurement.
-    #[arg(long, default_value_t = 1000, value_name = "N")]
-    cold: usize,
+    /// Random wrenches for the cold-start measurement (1 to 1000000).
+    #[arg(long, default_value_t = 1000, value_name = "N",
+          value_parser = clap::value_parser!(u32).range(1..=MAX_COLD))]
+    cold: u32,
     /// No progress indicator.
     #[arg(long, short)]
     quiet: bool,
 }
+
+/// The most cone sides `--sides` takes: beyond it a linearized cone gains nothing a
+/// user could measure, and the table grows past any budget.
+const MAX_SIDES: i64 = 1000;
+
+/// The most random wrenches `--cold` takes.
+const MAX_COLD: i64 = 1_000_000;
 
 /// A progress bar over the grasps measured, on standard error when it is a terminal.
 fn progress(len: usize, quiet: bool) -> ProgressBar {
@@ -113,7 +124,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     };
     let sizes = args.sides.clone();
     let grasps: Vec<Grasp> = match &sizes {
-        Some(list) => list.iter().map(|&n| grasp.with_sides(n)).collect(),
+        Some(list) => list.iter().map(|&n| grasp.with_sides(n.into())).collect(),
         None => vec![grasp],
     };
     let bar = progress(grasps.len(), args.quiet);
@@ -124,7 +135,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
             g.friction_sides
         ));
         rows.push(
-            measure(g, &wrenches, args.cold, &budget)
+            measure(g, &wrenches, args.cold as usize, &budget)
                 .map_err(|e| Failure::about(&args.grasp, e))?,
         );
         bar.inc(1);
@@ -146,16 +157,14 @@ pub fn run(args: &Args) -> Result<(), Failure> {
             v["machine"] = json!(machine);
             v
         };
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&v).expect("JSON of plain values")
-        );
+        let mut text = serde_json::to_string_pretty(&v).expect("JSON of plain values");
+        text.push('\n');
+        output::print(&text)
     } else if sizes.is_some() {
-        print_sizes(args, &machine, wrenches.len(), &rows);
+        output::print(&sizes_text(args, &machine, wrenches.len(), &rows))
     } else {
-        print_table(args, &machine, wrenches.len(), &rows[0]);
+        output::print(&table_text(args, &machine, wrenches.len(), &rows[0]))
     }
-    Ok(())
 }
 
 fn measure(g: &Grasp, wrenches: &[Vec6], cold: usize, budget: &Budget) -> graspforce::Result<Row> {
@@ -320,26 +329,33 @@ fn ratio(a: f64, b: f64) -> String {
     }
 }
 
-fn print_table(args: &Args, machine: &Value, instants: usize, r: &Row) {
-    println!(
+/// Table I for one grasp, as text.
+fn table_text(args: &Args, machine: &Value, instants: usize, r: &Row) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
         "graspforce bench: {}, {instants} instants",
         args.grasp.display()
     );
-    println!(
+    let _ = writeln!(
+        out,
         "machine: {}",
         machine["description"].as_str().unwrap_or("unknown")
     );
-    println!(
+    let _ = writeln!(
+        out,
         "grasp: {} cone sides, K = {} primitive wrenches, L = {} vertices, {} bases\n",
         r.sides, r.wrenches, r.vertices, r.bases
     );
-    println!(
+    let _ = writeln!(
+        out,
         "{:<42} {:>10} {:>10} {:>10} {:>14}",
         "method (per instant, Table I)", "median", "p99", "max", "median / walk"
     );
     for kind in MethodKind::ALL {
         let t = r.online(kind);
-        println!(
+        let _ = writeln!(
+            out,
             "{:<42} {:>10} {:>10} {:>10} {:>14}",
             label(kind),
             duration(t.median_ns),
@@ -348,37 +364,46 @@ fn print_table(args: &Args, machine: &Value, instants: usize, r: &Row) {
             ratio(t.median_ns, r.walk().median_ns)
         );
     }
-    println!(
+    let _ = writeln!(
+        out,
         "\ncold start (walk from the seeds, {} random wrenches): median {}, max {}",
         args.cold,
         duration(r.cold.median_ns),
         duration(r.cold.max_ns)
     );
-    match r.qhull_ms {
-        Some(q) => println!(
+    let _ = match r.qhull_ms {
+        Some(q) => writeln!(
+            out,
             "offline phase: median {:.2} ms; qhull (Qt) on the same wrenches: median {:.2} ms, \
              {} as long",
             r.offline_ms,
             q,
             ratio(q, r.offline_ms)
         ),
-        None => println!(
+        None => writeln!(
+            out,
             "offline phase: median {:.2} ms (qhull: build with --features qhull-compare)",
             r.offline_ms
         ),
-    }
+    };
+    out
 }
 
-fn print_sizes(args: &Args, machine: &Value, instants: usize, rows: &[Row]) {
-    println!(
+/// One row per cone size, as text.
+fn sizes_text(args: &Args, machine: &Value, instants: usize, rows: &[Row]) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
         "graspforce bench: {}, {instants} instants, per cone size",
         args.grasp.display()
     );
-    println!(
+    let _ = writeln!(
+        out,
         "machine: {}\n",
         machine["description"].as_str().unwrap_or("unknown")
     );
-    println!(
+    let _ = writeln!(
+        out,
         "{:>5} {:>5} {:>7} {:>7} {:>11} {:>11} {:>7} {:>10} {:>10} {:>9} {:>9} {:>10} {:>9} {:>8}",
         "sides",
         "K",
@@ -400,7 +425,8 @@ fn print_sizes(args: &Args, machine: &Value, instants: usize, rows: &[Row]) {
             Some(q) => (format!("{q:.2} ms"), ratio(q, r.offline_ms)),
             None => ("-".to_owned(), "-".to_owned()),
         };
-        println!(
+        let _ = writeln!(
+            out,
             "{:>5} {:>5} {:>7} {:>7} {:>8.2} ms {:>11} {:>7} {:>10} {:>10} {:>9} {:>9} {:>10} {:>9} {:>8}",
             r.sides,
             r.wrenches,
@@ -421,10 +447,12 @@ fn print_sizes(args: &Args, machine: &Value, instants: usize, rows: &[Row]) {
             ),
         );
     }
-    println!(
+    let _ = writeln!(
+        out,
         "\nonline columns are medians per instant; cold max is the slowest of {} cold starts",
         args.cold
     );
+    out
 }
 
 /// What the numbers were measured on.

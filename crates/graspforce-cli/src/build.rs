@@ -1,7 +1,8 @@
 //! `graspforce build`: the offline table of a grasp, written to a file.
 
-use crate::Failure;
 use crate::offline::BuildArgs;
+use crate::output::{self, Output};
+use crate::{Failure, note};
 use graspforce::Grasp;
 use std::path::PathBuf;
 
@@ -9,7 +10,9 @@ use std::path::PathBuf;
 pub struct Args {
     /// The grasp file (TOML, or JSON with the same fields).
     grasp: PathBuf,
-    /// The table file to write.
+    /// The table file to write (`-`: standard output, when it is not a terminal). It is
+    /// written beside its target and renamed into place when complete, so a failure
+    /// leaves an older table intact.
     #[arg(long, short, value_name = "TABLE")]
     out: PathBuf,
     #[command(flatten)]
@@ -17,19 +20,23 @@ pub struct Args {
 }
 
 pub fn run(args: &Args) -> Result<(), Failure> {
+    output::distinct(&[("GRASP", &args.grasp)], &[("--out", &args.out)])?;
+    if output::is_dash(&args.out) && Output::stdout("the table").is_terminal() {
+        return Err(Failure::Usage(
+            "--out - would write a binary table to the terminal; give a file name or \
+             redirect standard output"
+                .to_owned(),
+        ));
+    }
+    Output::check(&args.out, "the table file")?;
     let grasp = Grasp::load(&args.grasp)?;
     let table = args
         .build
         .build(&grasp)
         .map_err(|e| Failure::about(&args.grasp, e))?;
     let bytes = table.to_bytes();
-    std::fs::write(&args.out, &bytes).map_err(|e| {
-        Failure::Bad(format!(
-            "{}: cannot write the table file: {e}",
-            args.out.display()
-        ))
-    })?;
-    eprintln!(
+    output::write_file(&args.out, &bytes, "the table file")?;
+    note!(
         "wrote {}: {} vertices, {} bases, {} bytes; offline phase {:.2} ms",
         args.out.display(),
         table.vertices().len(),

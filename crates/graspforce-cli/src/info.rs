@@ -2,6 +2,7 @@
 
 use crate::Failure;
 use crate::offline::BuildArgs;
+use crate::output::{self, Num};
 use graspforce::{Error, ForceTable, Grasp, Quality};
 
 use serde_json::{Value, json};
@@ -38,10 +39,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
                     "unresisted_wrench": unresisted,
                     "vertices": Value::Null,
                 });
-                println!(
-                    "{}",
-                    serde_json::to_string_pretty(&v).expect("JSON of plain values")
-                );
+                output::print(&json_text(&v))?;
             }
             return Err(Failure::about(&args.grasp, e));
         }
@@ -49,14 +47,17 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     };
     let summary = Summary::of(&table);
     if args.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&summary.json()).expect("JSON of plain values")
-        );
+        output::print(&json_text(&summary.json()))
     } else {
-        summary.print(&args.grasp);
+        output::print(&summary.text(&args.grasp))
     }
-    Ok(())
+}
+
+/// Pretty JSON and a newline.
+fn json_text(v: &Value) -> String {
+    let mut s = serde_json::to_string_pretty(v).expect("JSON of plain values");
+    s.push('\n');
+    s
 }
 
 struct Summary {
@@ -124,7 +125,9 @@ impl Summary {
         })
     }
 
-    fn print(&self, path: &std::path::Path) {
+    /// The readable summary: one `name  value` line each; raw numbers (epsilon, the
+    /// hardest wrench) in the shortest form that reads back exactly.
+    fn text(&self, path: &std::path::Path) -> String {
         let hist: Vec<String> = self
             .histogram
             .iter()
@@ -139,19 +142,15 @@ impl Summary {
             (
                 "quality (epsilon)",
                 format!(
-                    "{:.4} (Ferrari-Canny: distance from the origin to the nearest facet of \
-                     the wrench hull, moments divided by {:.4}, the farthest contact)",
-                    self.quality.epsilon, self.quality.torque_scale
+                    "{} (Ferrari-Canny: distance from the origin to the nearest facet of \
+                     the wrench hull, moments divided by {}, the farthest contact)",
+                    Num(self.quality.epsilon),
+                    Num(self.quality.torque_scale)
                 ),
             ),
             ("hardest to resist", {
                 let w = self.quality.hardest_external_wrench;
-                // Round before printing so that a tiny negative shows as 0.000, not -0.000.
-                let v = |a: &[f64]| {
-                    a.iter()
-                        .map(|x| format!("{:.3}", (x * 1e3).round() / 1e3 + 0.0))
-                        .collect::<Vec<_>>()
-                };
+                let v = |a: &[f64]| a.iter().map(|&x| Num(x).to_string()).collect::<Vec<_>>();
                 format!(
                     "an external force [{}] with moment [{}] (unit scaled norm)",
                     v(&w[..3]).join(", "),
@@ -181,15 +180,17 @@ impl Summary {
             ),
         ];
         let width = rows.iter().map(|(k, _)| k.len()).max().unwrap_or(0);
+        let mut out = String::new();
         for (k, v) in rows {
-            println!("{k:<width$}  {v}");
+            out.push_str(&format!("{k:<width$}  {v}\n"));
         }
         if self.unmatched > 0 {
-            println!(
+            out.push_str(&format!(
                 "warning: {} faces of the triangulation found no neighbour; the walk falls back \
-                 to eq. 17 there",
+                 to eq. 17 there\n",
                 self.unmatched
-            );
+            ));
         }
+        out
     }
 }

@@ -10,8 +10,8 @@ use std::time::{Duration, Instant};
 /// Options of every command that builds a table.
 #[derive(clap::Args, Debug, Clone)]
 pub struct BuildArgs {
-    /// Memory budget of the offline build, e.g. `4G`, `512M` (default 4G): a build
-    /// estimated to need more is refused before it starts.
+    /// Memory budget of the offline build, e.g. `4G`, `512M`, `64k` (default 4G, at least
+    /// 1000 bytes): a build estimated to need more is refused before it starts.
     #[arg(long, value_name = "SIZE", value_parser = parse_size)]
     pub max_memory: Option<usize>,
     /// No progress bar.
@@ -61,22 +61,42 @@ impl BuildArgs {
     }
 }
 
-/// `4G`, `512M`, `64k`, or a number of bytes.
+/// `4G`, `512M`, `64k` (powers of 1024; `4GB`, `4GiB` too), or a number of bytes; at
+/// least 1000 bytes.
 fn parse_size(s: &str) -> Result<usize, String> {
+    let valid = "write e.g. 4G, 512M, 64k or 1000000 (bytes), at least 1000 bytes";
     let t = s.trim();
+    let t = t
+        .strip_suffix("iB")
+        .or_else(|| t.strip_suffix('B'))
+        .or_else(|| t.strip_suffix('b'))
+        .unwrap_or(t);
     let (num, mult) = match t.chars().last() {
-        Some('k' | 'K') => (&t[..t.len() - 1], 1usize << 10),
+        Some('k' | 'K') => (&t[..t.len() - 1], 1u64 << 10),
         Some('m' | 'M') => (&t[..t.len() - 1], 1 << 20),
         Some('g' | 'G') => (&t[..t.len() - 1], 1 << 30),
+        Some('t' | 'T') => (&t[..t.len() - 1], 1 << 40),
         _ => (t, 1),
     };
     let v: f64 = num
+        .trim()
         .parse()
-        .map_err(|_| format!("`{s}` is not a size; write e.g. 4G, 512M or 1000000"))?;
+        .map_err(|_| format!("`{s}` is not a size; {valid}"))?;
     if !(v.is_finite() && v > 0.0) {
-        return Err(format!("`{s}` is not a positive size"));
+        return Err(format!("`{s}` is not a positive size; {valid}"));
     }
-    Ok((v * mult as f64) as usize)
+    let bytes = v * mult as f64;
+    if bytes < 1000.0 {
+        return Err(format!(
+            "`{s}` is less than 1000 bytes, too little for any table; {valid}"
+        ));
+    }
+    // Sizes beyond the address space mean "no limit".
+    Ok(if bytes >= usize::MAX as f64 {
+        usize::MAX
+    } else {
+        bytes as usize
+    })
 }
 
 #[cfg(test)]
@@ -88,7 +108,12 @@ mod tests {
         assert_eq!(parse_size("4G"), Ok(4 << 30));
         assert_eq!(parse_size("512m"), Ok(512 << 20));
         assert_eq!(parse_size("1000"), Ok(1000));
-        assert!(parse_size("lots").is_err());
-        assert!(parse_size("-1G").is_err());
+        assert_eq!(parse_size("4GB"), Ok(4 << 30));
+        assert_eq!(parse_size("1.5KiB"), Ok(1536));
+        assert_eq!(parse_size("1e30G"), Ok(usize::MAX));
+        for bad in ["lots", "-1G", "0", "0.5", "100", "nan", "inf", "G", ""] {
+            let e = parse_size(bad).unwrap_err();
+            assert!(e.contains("at least 1000 bytes"), "{bad}: {e}");
+        }
     }
 }
