@@ -1,13 +1,17 @@
 //! The figures `graspforce plot` draws, with plotters: contact forces over time, and the
 //! grasp in three orthographic views.
 
+use crate::output::Num;
 use graspforce::{ContactForce, Grasp};
+use image::ImageEncoder;
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
+use plotters::drawing::DrawingAreaErrorKind;
 use plotters::prelude::*;
 use plotters::style::full_palette::{
     BLUE_700, GREEN_700, GREY_500, ORANGE_700, PURPLE_500, RED_700,
 };
+use plotters_backend::DrawingErrorKind;
 use std::path::Path;
 
 /// One instant of a solved stream.
@@ -36,33 +40,185 @@ fn colour(i: usize) -> RGBColor {
 
 type Result<T> = std::result::Result<T, String>;
 
-fn err<E: std::fmt::Debug>(e: E) -> String {
-    format!("drawing failed: {e:?}")
+/// A drawing error in words: what failed and what to do.
+fn err<E: std::error::Error + Send + Sync>(e: DrawingAreaErrorKind<E>) -> String {
+    match e {
+        DrawingAreaErrorKind::BackendError(DrawingErrorKind::FontError(f)) => format!(
+            "cannot draw text ({f}); the figure needs a sans-serif font: install one (for \
+             example the DejaVu fonts) with fontconfig"
+        ),
+        // Figures are rendered in memory, so no file is involved here.
+        DrawingAreaErrorKind::BackendError(DrawingErrorKind::DrawingError(b)) => {
+            format!("the renderer failed: {b}")
+        }
+        DrawingAreaErrorKind::SharingError => {
+            "the renderer was asked to draw twice at once".to_owned()
+        }
+        DrawingAreaErrorKind::LayoutError => "the panels do not fit the figure's size".to_owned(),
+    }
 }
 
-/// Draws with the backend the file name asks for (`.svg` or `.png`).
-pub fn draw(
-    path: &Path,
-    size: (u32, u32),
-    paint: impl Fn(DrawingArea<SVGBackend<'_>, Shift>) -> Result<()>,
-    paint_png: impl Fn(DrawingArea<BitMapBackend<'_>, Shift>) -> Result<()>,
-) -> Result<()> {
-    match path.extension().and_then(|e| e.to_str()) {
-        Some(e) if e.eq_ignore_ascii_case("svg") => {
-            let root = SVGBackend::new(path, size).into_drawing_area();
-            paint(root.clone())?;
-            root.present().map_err(err)
-        }
-        _ => {
-            let root = BitMapBackend::new(path, size).into_drawing_area();
-            paint_png(root.clone())?;
-            root.present().map_err(err)
+/// The figure's format, from its file name's extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    Svg,
+    Png,
+}
+
+impl Format {
+    /// `.svg` or `.png`, in any case; `None` for anything else.
+    pub fn of(path: &Path) -> Option<Format> {
+        let e = path.extension()?.to_str()?;
+        if e.eq_ignore_ascii_case("svg") {
+            Some(Format::Svg)
+        } else if e.eq_ignore_ascii_case("png") {
+            Some(Format::Png)
+        } else {
+            None
         }
     }
 }
 
+/// Renders a figure of `size` pixels in memory and returns the file's bytes, so that the
+/// caller writes it whole (and atomically) or not at all.
+pub fn render(
+    format: Format,
+    size: (u32, u32),
+    paint: impl Fn(DrawingArea<SVGBackend<'_>, Shift>) -> Result<()>,
+    paint_png: impl Fn(DrawingArea<BitMapBackend<'_>, Shift>) -> Result<()>,
+) -> Result<Vec<u8>> {
+    match format {
+        Format::Svg => {
+            let mut text = String::new();
+            {
+                let root = SVGBackend::with_string(&mut text, size).into_drawing_area();
+                paint(root.clone())?;
+                root.present().map_err(err)?;
+            }
+            Ok(text.into_bytes())
+        }
+        Format::Png => {
+            let mut pixels = vec![0u8; size.0 as usize * size.1 as usize * 3];
+            {
+                let root = BitMapBackend::with_buffer(&mut pixels, size).into_drawing_area();
+                paint_png(root.clone())?;
+                root.present().map_err(err)?;
+            }
+            let mut png = Vec::new();
+            image::codecs::png::PngEncoder::new(&mut png)
+                .write_image(&pixels, size.0, size.1, image::ColorType::Rgb8)
+                .map_err(|e| format!("cannot encode the PNG: {e}"))?;
+            Ok(png)
+        }
+    }
+}
+
+/// One axis in plotted units: data divided by `scale`, a power of ten chosen so that the
+/// plotted numbers stay near 1 to 10 000 whatever the data's magnitude (1e-300 or 1e308),
+/// and a range of finite, non-zero width. Plotters computes its ticks from the range's
+/// width and never finishes on an infinite or NaN one.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Axis {
+    lo: f64,
+    hi: f64,
+    /// `10^exponent`.
+    scale: f64,
+    exponent: i32,
+}
+
+impl Axis {
+    /// The power of ten that brings `magnitude` near 1, or 1 for moderate magnitudes.
+    fn scale_for(magnitude: f64) -> (f64, i32) {
+        if !(magnitude.is_finite() && magnitude > 0.0) || (1e-3..1e5).contains(&magnitude) {
+            return (1.0, 0);
+        }
+        // Clamped so that 10^k stays a normal number.
+        let k = (magnitude.log10().floor() as i32).clamp(-300, 308);
+        (10f64.powi(k), k)
+    }
+
+    /// An axis from `lo` to `hi` (finite; widened when they are equal).
+    fn span(lo: f64, hi: f64) -> Axis {
+        let (scale, exponent) = Axis::scale_for(lo.abs().max(hi.abs()));
+        let (mut l, mut h) = (lo / scale, hi / scale);
+        if h - l <= 1e-12 * l.abs().max(h.abs()) {
+            let c = 0.5 * l + 0.5 * h;
+            let half = if c == 0.0 { 1.0 } else { 0.01 * c.abs() };
+            (l, h) = (c - half, c + half);
+        }
+        Axis {
+            lo: l,
+            hi: h,
+            scale,
+            exponent,
+        }
+    }
+
+    /// An axis from 0 to a little above `max` (finite, at least 0).
+    fn up_to(max: f64, headroom: f64) -> Axis {
+        let (scale, exponent) = Axis::scale_for(max);
+        let h = max / scale * headroom;
+        Axis {
+            lo: 0.0,
+            hi: if h > 0.0 { h } else { 1.0 },
+            scale,
+            exponent,
+        }
+    }
+
+    /// A value in plotted units.
+    fn at(&self, v: f64) -> f64 {
+        v / self.scale
+    }
+
+    /// The axis description, with the factor its ticks are multiplied by.
+    fn desc(&self, base: &str) -> String {
+        if self.exponent == 0 {
+            base.to_owned()
+        } else {
+            format!("{base} (ticks ×1e{})", self.exponent)
+        }
+    }
+}
+
+/// Refuses values a figure cannot show: the first non-finite one, by what it is.
+fn finite(what: &str, values: impl IntoIterator<Item = (f64, f64)>) -> Result<()> {
+    match values.into_iter().find(|(_, v)| !v.is_finite()) {
+        None => Ok(()),
+        Some((t, v)) => Err(format!(
+            "{what} at t = {} is {}: too large to plot; give the wrenches in larger units \
+             (kN instead of N)",
+            Num(t),
+            Num(v)
+        )),
+    }
+}
+
+/// `x` with four significant digits, with an exponent outside 0.001 .. 100000 (a label).
+pub fn short(x: f64) -> String {
+    let a = x.abs();
+    if x == 0.0 || !a.is_finite() {
+        format!("{x}")
+    } else if (1e-3..1e5).contains(&a) {
+        let decimals = (3 - a.log10().floor() as i32).max(0) as usize;
+        format!("{x:.decimals$}")
+    } else {
+        format!("{x:.3e}")
+    }
+}
+
+/// The Euclidean norm without overflow for components near `f64::MAX`.
+fn norm(v: &[f64; 3]) -> f64 {
+    let m = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    if m == 0.0 || !m.is_finite() {
+        return m;
+    }
+    m * v.iter().map(|x| (x / m) * (x / m)).sum::<f64>().sqrt()
+}
+
 /// Contact forces over time: normal forces, tangential magnitudes against their friction
-/// limits, and sigma with the instants where the solution vertex changes.
+/// limits, and sigma with the instants where the solution vertex changes. `series` is in
+/// order of time.
 pub fn forces<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
     title: &str,
@@ -70,62 +226,64 @@ pub fn forces<DB: DrawingBackend>(
     series: &[Instant],
     units: &Units,
 ) -> Result<()> {
+    let m = grasp.len();
+    let tangential = |f: &ContactForce| f.local[1].hypot(f.local[2]);
+    let each = |v: &dyn Fn(&Instant, usize) -> f64| {
+        series
+            .iter()
+            .flat_map(move |s| (0..m).map(move |i| (s.t, v(s, i))))
+            .collect::<Vec<_>>()
+    };
+    let normal = each(&|s, i| s.forces[i].local[0]);
+    let tang = each(&|s, i| tangential(&s.forces[i]));
+    let limit = each(&|s, i| grasp.contacts[i].friction * s.forces[i].local[0]);
+    finite("a normal force", normal.iter().copied())?;
+    finite("a tangential force", tang.iter().copied())?;
+    finite("a friction limit mu f_n", limit.iter().copied())?;
+    finite("sigma", series.iter().map(|s| (s.t, s.sigma)))?;
+    let peak = |v: &[(f64, f64)]| v.iter().fold(0.0f64, |a, &(_, x)| a.max(x));
+
     root.fill(&WHITE).map_err(err)?;
     let root = root.titled(title, ("sans-serif", 22)).map_err(err)?;
     let (h, _) = (root.dim_in_pixel().1, 0);
     let (top, rest) = root.split_vertically(h * 38 / 100);
     let (middle, bottom) = rest.split_vertically(h * 34 / 100);
-    let t0 = series.first().map_or(0.0, |s| s.t);
-    let t1 = series.last().map_or(1.0, |s| s.t).max(t0 + 1e-9);
-    let m = grasp.len();
-    let tangential = |f: &ContactForce| f.local[1].hypot(f.local[2]);
-    let fmax = series
-        .iter()
-        .flat_map(|s| s.forces.iter().map(|f| f.local[0]))
-        .fold(0.0f64, f64::max)
-        .max(1e-12)
-        * 1.08;
-    let tmax = series
-        .iter()
-        .flat_map(|s| {
-            s.forces
-                .iter()
-                .zip(&grasp.contacts)
-                .map(move |(f, c)| tangential(f).max(c.friction * f.local[0]))
-        })
-        .fold(0.0f64, f64::max)
-        .max(1e-12)
-        * 1.08;
-    let time_label = format!("time [{}]", units.time);
+    let time = Axis::span(
+        series.first().map_or(0.0, |s| s.t),
+        series.last().map_or(1.0, |s| s.t),
+    );
+    let time_label = time.desc(&format!("time [{}]", units.time));
 
     // Normal forces.
+    let y = Axis::up_to(peak(&normal), 1.08);
     let mut chart = panel(
         &top,
         "normal force of each contact",
         30,
-        (t0, t1),
-        fmax,
-        &format!("f_n [{}]", units.force),
+        (&time, &y),
+        &y.desc(&format!("f_n [{}]", units.force)),
         &time_label,
     )?;
     for i in 0..m {
         let c = colour(i);
-        let peak = series
+        let highest = series
             .iter()
             .map(|s| s.forces[i].local[0])
             .fold(0.0, f64::max);
         chart
             .draw_series(LineSeries::new(
-                series.iter().map(|s| (s.t, s.forces[i].local[0])),
+                series
+                    .iter()
+                    .map(|s| (time.at(s.t), y.at(s.forces[i].local[0]))),
                 c.stroke_width(2),
             ))
             .map_err(err)?
             .label(format!(
-                "contact {} (f_max {} {}, peak {:.2})",
+                "contact {} (f_max {} {}, peak {})",
                 i + 1,
-                grasp.contacts[i].max_force,
+                Num(grasp.contacts[i].max_force),
                 units.force,
-                peak
+                short(highest)
             ))
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
     }
@@ -139,13 +297,13 @@ pub fn forces<DB: DrawingBackend>(
         .map_err(err)?;
 
     // Tangential forces against the friction limit mu f_n.
+    let y = Axis::up_to(peak(&tang).max(peak(&limit)), 1.08);
     let mut chart = panel(
         &middle,
         "tangential force (solid) and its friction limit mu f_n (dashed)",
         30,
-        (t0, t1),
-        tmax,
-        &format!("|f_t| [{}]", units.force),
+        (&time, &y),
+        &y.desc(&format!("|f_t| [{}]", units.force)),
         &time_label,
     )?;
     for (i, c) in grasp.contacts.iter().enumerate() {
@@ -154,7 +312,7 @@ pub fn forces<DB: DrawingBackend>(
             .draw_series(DashedLineSeries::new(
                 series
                     .iter()
-                    .map(|s| (s.t, c.friction * s.forces[i].local[0])),
+                    .map(|s| (time.at(s.t), y.at(c.friction * s.forces[i].local[0]))),
                 6,
                 4,
                 col.mix(0.7).stroke_width(1),
@@ -162,23 +320,20 @@ pub fn forces<DB: DrawingBackend>(
             .map_err(err)?;
         chart
             .draw_series(LineSeries::new(
-                series.iter().map(|s| (s.t, tangential(&s.forces[i]))),
+                series
+                    .iter()
+                    .map(|s| (time.at(s.t), y.at(tangential(&s.forces[i])))),
                 col.stroke_width(2),
             ))
             .map_err(err)?;
     }
 
     // Sigma, and the solution vertex changes.
-    let smax = series
-        .iter()
-        .map(|s| s.sigma)
-        .fold(0.0, f64::max)
-        .max(1e-12)
-        * 1.1;
+    let y = Axis::up_to(series.iter().map(|s| s.sigma).fold(0.0, f64::max), 1.1);
     let changes: Vec<f64> = series
         .windows(2)
         .filter(|w| w[0].vertex != w[1].vertex)
-        .map(|w| w[1].t)
+        .map(|w| time.at(w[1].t))
         .collect();
     let mut chart = panel(
         &bottom,
@@ -187,35 +342,34 @@ pub fn forces<DB: DrawingBackend>(
             changes.len()
         ),
         40,
-        (t0, t1),
-        smax,
-        "sigma",
+        (&time, &y),
+        &y.desc("sigma"),
         &time_label,
     )?;
+    let tick = y.hi * 0.12;
     chart
         .draw_series(
-            changes.iter().map(|&t| {
-                PathElement::new(vec![(t, 0.0), (t, smax * 0.12)], GREY_500.stroke_width(1))
-            }),
+            changes
+                .iter()
+                .map(|&t| PathElement::new(vec![(t, 0.0), (t, tick)], GREY_500.stroke_width(1))),
         )
         .map_err(err)?;
     chart
         .draw_series(LineSeries::new(
-            series.iter().map(|s| (s.t, s.sigma)),
+            series.iter().map(|s| (time.at(s.t), y.at(s.sigma))),
             BLACK.stroke_width(2),
         ))
         .map_err(err)?;
     Ok(())
 }
 
-/// One panel of the force figure: time along x over `t`, `[0, ymax]` along y, with its
-/// caption and mesh drawn.
+/// One panel of the force figure: time along x, force or sigma along y (both in plotted
+/// units, see [`Axis`]), with its caption and mesh drawn.
 fn panel<'a, DB: DrawingBackend>(
     area: &'a DrawingArea<DB, Shift>,
     caption: &str,
     x_label_area: u32,
-    t: (f64, f64),
-    ymax: f64,
+    (x, y): (&Axis, &Axis),
     y_desc: &str,
     x_desc: &str,
 ) -> Result<ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>> {
@@ -224,7 +378,7 @@ fn panel<'a, DB: DrawingBackend>(
         .x_label_area_size(x_label_area)
         .y_label_area_size(70)
         .caption(caption, ("sans-serif", 17))
-        .build_cartesian_2d(t.0..t.1, 0.0..ymax)
+        .build_cartesian_2d(x.lo..x.hi, y.lo..y.hi)
         .map_err(err)?;
     chart
         .configure_mesh()
@@ -237,7 +391,7 @@ fn panel<'a, DB: DrawingBackend>(
 }
 
 /// The grasp in three orthographic views: contact points, inward normals, the edges of
-/// the linearized cones, and the contact forces of one instant when given.
+/// the linearized cones, and the contact forces of one instant when given (finite).
 pub fn views<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
     title: &str,
@@ -252,16 +406,16 @@ pub fn views<DB: DrawingBackend>(
         .contacts
         .iter()
         .map(|c| c.position.iter().map(|x| x.abs()).fold(0.0, f64::max))
-        .fold(0.0f64, f64::max)
-        .max(1e-9);
-    // Arrow lengths in the grasp's length unit: normals and cones a quarter of the spread,
-    // forces up to half of it.
+        .fold(0.0f64, f64::max);
+    // Both axes of every view in plotted units (a grasp 1e300 mm wide is still drawn).
+    let axis = Axis::up_to(spread, 1.45);
+    let (spread, half) = (axis.at(spread).max(1e-9), axis.hi);
+    // Arrow lengths in plotted units: normals and cones a quarter of the spread, forces up
+    // to half of it.
     let arrow = 0.25 * spread;
     let fpeak = forces
         .map(|fs| fs.iter().map(|f| norm(&f.object)).fold(0.0, f64::max))
-        .unwrap_or(0.0)
-        .max(1e-12);
-    let half = spread * 1.45;
+        .unwrap_or(0.0);
     let views = [
         ("front view (x right, z up)", 0usize, 2usize),
         ("top view (x right, y up)", 0, 1),
@@ -269,7 +423,7 @@ pub fn views<DB: DrawingBackend>(
     ];
     let n = grasp.friction_sides;
     for (panel, (name, a, b)) in panels.iter().zip(views) {
-        let axis = |i: usize| ["x", "y", "z"][i];
+        let name_of = |i: usize| ["x", "y", "z"][i];
         let mut chart = ChartBuilder::on(panel)
             .margin(12)
             .x_label_area_size(35)
@@ -279,14 +433,14 @@ pub fn views<DB: DrawingBackend>(
             .map_err(err)?;
         chart
             .configure_mesh()
-            .x_desc(format!("{} [{}]", axis(a), units.length))
-            .y_desc(format!("{} [{}]", axis(b), units.length))
+            .x_desc(axis.desc(&format!("{} [{}]", name_of(a), units.length)))
+            .y_desc(axis.desc(&format!("{} [{}]", name_of(b), units.length)))
             .light_line_style(WHITE.mix(0.0))
             .draw()
             .map_err(err)?;
         for (i, c) in grasp.contacts.iter().enumerate() {
             let col = colour(i);
-            let p = (c.position[a], c.position[b]);
+            let p = (axis.at(c.position[a]), axis.at(c.position[b]));
             // Cone edges: n + mu (cos o + sin t), scaled to the arrow length.
             for j in 1..=n {
                 let ang = std::f64::consts::TAU * j as f64 / n as f64;
@@ -309,10 +463,13 @@ pub fn views<DB: DrawingBackend>(
             chart
                 .draw_series(arrow_path(p, tip, BLACK.mix(0.55).stroke_width(1)))
                 .map_err(err)?;
-            if let Some(fs) = forces {
+            if let Some(fs) = forces.filter(|_| fpeak > 0.0) {
                 let f = &fs[i].object;
-                let s = 2.0 * arrow / fpeak;
-                let tip = (p.0 + s * f[a], p.1 + s * f[b]);
+                // The largest force is 2 arrows long; divided first, so nothing overflows.
+                let tip = (
+                    p.0 + 2.0 * arrow * (f[a] / fpeak),
+                    p.1 + 2.0 * arrow * (f[b] / fpeak),
+                );
                 chart
                     .draw_series(arrow_path(p, tip, col.stroke_width(3)))
                     .map_err(err)?;
@@ -327,10 +484,6 @@ pub fn views<DB: DrawingBackend>(
         }
     }
     Ok(())
-}
-
-fn norm(v: &[f64; 3]) -> f64 {
-    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
 }
 
 /// A line from `p` to `q` with a two-stroke head at `q`.

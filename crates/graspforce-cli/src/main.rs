@@ -2,6 +2,11 @@
 //!
 //! A thin layer over the library: it parses arguments, calls the library and prints.
 //! Exit codes: 0 success, 1 bad input or an infeasible request, 2 bad usage.
+//!
+//! Nothing prints with `println!` or `eprintln!`, which panic when a stream is closed or
+//! full: standard output goes through [`output::print`] or [`output::Output`] (a reader
+//! that went away ends the program quietly), standard error through [`note!`].
+#![deny(clippy::print_stdout, clippy::print_stderr)]
 
 mod bench;
 mod build;
@@ -10,6 +15,8 @@ mod info;
 mod offline;
 mod output;
 mod plot;
+// Its summary still uses eprintln!, until it moves to note! as well.
+#[allow(clippy::print_stderr)]
 mod solve;
 mod timing;
 

@@ -1,32 +1,36 @@
 //! `graspforce plot`: contact forces over time, or the grasp itself, as SVG or PNG.
 
-use crate::figure::{self, Instant, Units};
+use crate::figure::{self, Format, Instant, Units};
 use crate::offline::BuildArgs;
-use crate::{Failure, WrenchSource};
-use clap::error::ErrorKind;
-use graspforce::{Grasp, MethodKind, Solution};
-use std::path::{Path, PathBuf};
+use crate::output::{self, Num, Output};
+use crate::{Failure, WrenchSource, note};
+use graspforce::{Grasp, MethodKind, Solution, WrenchSample};
+use std::path::PathBuf;
 
 #[derive(clap::Args)]
 pub struct Args {
     /// The grasp file (TOML, or JSON with the same fields).
     grasp: PathBuf,
-    /// A built-in trajectory: `teapot`.
-    #[arg(long, value_name = "NAME", conflicts_with = "wrenches")]
+    /// A built-in trajectory: `teapot` (the paper's Section V, 1000 instants of 5 ms).
+    #[arg(long, value_name = "NAME", conflicts_with = "wrenches",
+          value_parser = clap::builder::PossibleValuesParser::new(TRAJECTORIES))]
     trajectory: Option<String>,
-    /// A CSV file with header `t,fx,fy,fz,tx,ty,tz`.
+    /// A CSV file with header `t,fx,fy,fz,tx,ty,tz`. Instants are plotted in order of
+    /// time: rows out of order are sorted by `t` (rows with equal `t` keep their order)
+    /// and solved in that order, with a note naming the first one.
     #[arg(long, value_name = "CSV")]
     wrenches: Option<PathBuf>,
     /// Draw the grasp in three orthographic views instead of forces over time.
     #[arg(long)]
     view: bool,
     /// With --view: also draw the contact forces at the instant nearest this time.
-    #[arg(long, value_name = "T", requires = "view")]
+    #[arg(long, value_name = "T", requires = "view", value_parser = parse_time)]
     at: Option<f64>,
     /// The online method that computes the forces.
     #[arg(long, default_value = "walk")]
     method: MethodKind,
-    /// The figure to write: FILE.svg or FILE.png.
+    /// The figure to write: FILE.svg or FILE.png. It is rendered in memory and renamed into
+    /// place when complete, so a failure leaves an older figure intact.
     #[arg(long, short, value_name = "FILE", value_parser = parse_figure)]
     out: PathBuf,
     /// Force unit for the axes.
@@ -42,16 +46,37 @@ pub struct Args {
     build: BuildArgs,
 }
 
+/// The built-in trajectories `--trajectory` takes (those of `graspforce::trajectory::named`).
+const TRAJECTORIES: [&str; 1] = ["teapot"];
+
 fn parse_figure(s: &str) -> Result<PathBuf, String> {
     let p = PathBuf::from(s);
-    match p
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase)
-    {
-        Some(e) if e == "svg" || e == "png" => Ok(p),
-        _ => Err(format!("`{s}`: give a file name ending in .svg or .png")),
+    match Format::of(&p) {
+        Some(_) => Ok(p),
+        None => Err(format!("`{s}`: give a file name ending in .svg or .png")),
     }
+}
+
+fn parse_time(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(t) if t.is_finite() => Ok(t),
+        _ => Err(format!(
+            "`{s}` is not a time; give a finite number such as 1.0"
+        )),
+    }
+}
+
+/// Sorts `samples` by time, stably; returns the first sample that was out of order (its
+/// 1-based position among the instants, and its time with the time before it).
+fn sort_by_time(samples: &mut [WrenchSample]) -> Option<(usize, f64, f64)> {
+    let first = samples
+        .windows(2)
+        .position(|w| w[1].t < w[0].t)
+        .map(|i| (i + 2, samples[i + 1].t, samples[i].t));
+    if first.is_some() {
+        samples.sort_by(|a, b| a.t.total_cmp(&b.t));
+    }
+    first
 }
 
 pub fn run(args: &Args) -> Result<(), Failure> {
@@ -63,13 +88,18 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         }),
     };
     if source.is_none() && (!args.view || args.at.is_some()) {
-        clap::Error::raw(
-            ErrorKind::MissingRequiredArgument,
+        return Err(Failure::Usage(
             "plot needs a wrench stream (--trajectory NAME or --wrenches CSV), unless it draws \
-             the grasp alone (--view without --at)\n",
-        )
-        .exit();
+             the grasp alone (--view without --at)"
+                .to_owned(),
+        ));
     }
+    let mut inputs = vec![("GRASP", args.grasp.as_path())];
+    if let Some(w) = &args.wrenches {
+        inputs.push(("--wrenches", w.as_path()));
+    }
+    output::distinct(&inputs, &[("--out", &args.out)])?;
+    Output::check(&args.out, "the figure")?;
     let grasp = Grasp::load(&args.grasp)?;
     let table = args
         .build
@@ -82,11 +112,20 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     };
     let series = match &source {
         Some(s) => {
-            let samples = s.load()?;
+            let mut samples = s.load()?;
             if samples.is_empty() {
                 return Err(Failure::Bad(
                     "the wrench stream has no instants to plot".to_owned(),
                 ));
+            }
+            if let Some((k, t, before)) = sort_by_time(&mut samples) {
+                note!(
+                    "note: {}: instant {k} (t = {}) comes after t = {}; the instants are \
+                     sorted by time for the plot",
+                    what_of(args),
+                    Num(t),
+                    Num(before)
+                );
             }
             let mut solver = args.method.solver(&table);
             let mut sol = Solution::new(&table);
@@ -94,7 +133,20 @@ pub fn run(args: &Args) -> Result<(), Failure> {
             for s in &samples {
                 solver
                     .solve(&s.w_ext, &mut sol)
-                    .map_err(|e| Failure::Bad(format!("at t = {}: {e}", s.t)))?;
+                    .map_err(|e| Failure::Bad(format!("at t = {}: {e}", Num(s.t))))?;
+                let finite = sol.sigma.is_finite()
+                    && sol
+                        .forces
+                        .iter()
+                        .all(|f| f.local.iter().chain(&f.object).all(|x| x.is_finite()));
+                if !finite {
+                    return Err(Failure::Bad(format!(
+                        "at t = {}: the forces overflow (sigma = {}); the wrench is too large \
+                         for f64 arithmetic: give the wrenches in larger units (kN instead of N)",
+                        Num(s.t),
+                        Num(sol.sigma)
+                    )));
+                }
                 out.push(Instant {
                     t: s.t,
                     sigma: sol.sigma,
@@ -107,11 +159,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         None => Vec::new(),
     };
     let name = args.grasp.display().to_string();
-    let what = match (&args.trajectory, &args.wrenches) {
-        (Some(t), _) => format!("trajectory {t}"),
-        (None, Some(w)) => w.display().to_string(),
-        (None, None) => String::new(),
-    };
+    let what = what_of(args);
     let written = if args.view {
         let at = args.at.map(|t| {
             series
@@ -124,12 +172,16 @@ pub fn run(args: &Args) -> Result<(), Failure> {
                 let peak = i
                     .forces
                     .iter()
-                    .map(|f| f.object.iter().map(|x| x * x).sum::<f64>().sqrt())
+                    .map(|f| f.object[0].hypot(f.object[1]).hypot(f.object[2]))
                     .fold(0.0, f64::max);
                 format!(
                     "{name}: cone edges (thin), inward normals (arrows), forces at t = {} {} \
-                     (thick arrows, longest {peak:.2} {}; {}, {what})",
-                    i.t, units.time, units.force, args.method
+                     (thick arrows, longest {} {}; {}, {what})",
+                    Num(i.t),
+                    units.time,
+                    figure::short(peak),
+                    units.force,
+                    args.method
                 )
             }
             None => format!(
@@ -138,7 +190,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         };
         let forces = at.map(|i| i.forces.as_slice());
         write(
-            &args.out,
+            args,
             (1500, 560),
             |a| figure::views(a, &title, &grasp, forces, &units),
             |a| figure::views(a, &title, &grasp, forces, &units),
@@ -147,19 +199,29 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     } else {
         let title = format!("{name}: contact forces by {} over {what}", args.method);
         write(
-            &args.out,
+            args,
             (1200, 900),
             |a| figure::forces(a, &title, &grasp, &series, &units),
             |a| figure::forces(a, &title, &grasp, &series, &units),
         )?;
         format!("{} instants", series.len())
     };
-    eprintln!("wrote {}: {written}", args.out.display());
+    note!("wrote {}: {written}", args.out.display());
     Ok(())
 }
 
+/// What the stream is, for titles and notes.
+fn what_of(args: &Args) -> String {
+    match (&args.trajectory, &args.wrenches) {
+        (Some(t), _) => format!("trajectory {t}"),
+        (None, Some(w)) => w.display().to_string(),
+        (None, None) => String::new(),
+    }
+}
+
+/// Renders the figure in memory and writes it whole, or leaves the old file as it was.
 fn write(
-    path: &Path,
+    args: &Args,
     size: (u32, u32),
     svg: impl Fn(
         plotters::drawing::DrawingArea<plotters::prelude::SVGBackend<'_>, plotters::coord::Shift>,
@@ -168,15 +230,9 @@ fn write(
         plotters::drawing::DrawingArea<plotters::prelude::BitMapBackend<'_>, plotters::coord::Shift>,
     ) -> Result<(), String>,
 ) -> Result<(), Failure> {
-    if let Some(dir) = path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty() && !d.is_dir())
-    {
-        return Err(Failure::Bad(format!(
-            "{}: cannot write the figure: the folder {} does not exist",
-            path.display(),
-            dir.display()
-        )));
-    }
-    figure::draw(path, size, svg, png).map_err(|e| Failure::Bad(format!("{}: {e}", path.display())))
+    let path = &args.out;
+    let format = Format::of(path).expect("--out is checked to end in .svg or .png");
+    let bytes = figure::render(format, size, svg, png)
+        .map_err(|e| Failure::Bad(format!("{}: cannot draw the figure: {e}", path.display())))?;
+    output::write_file(path, &bytes, "the figure")
 }
