@@ -506,3 +506,79 @@ fn arrow_path(p: (f64, f64), q: (f64, f64), style: ShapeStyle) -> Vec<PathElemen
         PathElement::new(vec![head(1.0), q, head(-1.0)], style),
     ]
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A range plotters can compute ticks for: finite, increasing, plotted numbers of a
+    /// moderate size.
+    fn drawable(a: &Axis) -> bool {
+        a.lo.is_finite()
+            && a.hi.is_finite()
+            && a.hi > a.lo
+            && (a.hi - a.lo).is_finite()
+            && a.lo.abs().max(a.hi.abs()) < 1e6
+    }
+
+    #[test]
+    fn axes_are_drawable_at_the_limits_of_f64() {
+        for (lo, hi) in [
+            (-1e308, 1e308),
+            (-f64::MAX, f64::MAX),
+            (0.0, 1e308),
+            (1e308, 1e308),
+            (0.0, 0.0),
+            (3.0, 3.0),
+            (-5e-324, 5e-324),
+            (1e-300, 2e-300),
+            (1.7e18, 1.7e18 + 5e9),
+        ] {
+            let a = Axis::span(lo, hi);
+            assert!(drawable(&a), "{lo}..{hi}: {a:?}");
+            assert!(a.at(lo) >= a.lo && a.at(hi) <= a.hi, "{lo}..{hi}: {a:?}");
+        }
+        for max in [0.0, 1e-300, 5e-324, 1.0, 1e308, f64::MAX] {
+            let a = Axis::up_to(max, 1.1);
+            assert!(drawable(&a) && a.lo == 0.0, "{max}: {a:?}");
+            assert!(a.at(max) <= a.hi, "{max}: {a:?}");
+        }
+        assert_eq!(Axis::span(0.0, 5.0).exponent, 0);
+        assert_eq!(
+            Axis::span(-1e308, 1e308).desc("time [s]"),
+            "time [s] (ticks ×1e308)"
+        );
+        assert_eq!(Axis::up_to(2.0, 1.0).desc("sigma"), "sigma");
+    }
+
+    #[test]
+    fn labels_keep_four_significant_digits() {
+        assert_eq!(short(12.3456), "12.35");
+        assert_eq!(short(0.0012345), "0.001234");
+        assert_eq!(short(1.7e308), "1.700e308");
+        assert_eq!(short(2e-300), "2.000e-300");
+        assert_eq!(short(0.0), "0");
+        assert_eq!(short(5.0), "5.000");
+    }
+
+    #[test]
+    fn norms_do_not_overflow() {
+        assert_eq!(norm(&[3.0, 4.0, 0.0]), 5.0);
+        let n = norm(&[1e308, 1e308, 0.0]);
+        assert!(n.is_finite() && (n / 1e308 - 2f64.sqrt()).abs() < 1e-15);
+        assert_eq!(norm(&[0.0; 3]), 0.0);
+    }
+
+    #[test]
+    fn both_formats_render_in_memory() {
+        let paint = |a: DrawingArea<SVGBackend<'_>, Shift>| a.fill(&WHITE).map_err(err);
+        let paint_png = |a: DrawingArea<BitMapBackend<'_>, Shift>| a.fill(&WHITE).map_err(err);
+        let svg = render(Format::Svg, (40, 30), paint, paint_png).unwrap();
+        assert!(svg.starts_with(b"<svg"));
+        let png = render(Format::Png, (40, 30), paint, paint_png).unwrap();
+        assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+        assert_eq!(Format::of(Path::new("a/B.PNG")), Some(Format::Png));
+        assert_eq!(Format::of(Path::new("b.svg")), Some(Format::Svg));
+        assert_eq!(Format::of(Path::new("c.jpg")), None);
+    }
+}

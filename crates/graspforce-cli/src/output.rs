@@ -419,4 +419,103 @@ mod tests {
         out.commit().unwrap();
         assert_eq!(std::fs::read_to_string(&p).unwrap(), "new");
     }
+
+    #[test]
+    fn a_replaced_file_keeps_its_permissions_and_its_symbolic_link() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().unwrap();
+        let real = dir.path().join("real.table");
+        let link = dir.path().join("link.table");
+        std::fs::write(&real, "old").unwrap();
+        std::fs::set_permissions(&real, std::fs::Permissions::from_mode(0o640)).unwrap();
+        std::os::unix::fs::symlink("real.table", &link).unwrap();
+        write_file(&link, b"new", "the table").unwrap();
+        assert!(link.symlink_metadata().unwrap().file_type().is_symlink());
+        assert_eq!(std::fs::read_to_string(&real).unwrap(), "new");
+        let mode = std::fs::metadata(&real).unwrap().permissions().mode();
+        assert_eq!(mode & 0o777, 0o640);
+    }
+
+    #[test]
+    fn a_new_file_gets_the_usual_permissions() {
+        use std::os::unix::fs::PermissionsExt;
+        let umask = std::fs::read_to_string("/proc/self/status")
+            .ok()
+            .and_then(|s| {
+                let l = s.lines().find(|l| l.starts_with("Umask:"))?.to_owned();
+                u32::from_str_radix(l.split_whitespace().nth(1)?, 8).ok()
+            })
+            .unwrap_or(0o022);
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("new.csv");
+        write_file(&p, b"x", "the CSV").unwrap();
+        let mode = std::fs::metadata(&p).unwrap().permissions().mode();
+        assert_eq!(
+            mode & 0o777,
+            0o666 & !umask,
+            "not the 0600 of a temporary file"
+        );
+    }
+
+    #[test]
+    fn a_fifo_is_written_in_place_not_replaced() {
+        use std::os::unix::fs::FileTypeExt;
+        let dir = tempfile::tempdir().unwrap();
+        let fifo = dir.path().join("pipe");
+        let made = std::process::Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .unwrap();
+        assert!(made.success());
+        let reader = {
+            let fifo = fifo.clone();
+            std::thread::spawn(move || std::fs::read(&fifo).unwrap())
+        };
+        write_file(&fifo, b"through the pipe", "the CSV").unwrap();
+        assert_eq!(reader.join().unwrap(), b"through the pipe");
+        let kind = std::fs::symlink_metadata(&fifo).unwrap().file_type();
+        assert!(kind.is_fifo(), "the FIFO was replaced by a file");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    #[test]
+    fn directories_and_missing_folders_are_refused_before_any_work() {
+        let dir = tempfile::tempdir().unwrap();
+        let e = Output::check(dir.path(), "the table");
+        assert!(matches!(e, Err(Failure::Bad(m)) if m.contains("it is a directory")));
+        let e = Output::check(&dir.path().join("no/such/t.table"), "the table");
+        assert!(
+            matches!(e, Err(Failure::Bad(m)) if m.contains("the folder") && m.contains("does not exist"))
+        );
+        assert!(Output::check(&dir.path().join("t.table"), "the table").is_ok());
+        assert!(Output::check(Path::new("-"), "the table").is_ok());
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+    }
+
+    #[test]
+    fn write_errors_name_the_users_path_not_the_temporary() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("t.table");
+        let mut out = Output::create(&p, "the table").unwrap();
+        let e = out.failure(io::Error::from(io::ErrorKind::StorageFull));
+        let Failure::Bad(m) = e else {
+            panic!("not Bad")
+        };
+        assert!(
+            m.starts_with(&format!("{}: cannot write the table", p.display())),
+            "{m}"
+        );
+        assert!(
+            m.contains("free some space") && !m.contains(".t.table."),
+            "{m}"
+        );
+        out.write_str("x").unwrap();
+        drop(out);
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+        assert!(matches!(
+            plain(io::Error::other("at path /x/.t.table.abc.tmp")).kind(),
+            io::ErrorKind::Other
+        ));
+        assert_eq!(plain(io::Error::other("x")).to_string(), "other error");
+    }
 }
