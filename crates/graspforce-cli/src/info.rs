@@ -39,7 +39,11 @@ pub fn run(args: &Args) -> Result<(), Failure> {
                     "unresisted_wrench": unresisted,
                     "vertices": Value::Null,
                 });
-                output::print(&json_text(&v))?;
+                // The grasp's verdict is the exit code, whether or not anyone read the JSON.
+                match output::print(&json_text(&v)) {
+                    Ok(()) | Err(Failure::ReaderGone) => {}
+                    Err(other) => return Err(other),
+                }
             }
             return Err(Failure::about(&args.grasp, e));
         }

@@ -39,15 +39,29 @@ fn wrenches(name: &str, rows: &[&str]) -> PathBuf {
 }
 
 /// Three instants, so that `bench` measures little.
-fn short_stream() -> PathBuf {
+fn short_stream(name: &str) -> PathBuf {
     wrenches(
-        "short.csv",
+        name,
         &[
             "0,0,0,-5,0,0,0",
             "0.1,0.5,0,-5,0,0,0.2",
             "0.2,0,0.5,-4,0.1,0,0",
         ],
     )
+}
+
+/// Four contacts pushing up: not force-closure, so `info` fails with a message.
+fn not_force_closure(name: &str) -> PathBuf {
+    let up = scratch(name);
+    let mut t = String::from("friction_sides = 4\n");
+    for (x, y) in [(1, 0), (-1, 0), (0, 1), (0, -1)] {
+        t.push_str(&format!(
+            "[[contacts]]\nposition = [{x}, {y}, 0]\nnormal = [0, 0, 1]\nfriction = 0.5\n\
+             max_force = 1\n"
+        ));
+    }
+    std::fs::write(&up, t).unwrap();
+    up
 }
 
 /// What a finished child left: its status and both streams (empty where not piped).
@@ -134,7 +148,7 @@ fn assert_clean(d: &Done, code: i32, what: &str) {
 #[test]
 fn a_reader_that_goes_away_ends_each_command_quietly_with_0() {
     let g = grasp();
-    let w = short_stream();
+    let w = short_stream("short1.csv");
     let bench = [
         "bench",
         s(&g),
@@ -169,6 +183,20 @@ fn a_reader_that_goes_away_ends_each_command_quietly_with_0() {
             "{args:?}: nothing to say when the reader left"
         );
     }
+    // A grasp that is not force-closure still exits 1, read or not.
+    let child = bin()
+        .args(["info", s(&not_force_closure("up_reader.toml")), "--json"])
+        .stdout(reader_gone())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let d = finish(
+        child,
+        Duration::from_secs(60),
+        "info --json, not force-closure",
+    );
+    assert_clean(&d, 1, "info --json, not force-closure");
+    assert!(d.stderr.contains("not force-closure"), "{}", d.stderr);
 }
 
 #[test]
@@ -197,16 +225,7 @@ fn closed_or_full_or_broken_standard_error_is_not_a_crash() {
     let g = grasp();
     let table = scratch("stderr.table");
     let view = scratch("stderr_view.svg");
-    let up = scratch("up.toml");
-    // Four contacts pushing up: not force-closure, so `info` fails with a message.
-    let mut t = String::from("friction_sides = 4\n");
-    for (x, y) in [(1, 0), (-1, 0), (0, 1), (0, -1)] {
-        t.push_str(&format!(
-            "[[contacts]]\nposition = [{x}, {y}, 0]\nnormal = [0, 0, 1]\nfriction = 0.5\n\
-             max_force = 1\n"
-        ));
-    }
-    std::fs::write(&up, t).unwrap();
+    let up = not_force_closure("up_stderr.toml");
     let cases: [(Vec<&str>, i32); 5] = [
         (vec!["build", s(&g), "-o", s(&table)], 0),
         (vec!["plot", s(&g), "--view", "-o", s(&view)], 0),
@@ -269,7 +288,7 @@ fn an_output_that_is_an_input_is_refused_with_2_and_left_byte_identical() {
     let d = run(&["plot", s(&g_svg), "--view", "-o", s(&g_svg)]);
     assert_clean(&d, 2, "plot -o GRASP");
     assert_eq!(std::fs::read(&g_svg).unwrap(), original);
-    let w = short_stream();
+    let w = short_stream("short2.csv");
     let w_png = scratch("wrenches_named.png");
     std::fs::copy(&w, &w_png).unwrap();
     let before = std::fs::read(&w_png).unwrap();
