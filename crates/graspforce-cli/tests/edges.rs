@@ -200,6 +200,26 @@ fn a_reader_that_goes_away_ends_each_command_quietly_with_0() {
 }
 
 #[test]
+fn a_reader_that_reads_a_little_and_leaves_ends_build_quietly_with_0() {
+    // A table is about a megabyte, far more than a pipe holds: the reader leaves while
+    // `build -o -` is still writing.
+    let mut child = bin()
+        .args(["build", s(&grasp()), "-o", "-"])
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = [0u8; 256];
+    let mut stdout = child.stdout.take().unwrap();
+    stdout.read_exact(&mut first).unwrap();
+    drop(stdout);
+    let d = finish(child, Duration::from_secs(60), "build -o - | head -c 256");
+    assert_clean(&d, 0, "build -o - | head -c 256");
+    assert_eq!(d.stderr, "");
+}
+
+#[test]
 fn standard_output_that_is_full_is_an_error_not_a_panic() {
     let g = grasp();
     for args in [vec!["info", s(&g)], vec!["info", s(&g), "--json"]] {
