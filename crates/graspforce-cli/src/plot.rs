@@ -29,8 +29,9 @@ pub struct Args {
     /// The online method that computes the forces.
     #[arg(long, default_value = "walk")]
     method: MethodKind,
-    /// The figure to write: FILE.svg or FILE.png. It is rendered in memory and renamed into
-    /// place when complete, so a failure leaves an older figure intact.
+    /// The figure to write: FILE.svg or FILE.png. It is rendered in memory, written beside
+    /// its target and renamed into place when complete, so a failure leaves an older
+    /// figure intact.
     #[arg(long, short, value_name = "FILE", value_parser = parse_figure)]
     out: PathBuf,
     /// Force unit for the axes.
