@@ -221,6 +221,12 @@ fn plan(path: &Path, what: &str) -> Result<Plan, Failure> {
             ));
         }
         Some(m) if !m.is_file() => return Ok(Plan::Direct),
+        _ if path.file_name().is_none() => {
+            return Err(Failure::Usage(format!(
+                "`{}` names no file to write {what} to; give a file name",
+                path.display()
+            )));
+        }
         _ => {}
     }
     let target = match existing {
@@ -489,6 +495,14 @@ mod tests {
         );
         assert!(Output::check(&dir.path().join("t.table"), "the table").is_ok());
         assert!(Output::check(Path::new("-"), "the table").is_ok());
+        for nothing in ["", "no/such/.."] {
+            let e = Output::check(Path::new(nothing), "the table");
+            assert!(matches!(e, Err(Failure::Usage(m)) if m.contains("give a file name")));
+        }
+        for folder in ["..", "/"] {
+            let e = Output::check(Path::new(folder), "the table");
+            assert!(matches!(e, Err(Failure::Bad(m)) if m.contains("it is a directory")));
+        }
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
     }
 
