@@ -111,8 +111,9 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         length: args.length_unit.clone(),
         time: args.time_unit.clone(),
     };
+    // `--view` without `--at` draws the grasp alone: a stream given with it is not solved.
     let series = match &source {
-        Some(s) => {
+        Some(s) if !args.view || args.at.is_some() => {
             let mut samples = s.load()?;
             if samples.is_empty() {
                 return Err(Failure::Bad(
@@ -157,7 +158,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
             }
             out
         }
-        None => Vec::new(),
+        _ => Vec::new(),
     };
     let name = args.grasp.display().to_string();
     let what = what_of(args);
