@@ -102,10 +102,6 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     output::distinct(&inputs, &[("--out", &args.out)])?;
     Output::check(&args.out, "the figure")?;
     let grasp = Grasp::load(&args.grasp)?;
-    let table = args
-        .build
-        .build(&grasp)
-        .map_err(|e| Failure::about(&args.grasp, e))?;
     let units = Units {
         force: args.force_unit.clone(),
         length: args.length_unit.clone(),
@@ -129,6 +125,12 @@ pub fn run(args: &Args) -> Result<(), Failure> {
                     Num(before)
                 );
             }
+            // Only forces need the table: the grasp alone is drawn even when it is not
+            // force-closure, which is when a drawing helps most.
+            let table = args
+                .build
+                .build(&grasp)
+                .map_err(|e| Failure::about(&args.grasp, e))?;
             let mut solver = args.method.solver(&table);
             let mut sol = Solution::new(&table);
             let mut out = Vec::with_capacity(samples.len());

@@ -605,3 +605,39 @@ fn info_prints_numbers_that_read_back_exactly() {
     let hardest = line("hardest to resist");
     assert_eq!(numbers(&hardest), wrench, "{hardest}");
 }
+
+#[test]
+fn plot_view_draws_any_valid_grasp_even_huge_or_not_force_closure() {
+    // Positions of 1e300 mm, and a grasp that cannot resist a pull: drawing the grasp
+    // needs no table, and the axes scale to the numbers.
+    let text = std::fs::read_to_string(grasp()).unwrap();
+    let huge: String = text
+        .lines()
+        .map(|l| match l.strip_prefix("position = [") {
+            Some(rest) => {
+                let inner = &rest[..rest.find(']').unwrap()];
+                let scaled: Vec<String> = inner
+                    .split(',')
+                    .map(|x| format!("{:e}", x.trim().parse::<f64>().unwrap() * 1e300))
+                    .collect();
+                format!("position = [{}]\n", scaled.join(", "))
+            }
+            None => format!("{l}\n"),
+        })
+        .collect();
+    let huge_path = scratch("huge_grasp.toml");
+    std::fs::write(&huge_path, huge).unwrap();
+    for (g, label) in [
+        (huge_path, Some("×1e301")),
+        (not_force_closure("up_view.toml"), None),
+    ] {
+        let out = scratch(&format!("{}.svg", g.file_stem().unwrap().to_str().unwrap()));
+        let d = run(&["plot", s(&g), "--view", "-o", s(&out)]);
+        assert_clean(&d, 0, s(&g));
+        let svg = std::fs::read_to_string(&out).unwrap();
+        assert!(svg.contains("front view"), "{}", s(&g));
+        if let Some(label) = label {
+            assert!(svg.contains(label), "{}: no `{label}`", s(&g));
+        }
+    }
+}
