@@ -3,6 +3,7 @@
 use crate::error::{Error, Result};
 use crate::linalg::Vec6;
 use std::f64::consts::PI;
+use std::io::{BufRead, BufReader, Read};
 use std::path::Path;
 
 /// The external wrench `w_ext` at time `t` (seconds).
@@ -53,8 +54,12 @@ pub fn named(name: &str) -> Result<Vec<WrenchSample>> {
     }
 }
 
-/// Reads a wrench stream with header `t,fx,fy,fz,tx,ty,tz`.
-pub fn read_csv(path: &Path) -> Result<Vec<WrenchSample>> {
+/// The longest line a wrench stream may have, in bytes (a row is a few hundred bytes; a longer
+/// line, as from `/dev/zero` or a binary file, ends the reading instead of filling memory).
+pub const MAX_LINE_BYTES: usize = 1 << 20;
+
+/// Opens a wrench CSV file and checks its header.
+pub fn open(path: &Path) -> Result<Reader<std::io::BufReader<std::fs::File>>> {
     let io = |source| Error::Io {
         path: path.to_owned(),
         action: "cannot read the wrench file",
@@ -67,92 +72,256 @@ pub fn read_csv(path: &Path) -> Result<Vec<WrenchSample>> {
         )));
     }
     let file = std::fs::File::open(path).map_err(io)?;
-    parse_csv(file, &path.display().to_string())
+    Reader::new(
+        std::io::BufReader::with_capacity(1 << 16, file),
+        &path.display().to_string(),
+    )
 }
 
-/// Parses a wrench stream from any reader; `origin` names it in messages.
-pub fn parse_csv<R: std::io::Read>(reader: R, origin: &str) -> Result<Vec<WrenchSample>> {
-    let bad = |line: usize, problem: String| Error::Wrenches {
-        origin: origin.to_owned(),
-        line,
-        problem,
-    };
-    let mut rdr = csv::ReaderBuilder::new()
-        .has_headers(false)
-        .flexible(true)
-        .trim(csv::Trim::All)
-        .from_reader(reader);
-    let mut records = rdr.records();
-    let header = match records.next() {
-        None => {
-            return Err(bad(
-                1,
-                format!(
+/// Reads a wrench stream with header `t,fx,fy,fz,tx,ty,tz`.
+pub fn read_csv(path: &Path) -> Result<Vec<WrenchSample>> {
+    open(path)?.collect()
+}
+
+/// Parses a wrench stream from any reader; `origin` names it in messages. Stops at the first
+/// bad line; [`Reader`] reads past bad lines, one sample at a time.
+pub fn parse_csv<R: Read>(reader: R, origin: &str) -> Result<Vec<WrenchSample>> {
+    Reader::new(BufReader::new(reader), origin)?.collect()
+}
+
+/// A wrench stream read one line at a time, in memory that does not grow with the stream.
+///
+/// [`Reader::new`] reads and checks the header; each [`Iterator::next`] then reads one row
+/// and gives its sample, or an [`Error::Wrenches`] naming the line. A row that is wrong (a
+/// field that is not a finite number, a wrong number of fields) is an error for that row
+/// alone: the next call reads the next row. An error reading the input, or a line longer
+/// than [`MAX_LINE_BYTES`], ends the stream ([`Reader::ended`]). Blank lines are skipped;
+/// fields may be padded with spaces or quoted, lines may end in `\r\n`.
+///
+/// ```
+/// use graspforce::trajectory::Reader;
+/// let text = "t,fx,fy,fz,tx,ty,tz\n0,1,2,3,4,5,6\n0.1,1,2,x,4,5,6\n0.2,0,0,-3,0,0,0\n";
+/// let rows: Vec<_> = Reader::new(text.as_bytes(), "w.csv").unwrap().collect();
+/// assert_eq!(rows.len(), 3);
+/// assert!(rows[1].as_ref().unwrap_err().to_string().starts_with("w.csv: line 3:"));
+/// assert_eq!(rows[2].as_ref().unwrap().t, 0.2);
+/// ```
+pub struct Reader<R> {
+    input: R,
+    origin: String,
+    line: usize,
+    buf: Vec<u8>,
+    time: Option<f64>,
+    ended: bool,
+}
+
+impl<R: BufRead> Reader<R> {
+    /// Reads the header of `input` (blank lines before it are skipped) and checks it is
+    /// `t,fx,fy,fz,tx,ty,tz`; `origin` names the input in messages.
+    pub fn new(input: R, origin: &str) -> Result<Reader<R>> {
+        let mut r = Reader {
+            input,
+            origin: origin.to_owned(),
+            line: 0,
+            buf: Vec::new(),
+            time: None,
+            ended: false,
+        };
+        loop {
+            if !r.read_line()? {
+                return Err(r.bad(format!(
                     "the file is empty; expected the header `{}`",
                     CSV_HEADER.join(",")
-                ),
-            ));
-        }
-        Some(r) => r.map_err(|e| bad(1, e.to_string()))?,
-    };
-    let names: Vec<&str> = header.iter().collect();
-    if names != CSV_HEADER {
-        return Err(bad(
-            1,
-            format!(
-                "the header is `{}`; expected `{}`",
-                names.join(","),
-                CSV_HEADER.join(",")
-            ),
-        ));
-    }
-    let mut out = Vec::new();
-    for record in records {
-        let record = record.map_err(|e| {
-            let line = e.position().map_or(0, |p| p.line() as usize);
-            bad(line, e.to_string())
-        })?;
-        let line = record
-            .position()
-            .map_or(out.len() + 2, |p| p.line() as usize);
-        if record.iter().all(|f| f.is_empty()) {
-            continue;
-        }
-        if record.len() != CSV_HEADER.len() {
-            return Err(bad(
-                line,
-                format!(
-                    "has {} fields; expected {} ({})",
-                    record.len(),
-                    CSV_HEADER.len(),
+                )));
+            }
+            let text = r.text()?;
+            let text = if r.line == 1 {
+                text.strip_prefix('\u{feff}').unwrap_or(text)
+            } else {
+                text
+            };
+            if text.trim().is_empty() {
+                continue;
+            }
+            let names: Vec<&str> = text.split(',').map(field).collect();
+            if names != CSV_HEADER {
+                return Err(r.bad(format!(
+                    "the header is `{}`; expected `{}`",
+                    names.join(","),
                     CSV_HEADER.join(",")
-                ),
-            ));
+                )));
+            }
+            return Ok(r);
         }
-        let mut v = [0.0; 7];
-        for (i, (field, x)) in record.iter().zip(v.iter_mut()).enumerate() {
-            *x = field.parse::<f64>().map_err(|_| {
-                bad(
-                    line,
-                    format!("column `{}` is `{field}`, not a number", CSV_HEADER[i]),
-                )
-            })?;
-            if !x.is_finite() {
+    }
+
+    /// The name of the input, as messages give it.
+    pub fn origin(&self) -> &str {
+        &self.origin
+    }
+
+    /// The 1-based line of the row last read (the header is line 1, or later after blank
+    /// lines).
+    pub fn line(&self) -> usize {
+        self.line
+    }
+
+    /// The time of the row last read, when its `t` field is a finite number, even if
+    /// another field is wrong.
+    pub fn time(&self) -> Option<f64> {
+        self.time
+    }
+
+    /// True once the stream has ended: at its end, after an error reading it, or after a
+    /// line too long to be a row.
+    pub fn ended(&self) -> bool {
+        self.ended
+    }
+
+    fn bad(&self, problem: String) -> Error {
+        Error::Wrenches {
+            origin: self.origin.clone(),
+            line: self.line,
+            problem,
+        }
+    }
+
+    /// Reads the next line into `buf`; false at the end of the input.
+    fn read_line(&mut self) -> Result<bool> {
+        self.buf.clear();
+        self.line += 1;
+        let bad = |r: &Self, problem: String| Error::Wrenches {
+            origin: r.origin.clone(),
+            line: r.line,
+            problem,
+        };
+        loop {
+            let chunk = match self.input.fill_buf() {
+                Ok(chunk) => chunk,
+                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+                Err(e) => {
+                    self.ended = true;
+                    return Err(bad(self, format!("cannot read: {e}")));
+                }
+            };
+            if chunk.is_empty() {
+                return Ok(!self.buf.is_empty());
+            }
+            let (take, whole) = match chunk.iter().position(|&b| b == b'\n') {
+                Some(i) => (i + 1, true),
+                None => (chunk.len(), false),
+            };
+            if self.buf.len() + take - usize::from(whole) > MAX_LINE_BYTES {
+                self.ended = true;
                 return Err(bad(
-                    line,
+                    self,
                     format!(
-                        "column `{}` is `{field}`; every value must be finite",
-                        CSV_HEADER[i]
+                        "the line is longer than {MAX_LINE_BYTES} bytes; a wrench row is \
+                         `t,fx,fy,fz,tx,ty,tz` (is this a CSV file?)"
                     ),
                 ));
             }
+            self.buf.extend_from_slice(&chunk[..take]);
+            self.input.consume(take);
+            if whole {
+                return Ok(true);
+            }
         }
-        out.push(WrenchSample {
-            t: v[0],
-            w_ext: [v[1], v[2], v[3], v[4], v[5], v[6]],
-        });
     }
-    Ok(out)
+
+    /// The line in `buf`, without its line end.
+    fn text(&self) -> Result<&str> {
+        let text = std::str::from_utf8(&self.buf)
+            .map_err(|_| self.bad("the line is not text (UTF-8)".to_owned()))?;
+        let text = text.strip_suffix('\n').unwrap_or(text);
+        Ok(text.strip_suffix('\r').unwrap_or(text))
+    }
+
+    /// The row in `buf`: a sample, `None` for a blank line, or what is wrong with it.
+    fn row(&mut self) -> Result<Option<WrenchSample>> {
+        self.time = None;
+        let text = self.text()?;
+        let mut fields = [""; 7];
+        let mut count = 0;
+        let mut blank = true;
+        for f in text.split(',').map(field) {
+            if let Some(slot) = fields.get_mut(count) {
+                *slot = f;
+            }
+            blank &= f.is_empty();
+            count += 1;
+        }
+        if blank {
+            return Ok(None);
+        }
+        let time = fields[0].parse::<f64>().ok().filter(|t| t.is_finite());
+        if count != CSV_HEADER.len() {
+            let problem = format!(
+                "has {count} fields; expected {} ({})",
+                CSV_HEADER.len(),
+                CSV_HEADER.join(",")
+            );
+            self.time = time;
+            return Err(self.bad(problem));
+        }
+        let mut v = [0.0; 7];
+        let mut problem = None;
+        for (i, (f, x)) in fields.iter().zip(v.iter_mut()).enumerate() {
+            match f.parse::<f64>() {
+                Ok(y) if y.is_finite() => *x = y,
+                Ok(_) => {
+                    problem = Some(format!(
+                        "column `{}` is `{f}`; every value must be finite",
+                        CSV_HEADER[i]
+                    ));
+                    break;
+                }
+                Err(_) => {
+                    problem = Some(format!("column `{}` is `{f}`, not a number", CSV_HEADER[i]));
+                    break;
+                }
+            }
+        }
+        self.time = time;
+        match problem {
+            Some(p) => Err(self.bad(p)),
+            None => Ok(Some(WrenchSample {
+                t: v[0],
+                w_ext: [v[1], v[2], v[3], v[4], v[5], v[6]],
+            })),
+        }
+    }
+}
+
+impl<R: BufRead> Iterator for Reader<R> {
+    type Item = Result<WrenchSample>;
+
+    fn next(&mut self) -> Option<Result<WrenchSample>> {
+        while !self.ended {
+            match self.read_line() {
+                Ok(false) => self.ended = true,
+                Ok(true) => match self.row() {
+                    Ok(None) => {}
+                    Ok(Some(s)) => return Some(Ok(s)),
+                    Err(e) => return Some(Err(e)),
+                },
+                Err(e) => {
+                    self.time = None;
+                    return Some(Err(e));
+                }
+            }
+        }
+        None
+    }
+}
+
+/// A field without the spaces around it and without its quotes (`"1.5"` is `1.5`).
+fn field(f: &str) -> &str {
+    let f = f.trim();
+    match f.strip_prefix('"').and_then(|g| g.strip_suffix('"')) {
+        Some(inner) => inner.trim(),
+        None => f,
+    }
 }
 
 /// Writes a wrench stream in the same format.
@@ -203,5 +372,85 @@ mod tests {
         let text = "t,fx,fy,fz,tx,ty,tz\n0,1,2,3\n";
         let e = parse_csv(text.as_bytes(), "x.csv").unwrap_err().to_string();
         assert!(e.contains("line 2") && e.contains("has 4 fields"), "{e}");
+    }
+
+    #[test]
+    fn the_reader_goes_on_past_bad_rows_and_names_them() {
+        let text = "t,fx,fy,fz,tx,ty,tz\n0,1,2,3,4,5,6\n\n0.1,1,2,x,4,5,6\n0.2,1,2\n\
+                    zz,1,2,3,4,5,6\n0.3,0,0,-3,0,0,1e-33\n";
+        let mut r = Reader::new(text.as_bytes(), "w.csv").unwrap();
+        assert_eq!(r.line(), 1);
+        assert_eq!(r.next().unwrap().unwrap().w_ext[5], 6.0);
+        assert_eq!(r.line(), 2);
+        let e = r.next().unwrap().unwrap_err().to_string();
+        assert!(e.starts_with("w.csv: line 4: column `fz` is `x`"), "{e}");
+        assert_eq!(r.time(), Some(0.1));
+        let e = r.next().unwrap().unwrap_err().to_string();
+        assert!(e.contains("line 5: has 3 fields"), "{e}");
+        assert_eq!(r.time(), Some(0.2));
+        let e = r.next().unwrap().unwrap_err().to_string();
+        assert!(e.contains("line 6: column `t`"), "{e}");
+        assert_eq!(r.time(), None);
+        assert!(!r.ended());
+        let s = r.next().unwrap().unwrap();
+        assert_eq!((r.line(), s.t, s.w_ext[5]), (7, 0.3, 1e-33));
+        assert!(r.next().is_none());
+        assert!(r.ended());
+    }
+
+    #[test]
+    fn spaces_quotes_crlf_and_a_byte_order_mark_are_read() {
+        let text =
+            "\u{feff}t, fx,fy,fz,tx,ty,\"tz\"\r\n\r\n 1 ,\"2\",3,4,5,6,7\r\n8,9,10,11,12,13,14";
+        let v = parse_csv(text.as_bytes(), "w.csv").unwrap();
+        assert_eq!(v.len(), 2);
+        assert_eq!(v[0].t, 1.0);
+        assert_eq!(v[0].w_ext, [2.0, 3.0, 4.0, 5.0, 6.0, 7.0]);
+        assert_eq!(v[1].w_ext[5], 14.0);
+    }
+
+    #[test]
+    fn a_line_too_long_ends_the_stream_without_filling_memory() {
+        use std::io::Read as _;
+        let zeros = std::io::BufReader::new(std::io::repeat(0));
+        let e = Reader::new(zeros, "/dev/zero").err().unwrap().to_string();
+        assert!(
+            e.contains("/dev/zero: line 1") && e.contains("longer than"),
+            "{e}"
+        );
+        let head = "t,fx,fy,fz,tx,ty,tz\n0,1,2,3,4,5,6\n".as_bytes();
+        let input = std::io::BufReader::new(head.chain(std::io::repeat(b'7')));
+        let mut r = Reader::new(input, "w.csv").unwrap();
+        assert!(r.next().unwrap().is_ok());
+        let e = r.next().unwrap().unwrap_err().to_string();
+        assert!(e.contains("line 3") && e.contains("longer than"), "{e}");
+        assert!(r.ended() && r.next().is_none());
+        // A long line that fits is a row like any other.
+        // A line of exactly the limit is a row like any other; one byte more is not.
+        let row = |len: usize| {
+            format!(
+                "t,fx,fy,fz,tx,ty,tz\n0,1,2,3,4,5,{}6\n",
+                "0".repeat(len - 13)
+            )
+        };
+        let v = parse_csv(row(MAX_LINE_BYTES).as_bytes(), "w").unwrap();
+        assert_eq!(v[0].w_ext[5], 6.0);
+        assert!(parse_csv(row(MAX_LINE_BYTES + 1).as_bytes(), "w").is_err());
+    }
+
+    #[test]
+    fn bytes_that_are_not_text_are_an_error_for_their_line() {
+        let mut bytes = b"t,fx,fy,fz,tx,ty,tz\n0,1,2,3,4,5,\xff\n1,1,2,3,4,5,6\n".to_vec();
+        let rows: Vec<_> = Reader::new(bytes.as_slice(), "w").unwrap().collect();
+        assert!(
+            rows[0]
+                .as_ref()
+                .unwrap_err()
+                .to_string()
+                .contains("line 2: the line is not text")
+        );
+        assert_eq!(rows[1].as_ref().unwrap().t, 1.0);
+        bytes[0] = 0xfe;
+        assert!(Reader::new(bytes.as_slice(), "w").is_err());
     }
 }
