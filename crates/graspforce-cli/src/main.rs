@@ -49,18 +49,22 @@ enum Command {
 #[group(required = true, multiple = false)]
 pub struct WrenchSource {
     /// A built-in trajectory: `teapot` (the paper's Section V, 1000 instants of 5 ms).
-    #[arg(long, value_name = "NAME")]
+    #[arg(long, value_name = "NAME", value_parser = ["teapot"])]
     pub trajectory: Option<String>,
-    /// A CSV file with header `t,fx,fy,fz,tx,ty,tz` (the external wrench).
+    /// A CSV file with header `t,fx,fy,fz,tx,ty,tz` (the external wrench), or `-` for
+    /// standard input.
     #[arg(long, value_name = "CSV")]
     pub wrenches: Option<PathBuf>,
 }
 
 impl WrenchSource {
-    /// The samples.
+    /// The samples, all in memory (`solve` reads them one at a time instead).
     pub fn load(&self) -> graspforce::Result<Vec<graspforce::WrenchSample>> {
         match (&self.trajectory, &self.wrenches) {
             (Some(name), _) => graspforce::trajectory::named(name),
+            (None, Some(path)) if output::is_dash(path) => {
+                graspforce::trajectory::parse_csv(std::io::stdin().lock(), "standard input")
+            }
             (None, Some(path)) => graspforce::trajectory::read_csv(path),
             (None, None) => unreachable!("clap requires one source"),
         }

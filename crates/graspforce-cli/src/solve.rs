@@ -1,12 +1,25 @@
 //! `graspforce solve`: contact forces for every instant of a wrench stream.
+//!
+//! The stream is read, solved and written one instant at a time, so memory does not grow
+//! with its length, and a live stream (`sensor | graspforce solve g.toml --wrenches - |
+//! controller`) gets each row as soon as it is solved. An instant that cannot be read or
+//! solved is reported on standard error and left out; the others are written, and the
+//! command exits with 1 at the end.
 
 use crate::offline::BuildArgs;
-use crate::{Failure, WrenchSource};
-use graspforce::{Certificate, ForceTable, Grasp, MethodKind, Solution, Status, WrenchSample};
+use crate::output::{self, Num, Output, is_dash};
+use crate::{Failure, WrenchSource, note};
+use graspforce::trajectory::{self, Reader};
+use graspforce::{
+    Certificate, Error, ForceTable, Grasp, MethodKind, Solution, Status, Vec6, WrenchSample,
+};
 use serde_json::json;
-use std::io::Write;
-use std::path::PathBuf;
-use std::time::Instant;
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::fs::File;
+use std::io::{BufReader, Stdin};
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -22,7 +35,7 @@ pub struct Args {
     /// all-vertices (eq. 17), simplex (an LP per instant).
     #[arg(long, default_value = "walk")]
     method: MethodKind,
-    /// Write the CSV here instead of standard output.
+    /// Write the CSV here instead of standard output (replaced when the run is done).
     #[arg(long, short, value_name = "CSV")]
     out: Option<PathBuf>,
     /// Write a certificate of optimality per instant as JSON lines (walk only), to FILE or,
@@ -35,12 +48,43 @@ pub struct Args {
 
 pub fn run(args: &Args) -> Result<(), Failure> {
     if args.certificate.is_some() && args.method != MethodKind::Walk {
-        return Err(Failure::Bad(format!(
+        return Err(Failure::Usage(format!(
             "--certificate needs --method walk: the {} method gives no basis to certify",
             args.method
         )));
     }
-    let samples = args.source.load()?;
+    let certificate_on_stdout = args.certificate.as_deref().is_some_and(is_dash);
+    let csv_path: Option<&Path> = match &args.out {
+        Some(path) => Some(path),
+        None if certificate_on_stdout => None,
+        None => Some(Path::new("-")),
+    };
+    if certificate_on_stdout && csv_path.is_some_and(is_dash) {
+        return Err(Failure::Usage(
+            "--out - and --certificate both write to standard output; give one of them a file"
+                .to_owned(),
+        ));
+    }
+    let mut inputs: Vec<(&str, &Path)> = Vec::new();
+    if let Some(p) = &args.grasp {
+        inputs.push(("GRASP", p));
+    }
+    if let Some(p) = &args.table {
+        inputs.push(("--table", p));
+    }
+    if let Some(p) = &args.source.wrenches {
+        inputs.push(("--wrenches", p));
+    }
+    let mut outputs: Vec<(&str, &Path)> = Vec::new();
+    if let Some(p) = &args.out {
+        outputs.push(("--out", p));
+    }
+    if let Some(p) = &args.certificate {
+        outputs.push(("--certificate", p));
+    }
+    output::distinct(&inputs, &outputs)?;
+
+    let mut samples = args.source.open()?;
     let table = match (&args.grasp, &args.table) {
         (_, Some(path)) => ForceTable::load(path, args.build.options().max_bytes)?,
         (Some(path), None) => {
@@ -51,59 +95,304 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         }
         (None, None) => unreachable!("clap requires a grasp or a table"),
     };
+    // Rows on standard output are flushed one by one when someone may be waiting for them:
+    // the input is live (standard input, a pipe, a device) or the output goes to a pipe or
+    // a terminal. A file given with --out is invisible until it is complete, so it is not.
+    let per_row = samples.live() || !stdout_is_a_file();
+    let mut csv = Sink::open(csv_path, "the CSV", per_row)?;
+    let mut certificates = Sink::open(args.certificate.as_deref(), "the certificates", per_row)?;
+    let mut line = header(table.contacts());
+    line.push('\n');
+    csv.write(&line)?;
+    csv.flush_live()?;
+
     let mut solver = args.method.solver(&table);
     let mut sol = Solution::new(&table);
-    let mut rows = Vec::with_capacity(samples.len());
-    let mut certificates = String::new();
-    let mut stats = Stats::default();
-    let start = Instant::now();
-    for s in &samples {
-        solver
-            .solve(&s.w_ext, &mut sol)
-            .map_err(|e| Failure::Bad(format!("at t = {}: {e}", s.t)))?;
-        stats.add(&table, s, &sol);
-        rows.push(csv_row(s.t, &sol));
-        if args.certificate.is_some() {
-            certificates.push_str(&certificate_line(&table, s, &sol));
-            certificates.push('\n');
+    let mut stats = Stats::new(&table);
+    let mut failed = 0usize;
+    let mut stopped = false;
+    while let Some(item) = samples.next() {
+        let s = match item {
+            Ok(s) => s,
+            Err(e) => {
+                note!("error: {}: {}", samples.at(samples.time()), problem(&e));
+                if samples.ended() {
+                    stopped = true;
+                } else {
+                    failed += 1;
+                }
+                continue;
+            }
+        };
+        let start = Instant::now();
+        let solved = solver.solve(&s.w_ext, &mut sol);
+        stats.time += start.elapsed();
+        let checked = solved
+            .map_err(|e| e.to_string())
+            .and_then(|()| finite(&sol))
+            .and_then(|()| stats.measure(&table, &s, &sol))
+            .and_then(|m| match certificates.is_some() {
+                true => Ok((m, certificate_line(&table, &s, &sol)?)),
+                false => Ok((m, String::new())),
+            });
+        let ((residual, violation), certificate) = match checked {
+            Ok(c) => c,
+            Err(why) => {
+                note!("error: {}: {why}", samples.at(Some(s.t)));
+                failed += 1;
+                continue;
+            }
+        };
+        stats.add(&table, &sol, residual, violation);
+        line.clear();
+        csv_row(&mut line, s.t, &sol);
+        csv.write(&line)?;
+        csv.flush_live()?;
+        certificates.write(&certificate)?;
+        certificates.flush_live()?;
+    }
+    stats.report(args.method);
+
+    let mut summary = Vec::new();
+    if failed > 0 {
+        summary.push(match failed {
+            1 => "1 instant was not solved".to_owned(),
+            n => format!("{n} instants were not solved"),
+        });
+    }
+    if stopped {
+        summary.push(format!(
+            "{} could not be read past line {}",
+            samples.origin(),
+            samples.line()
+        ));
+    }
+    if stats.count > 0 || summary.is_empty() {
+        csv.commit()?;
+        certificates.commit()?;
+    } else {
+        // Nothing was solved: an existing output file is left as it was.
+        for path in [&args.out, &args.certificate].into_iter().flatten() {
+            if !is_dash(path) {
+                summary.push(format!("{} was not written", path.display()));
+            }
         }
     }
-    let elapsed = start.elapsed();
-    let certificate_on_stdout = args.certificate.as_deref() == Some(std::path::Path::new("-"));
-    if args.out.is_some() || !certificate_on_stdout {
-        write_csv(args, &table, &rows)?;
+    match summary.is_empty() {
+        true => Ok(()),
+        false => Err(Failure::Bad(summary.join("; "))),
     }
-    if let Some(path) = &args.certificate {
-        write_out(path, &certificates, "the certificates")?;
+}
+
+/// What an error says, without the file and line (the caller names them).
+fn problem(e: &Error) -> String {
+    match e {
+        Error::Wrenches { problem, .. } => problem.clone(),
+        e => e.to_string(),
     }
-    stats.report(args.method, samples.len(), elapsed);
-    Ok(())
+}
+
+/// A row is written only when every number of it is finite.
+fn finite(sol: &Solution) -> Result<(), String> {
+    let forces = sol
+        .forces
+        .iter()
+        .flat_map(|f| f.local.iter().chain(&f.object));
+    if sol.sigma.is_finite() && forces.clone().all(|x| x.is_finite()) {
+        return Ok(());
+    }
+    let worst = forces.fold(0.0f64, |m, x| if x.is_finite() { m } else { *x });
+    Err(format!(
+        "the answer is not finite (sigma = {}, a force component {}): the wrench is too large \
+         for double precision; give it in larger units",
+        Num(sol.sigma),
+        Num(worst)
+    ))
+}
+
+/// True when standard output is a regular file (`> out.csv`), not a pipe or a terminal.
+fn stdout_is_a_file() -> bool {
+    use std::os::fd::AsFd;
+    is_a_file(std::io::stdout().as_fd())
+}
+
+fn is_a_file(fd: std::os::fd::BorrowedFd<'_>) -> bool {
+    fd.try_clone_to_owned()
+        .map(File::from)
+        .and_then(|f| f.metadata())
+        .is_ok_and(|m| m.is_file())
+}
+
+/// An output of `solve`, or none.
+struct Sink {
+    out: Option<Output>,
+    /// Flush after every row: the output is standard output and the stream is live.
+    per_row: bool,
+}
+
+impl Sink {
+    fn open(path: Option<&Path>, what: &'static str, live: bool) -> Result<Sink, Failure> {
+        Ok(Sink {
+            out: path.map(|p| Output::create(p, what)).transpose()?,
+            per_row: live && path.is_some_and(is_dash),
+        })
+    }
+
+    fn is_some(&self) -> bool {
+        self.out.is_some()
+    }
+
+    fn write(&mut self, text: &str) -> Result<(), Failure> {
+        match &mut self.out {
+            Some(out) => out.write_str(text),
+            None => Ok(()),
+        }
+    }
+
+    fn flush_live(&mut self) -> Result<(), Failure> {
+        match &mut self.out {
+            Some(out) if self.per_row => out.flush(),
+            _ => Ok(()),
+        }
+    }
+
+    fn commit(self) -> Result<(), Failure> {
+        self.out.map_or(Ok(()), Output::commit)
+    }
+}
+
+/// The instants of a wrench stream, one at a time.
+pub enum Samples {
+    Named {
+        name: String,
+        samples: std::vec::IntoIter<WrenchSample>,
+        index: usize,
+    },
+    File(Reader<BufReader<File>>, bool),
+    Stdin(Reader<BufReader<Stdin>>, bool),
+}
+
+/// `$body` with `$r` bound to the CSV reader of a stream, or `$named` for a named one.
+macro_rules! csv {
+    ($self:expr, $r:ident => $body:expr, $named:expr) => {
+        match $self {
+            Samples::File($r, _) => $body,
+            Samples::Stdin($r, _) => $body,
+            Samples::Named { .. } => $named,
+        }
+    };
+}
+
+impl WrenchSource {
+    /// The stream, its header read and checked; nothing else is read yet.
+    pub fn open(&self) -> Result<Samples, Failure> {
+        Ok(match (&self.trajectory, &self.wrenches) {
+            (Some(name), _) => Samples::Named {
+                name: name.clone(),
+                samples: trajectory::named(name)?.into_iter(),
+                index: 0,
+            },
+            (None, Some(path)) if is_dash(path) => {
+                use std::os::fd::AsFd;
+                let stdin = std::io::stdin();
+                let live = !is_a_file(stdin.as_fd());
+                let input = BufReader::with_capacity(1 << 16, stdin);
+                Samples::Stdin(Reader::new(input, "standard input")?, live)
+            }
+            (None, Some(path)) => {
+                let live = std::fs::metadata(path).is_ok_and(|m| !m.is_file());
+                Samples::File(trajectory::open(path)?, live)
+            }
+            (None, None) => unreachable!("clap requires one source"),
+        })
+    }
+}
+
+impl Samples {
+    fn next(&mut self) -> Option<graspforce::Result<WrenchSample>> {
+        match self {
+            Samples::Named { samples, index, .. } => {
+                *index += 1;
+                samples.next().map(Ok)
+            }
+            Samples::File(r, _) => r.next(),
+            Samples::Stdin(r, _) => r.next(),
+        }
+    }
+
+    /// True when someone may be waiting for each answer: the input is not a regular file.
+    fn live(&self) -> bool {
+        match self {
+            Samples::Named { .. } => false,
+            Samples::File(_, live) | Samples::Stdin(_, live) => *live,
+        }
+    }
+
+    fn ended(&self) -> bool {
+        csv!(self, r => r.ended(), false)
+    }
+
+    fn time(&self) -> Option<f64> {
+        csv!(self, r => r.time(), None)
+    }
+
+    fn line(&self) -> usize {
+        csv!(self, r => r.line(), 0)
+    }
+
+    fn origin(&self) -> String {
+        match self {
+            Samples::Named { name, .. } => format!("trajectory {name}"),
+            _ => csv!(self, r => r.origin().to_owned(), String::new()),
+        }
+    }
+
+    /// Where the instant last read is: `w.csv, line 7 (t = 0.03)`.
+    fn at(&self, t: Option<f64>) -> String {
+        let place = match self {
+            Samples::Named { name, index, .. } => format!("trajectory {name}, instant {index}"),
+            _ => format!("{}, line {}", self.origin(), self.line()),
+        };
+        match t {
+            Some(t) => format!("{place} (t = {})", Num(t)),
+            None => place,
+        }
+    }
 }
 
 fn header(m: usize) -> String {
     let mut h = String::from("t,sigma,vertex");
     for i in 1..=m {
         for c in ["n", "o", "t", "x", "y", "z"] {
-            h.push_str(&format!(",f{i}_{c}"));
+            let _ = write!(h, ",f{i}_{c}");
         }
     }
     h
 }
 
-fn csv_row(t: f64, sol: &Solution) -> String {
-    let mut r = format!("{t},{},{}", sol.sigma, sol.vertex);
+/// One CSV row, with its line end, every number in its shortest exact form.
+fn csv_row(r: &mut String, t: f64, sol: &Solution) {
+    let _ = write!(r, "{},{},{}", Num(t), Num(sol.sigma), sol.vertex);
     for f in &sol.forces {
-        for x in f.local.iter().chain(&f.object) {
-            r.push(',');
-            r.push_str(&x.to_string());
+        for &x in f.local.iter().chain(&f.object) {
+            let _ = write!(r, ",{}", Num(x));
         }
     }
-    r
+    r.push('\n');
 }
 
 /// One JSON line: the instant, its answer, and the evidence that it is optimal.
-fn certificate_line(table: &ForceTable, s: &WrenchSample, sol: &Solution) -> String {
-    let c = Certificate::of(table, &s.w_ext, sol).expect("the walk always has a basis");
+fn certificate_line(
+    table: &ForceTable,
+    s: &WrenchSample,
+    sol: &Solution,
+) -> Result<String, String> {
+    let c = Certificate::of(table, &s.w_ext, sol).ok_or_else(|| {
+        format!(
+            "the walk's answer has no basis to certify (status {:?})",
+            sol.status
+        )
+    })?;
     let n = table.grasp().friction_sides;
     let support: Vec<_> = c
         .support
@@ -118,7 +407,7 @@ fn certificate_line(table: &ForceTable, s: &WrenchSample, sol: &Solution) -> Str
             })
         })
         .collect();
-    json!({
+    let mut line = json!({
         "t": s.t,
         "sigma": sol.sigma,
         "vertex": sol.vertex,
@@ -129,103 +418,202 @@ fn certificate_line(table: &ForceTable, s: &WrenchSample, sol: &Solution) -> Str
         "primal_residual": c.primal_residual,
         "dual_residual": c.dual_residual,
         "duality_gap": c.duality_gap,
+        "over_bound": sol.sigma > 1.0,
     })
-    .to_string()
+    .to_string();
+    line.push('\n');
+    Ok(line)
 }
 
-fn write_csv(args: &Args, table: &ForceTable, rows: &[String]) -> Result<(), Failure> {
-    let mut text = header(table.contacts());
-    text.push('\n');
-    for r in rows {
-        text.push_str(r);
-        text.push('\n');
+/// The Euclidean norm, without overflow for components near the largest `f64`; NaN when a
+/// component is.
+fn norm(v: &[f64]) -> f64 {
+    if v.iter().any(|x| x.is_nan()) {
+        return f64::NAN;
     }
-    match &args.out {
-        Some(path) => write_out(path, &text, "the CSV"),
-        None => write_out(std::path::Path::new("-"), &text, "the CSV"),
+    let m = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    if m == 0.0 || !m.is_finite() {
+        return m;
+    }
+    m * v.iter().map(|x| (x / m) * (x / m)).sum::<f64>().sqrt()
+}
+
+/// A number for a person: six decimals (`0.150000`), or six significant digits with an
+/// exponent when that would hide it (`1.399441e307`).
+struct Short(f64);
+
+impl std::fmt::Display for Short {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.0.abs() {
+            a if a == 0.0 || (1e-3..1e9).contains(&a) => write!(f, "{:.6}", self.0),
+            _ => write!(f, "{:.6e}", self.0),
+        }
     }
 }
 
-/// Writes `text` to a file, or to standard output for `-`.
-fn write_out(path: &std::path::Path, text: &str, what: &str) -> Result<(), Failure> {
-    if path == std::path::Path::new("-") {
-        return match std::io::stdout().write_all(text.as_bytes()) {
-            // A reader that stops early (`| head`) is not an error.
-            Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(Failure::Bad(format!(
-                "cannot write {what} to standard output: {e}"
-            ))),
-            _ => Ok(()),
-        };
-    }
-    std::fs::write(path, text)
-        .map_err(|e| Failure::Bad(format!("{}: cannot write {what}: {e}", path.display())))
-}
+/// A force counts as outside its linearized cone when it is farther out than this, relative
+/// to the larger of its contact's `max_force` and its own magnitude (round-off grows with
+/// both).
+const CONE_TOLERANCE: f64 = 1e-9;
 
-/// What `solve` reports on standard error when it is done.
-#[derive(Default)]
+/// What `solve` reports on standard error when it is done. Fixed size: it does not grow
+/// with the stream.
 struct Stats {
-    sigma_min: Option<f64>,
+    count: usize,
+    time: Duration,
+    sigma_min: f64,
     sigma_max: f64,
     changes: usize,
     last_vertex: Option<u32>,
     residual: f64,
     violation: f64,
     outside: usize,
+    over_bound: usize,
+    over_max_force: usize,
     fallbacks: usize,
+    /// Answers with a status that is not an optimum: by status name.
+    unusual: BTreeMap<String, usize>,
+    /// One contact's force at a time, to measure each contact's cone violation.
+    scratch: Solution,
 }
 
 impl Stats {
-    fn add(&mut self, table: &ForceTable, s: &WrenchSample, sol: &Solution) {
-        self.sigma_min = Some(self.sigma_min.map_or(sol.sigma, |m| m.min(sol.sigma)));
+    fn new(table: &ForceTable) -> Stats {
+        Stats {
+            count: 0,
+            time: Duration::ZERO,
+            sigma_min: f64::INFINITY,
+            sigma_max: f64::NEG_INFINITY,
+            changes: 0,
+            last_vertex: None,
+            residual: 0.0,
+            violation: 0.0,
+            outside: 0,
+            over_bound: 0,
+            over_max_force: 0,
+            fallbacks: 0,
+            unusual: BTreeMap::new(),
+            scratch: Solution::new(table),
+        }
+    }
+
+    /// The equilibrium residual of an answer, relative to the wrench, and its worst cone
+    /// violation, relative to the larger of `max_force` and the force; an error when they
+    /// cannot be computed in double precision (torques of huge forces overflow), as then
+    /// nothing shows the answer is right.
+    fn measure(
+        &mut self,
+        table: &ForceTable,
+        s: &WrenchSample,
+        sol: &Solution,
+    ) -> Result<(f64, f64), String> {
+        let r = sol.resultant(table);
+        let sum: Vec6 = std::array::from_fn(|a| r[a] + s.w_ext[a]);
+        let residual = norm(&sum) / norm(&s.w_ext).max(1e-300);
+
+        let contacts = &table.grasp().contacts;
+        let relative = |v_of_max: f64, i: usize, f: &[f64; 3]| {
+            let fmax = contacts[i].max_force;
+            v_of_max * fmax / fmax.max(norm(f))
+        };
+        // The violation relative to f_max bounds the relative one from above: only when it
+        // is over the tolerance need each contact be measured alone.
+        let (v, i) = sol.cone_violation(table);
+        let mut worst = relative(v, i, &sol.forces[i].local);
+        if !(v <= CONE_TOLERANCE) {
+            for j in 0..sol.forces.len() {
+                self.scratch.forces.fill(Default::default());
+                self.scratch.forces[j] = sol.forces[j];
+                let (vj, _) = self.scratch.cone_violation(table);
+                let rj = relative(vj, j, &sol.forces[j].local);
+                worst = if worst.is_nan() || rj.is_nan() {
+                    f64::NAN
+                } else {
+                    worst.max(rj)
+                };
+            }
+        }
+        if residual.is_finite() && worst.is_finite() {
+            Ok((residual, worst))
+        } else {
+            Err(format!(
+                "the answer (sigma = {}) cannot be checked in double precision: the torques of \
+                 its forces overflow; give the wrench in larger units",
+                Num(sol.sigma)
+            ))
+        }
+    }
+
+    fn add(&mut self, table: &ForceTable, sol: &Solution, residual: f64, violation: f64) {
+        self.count += 1;
+        self.sigma_min = self.sigma_min.min(sol.sigma);
         self.sigma_max = self.sigma_max.max(sol.sigma);
         if self.last_vertex.is_some_and(|v| v != sol.vertex) {
             self.changes += 1;
         }
         self.last_vertex = Some(sol.vertex);
-        let r = sol.resultant(table);
-        let scale = s
-            .w_ext
-            .iter()
-            .map(|x| x * x)
-            .sum::<f64>()
-            .sqrt()
-            .max(1e-300);
-        let res = r
-            .iter()
-            .zip(&s.w_ext)
-            .map(|(a, b)| (a + b) * (a + b))
-            .sum::<f64>()
-            .sqrt()
-            / scale;
-        self.residual = self.residual.max(res);
-        let (v, _) = sol.cone_violation(table);
-        self.violation = self.violation.max(v);
-        if v > 1e-9 {
+        self.residual = self.residual.max(residual);
+        self.violation = self.violation.max(violation);
+        if violation > CONE_TOLERANCE {
             self.outside += 1;
         }
-        if sol.status == Status::Fallback {
-            self.fallbacks += 1;
+        let contacts = &table.grasp().contacts;
+        if sol.sigma > 1.0 {
+            self.over_bound += 1;
+            if sol
+                .forces
+                .iter()
+                .zip(contacts)
+                .any(|(f, c)| f.local[0] > c.max_force)
+            {
+                self.over_max_force += 1;
+            }
+        }
+        match sol.status {
+            Status::Optimal | Status::ForceMap | Status::LinearProgram => {}
+            Status::Fallback => self.fallbacks += 1,
+            #[allow(unreachable_patterns)]
+            other => *self.unusual.entry(format!("{other:?}")).or_default() += 1,
         }
     }
 
-    fn report(&self, method: MethodKind, n: usize, elapsed: std::time::Duration) {
-        eprintln!(
-            "{n} instants by {method} in {:.3} ms: sigma {:.6} to {:.6}, {} vertex changes",
-            elapsed.as_secs_f64() * 1e3,
-            self.sigma_min.unwrap_or(0.0),
-            self.sigma_max,
+    fn report(&self, method: MethodKind) {
+        if self.count == 0 {
+            note!("0 instants solved by {method}");
+            return;
+        }
+        note!(
+            "{} instants by {method} in {:.3} ms: sigma {} to {}, {} vertex changes",
+            self.count,
+            self.time.as_secs_f64() * 1e3,
+            Short(self.sigma_min),
+            Short(self.sigma_max),
             self.changes,
         );
-        eprintln!(
+        note!(
             "equilibrium residual at most {:.1e} (relative); {} instants put a force outside its \
-             linearized friction cone (worst {:.1e} of f_max)",
-            self.residual, self.outside, self.violation
+             linearized friction cone (worst {:.1e} of the larger of max_force and the force)",
+            self.residual,
+            self.outside,
+            self.violation
         );
+        if self.over_bound > 0 {
+            note!(
+                "{} instants need sigma > 1, more force than the bounds allow (the sum of \
+                 f_n / max_force over the contacts is above 1); at {} of them a normal force \
+                 exceeds its contact's max_force",
+                self.over_bound,
+                self.over_max_force
+            );
+        }
         if self.fallbacks > 0 {
-            eprintln!(
+            note!(
                 "{} instants hit the walk's step bound and were answered by the exact fallback",
                 self.fallbacks
             );
+        }
+        for (status, n) in &self.unusual {
+            note!("{n} instants were answered with status {status}: not a certified optimum");
         }
     }
 }

@@ -302,8 +302,8 @@ fn unknown_names_and_usage_errors() {
     let a = example("teapot_a.toml");
     expect(
         &["solve", &a, "--trajectory", "kettle"],
-        1,
-        &["unknown trajectory `kettle`", "teapot"],
+        2,
+        &["invalid value 'kettle'", "possible values: teapot"],
     );
     expect(
         &["solve", &a, "--trajectory", "teapot", "--method", "fastest"],

@@ -180,7 +180,7 @@ fn a_certificate_needs_the_walk() {
         "paper",
         "--certificate",
     ]);
-    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(out.status.code(), Some(2));
     assert!(text(&out.stderr).contains("--method walk"));
 }
 
