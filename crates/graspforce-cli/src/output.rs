@@ -42,6 +42,12 @@ enum Sink {
         file: BufWriter<tempfile::NamedTempFile>,
         target: PathBuf,
     },
+    /// A device or a named pipe (`/dev/null`, a FIFO read by a controller), written in place:
+    /// a file renamed over it would replace the device itself.
+    Device {
+        file: BufWriter<std::fs::File>,
+        target: PathBuf,
+    },
 }
 
 impl Output {
@@ -61,6 +67,19 @@ impl Output {
                 "it is a directory; give a file name",
             )));
         }
+        if std::fs::metadata(path).is_ok_and(|m| !m.is_file()) {
+            let file = std::fs::OpenOptions::new()
+                .write(true)
+                .open(path)
+                .map_err(fail)?;
+            return Ok(Output {
+                sink: Sink::Device {
+                    file: BufWriter::with_capacity(1 << 16, file),
+                    target: path.to_owned(),
+                },
+                what,
+            });
+        }
         let dir = match path.parent() {
             Some(d) if !d.as_os_str().is_empty() => d,
             _ => Path::new("."),
@@ -69,9 +88,15 @@ impl Output {
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default();
+        // The mode a plain create would give (0666 less the umask), or the replaced file's.
+        let mode = std::fs::metadata(path).map_or_else(
+            |_| std::os::unix::fs::PermissionsExt::from_mode(0o666),
+            |m| m.permissions(),
+        );
         let tmp = tempfile::Builder::new()
             .prefix(&format!(".{name}."))
             .suffix(".tmp")
+            .permissions(mode)
             .tempfile_in(dir)
             .map_err(fail)?;
         Ok(Output {
@@ -101,6 +126,7 @@ impl Output {
         let r = match &mut self.sink {
             Sink::Stdout(w) => w.write_all(text.as_bytes()),
             Sink::File { file, .. } => file.write_all(text.as_bytes()),
+            Sink::Device { file, .. } => file.write_all(text.as_bytes()),
         };
         r.map_err(|e| self.failure(e))
     }
@@ -110,6 +136,7 @@ impl Output {
         let r = match &mut self.sink {
             Sink::Stdout(w) => w.flush(),
             Sink::File { file, .. } => file.flush(),
+            Sink::Device { file, .. } => file.flush(),
         };
         r.map_err(|e| self.failure(e))
     }
@@ -129,13 +156,16 @@ impl Output {
                 tmp.persist(&target).map_err(|e| fail(e.error))?;
                 Ok(())
             }
+            Sink::Device { mut file, target } => file.flush().map_err(|e| {
+                Failure::Bad(format!("{}: cannot write {what}: {e}", target.display()))
+            }),
         }
     }
 
     fn failure(&self, e: io::Error) -> Failure {
         match &self.sink {
             Sink::Stdout(_) => stdout_failure(e, self.what),
-            Sink::File { target, .. } => Failure::Bad(format!(
+            Sink::File { target, .. } | Sink::Device { target, .. } => Failure::Bad(format!(
                 "{}: cannot write {}: {e}",
                 target.display(),
                 self.what
@@ -158,6 +188,7 @@ pub fn write_file(path: &Path, bytes: &[u8], what: &'static str) -> Result<(), F
     let r = match &mut out.sink {
         Sink::Stdout(w) => w.write_all(bytes),
         Sink::File { file, .. } => file.write_all(bytes),
+        Sink::Device { file, .. } => file.write_all(bytes),
     };
     r.map_err(|e| out.failure(e))?;
     out.commit()
@@ -282,6 +313,28 @@ mod tests {
     }
 
     #[test]
+    fn a_named_pipe_is_written_in_place_not_replaced() {
+        use std::os::unix::fs::FileTypeExt;
+        let dir = tempfile::tempdir().unwrap();
+        let fifo = dir.path().join("fifo");
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+        if !made.is_ok_and(|s| s.success()) {
+            return; // no mkfifo here: nothing to test
+        }
+        let reader = {
+            let fifo = fifo.clone();
+            std::thread::spawn(move || std::fs::read_to_string(fifo).unwrap())
+        };
+        let mut out = Output::create(&fifo, "the CSV").unwrap();
+        out.write_str("row\n").unwrap();
+        out.commit().unwrap();
+        assert_eq!(reader.join().unwrap(), "row\n");
+        let kind = std::fs::metadata(&fifo).unwrap().file_type();
+        assert!(kind.is_fifo(), "the named pipe was replaced");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    #[test]
     fn a_file_appears_only_when_committed() {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("out.csv");
@@ -301,5 +354,16 @@ mod tests {
         out.write_str("new").unwrap();
         out.commit().unwrap();
         assert_eq!(std::fs::read_to_string(&p).unwrap(), "new");
+        // The replaced file keeps its mode, and a new one gets what a plain create gives.
+        use std::os::unix::fs::PermissionsExt;
+        let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
+        std::fs::set_permissions(&p, std::fs::Permissions::from_mode(0o640)).unwrap();
+        Output::create(&p, "the CSV").unwrap().commit().unwrap();
+        assert_eq!(mode(&p), 0o640);
+        let plain = dir.path().join("plain");
+        std::fs::write(&plain, "").unwrap();
+        let new = dir.path().join("new.csv");
+        Output::create(&new, "the CSV").unwrap().commit().unwrap();
+        assert_eq!(mode(&new), mode(&plain));
     }
 }
