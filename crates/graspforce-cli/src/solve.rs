@@ -95,9 +95,10 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         }
         (None, None) => unreachable!("clap requires a grasp or a table"),
     };
-    // Rows on standard output are flushed one by one when someone may be waiting for them:
-    // the input is live (standard input, a pipe, a device) or the output goes to a pipe or
-    // a terminal. A file given with --out is invisible until it is complete, so it is not.
+    // Rows are flushed one by one when someone may be waiting for them: on standard output
+    // when the input is live (standard input, a pipe, a device) or standard output is a pipe
+    // or a terminal; always on a named pipe or a device given with --out. A regular file
+    // given with --out is invisible until it is complete, so it is not.
     let per_row = samples.live() || !stdout_is_a_file();
     let mut csv = Sink::open(csv_path, "the CSV", per_row)?;
     let mut certificates = Sink::open(args.certificate.as_deref(), "the certificates", per_row)?;
@@ -226,15 +227,25 @@ fn is_a_file(fd: std::os::fd::BorrowedFd<'_>) -> bool {
 /// An output of `solve`, or none.
 struct Sink {
     out: Option<Output>,
-    /// Flush after every row: the output is standard output and the stream is live.
+    /// Flush after every row.
     per_row: bool,
 }
 
 impl Sink {
-    fn open(path: Option<&Path>, what: &'static str, live: bool) -> Result<Sink, Failure> {
+    /// `path`, or nothing; `stdout_per_row` says whether standard output is flushed per row.
+    fn open(
+        path: Option<&Path>,
+        what: &'static str,
+        stdout_per_row: bool,
+    ) -> Result<Sink, Failure> {
+        let per_row = match path {
+            Some(p) if is_dash(p) => stdout_per_row,
+            Some(p) => std::fs::metadata(p).is_ok_and(|m| !m.is_file()),
+            None => false,
+        };
         Ok(Sink {
             out: path.map(|p| Output::create(p, what)).transpose()?,
-            per_row: live && path.is_some_and(is_dash),
+            per_row,
         })
     }
 
