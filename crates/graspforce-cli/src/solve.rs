@@ -531,7 +531,7 @@ impl Stats {
         // is over the tolerance need each contact be measured alone.
         let (v, i) = sol.cone_violation(table);
         let mut worst = relative(v, i, &sol.forces[i].local);
-        if !(v <= CONE_TOLERANCE) {
+        if v.is_nan() || v > CONE_TOLERANCE {
             for j in 0..sol.forces.len() {
                 self.scratch.forces.fill(Default::default());
                 self.scratch.forces[j] = sol.forces[j];
