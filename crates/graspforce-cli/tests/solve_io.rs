@@ -545,3 +545,71 @@ fn the_cone_check_is_relative_to_the_forces() {
     );
     assert!(err.contains("50 instants need sigma > 1"), "{err}");
 }
+
+#[test]
+fn a_closed_standard_error_is_no_panic() {
+    let grasp = example("teapot_a.toml");
+    let w = wrenches("closed_err.csv", "0,0,0,-3,0,0,0\n0.1,x,0,0,0,0,0\n");
+    let out = std::process::Command::new("sh")
+        .args([
+            "-c",
+            "exec \"$0\" \"$@\" 2>&-",
+            env!("CARGO_BIN_EXE_graspforce"),
+        ])
+        .args(["solve", s(&grasp), "--wrenches", s(&w)])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(rows(&text(&out.stdout)).len(), 1);
+}
+
+#[test]
+fn a_named_pipe_given_with_out_gets_each_row_as_it_is_solved() {
+    let fifo = scratch("controller.fifo");
+    let _ = std::fs::remove_file(&fifo);
+    let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+    if !made.is_ok_and(|s| s.success()) {
+        return; // no mkfifo here
+    }
+    let grasp = example("teapot_a.toml");
+    let mut child = bin()
+        .args(["solve", s(&grasp), "--wrenches", "-", "-o", s(&fifo)])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    let (tx, rx) = std::sync::mpsc::channel();
+    let reader = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || {
+            for line in BufReader::new(std::fs::File::open(fifo).unwrap()).lines() {
+                if tx.send(line.unwrap()).is_err() {
+                    break;
+                }
+            }
+        })
+    };
+    write!(stdin, "{HEADER}").unwrap();
+    stdin.flush().unwrap();
+    let wait = Duration::from_secs(30);
+    assert!(rx.recv_timeout(wait).unwrap().starts_with("t,sigma"));
+    for t in ["0", "0.5", "1"] {
+        writeln!(stdin, "{t},0.1,0.2,-3,0.3,0.2,0.1").unwrap();
+        stdin.flush().unwrap();
+        let row = rx
+            .recv_timeout(wait)
+            .expect("the row, through the named pipe");
+        assert!(row.starts_with(&format!("{t},")), "{row}");
+    }
+    drop(stdin);
+    assert!(child.wait().unwrap().success());
+    reader.join().unwrap();
+    let kind = std::fs::metadata(&fifo).unwrap().file_type();
+    assert!(
+        std::os::unix::fs::FileTypeExt::is_fifo(&kind),
+        "the named pipe was replaced"
+    );
+    std::fs::remove_file(&fifo).unwrap();
+}
