@@ -177,6 +177,62 @@ pub enum Error {
     /// The offline phase met a numerical inconsistency it could not resolve.
     #[error("offline phase: {0}")]
     Numerical(String),
+
+    /// An input file (a grasp file, or a table file read from a device or a pipe) holds more
+    /// bytes than may be read; reading stopped there and nothing was parsed.
+    #[error("{origin}: the {what} is larger than {}, the most that is read{}", limit_text(*limit), advice(.what))]
+    InputTooLarge {
+        /// The file name.
+        origin: String,
+        /// What the file was read as: `"grasp file"` or `"table file"`.
+        what: &'static str,
+        /// The most bytes accepted; `limit + 1` were read.
+        limit: u64,
+    },
+
+    /// An online method's answer for one (finite) external wrench is not finite in `f64`:
+    /// the wrench is too large for the grasp's force bounds (sigma or a force overflows).
+    /// Nothing else is wrong; the next instant can be solved, and the solver's warm start is
+    /// kept.
+    #[error(
+        "{method}: the external wrench {w_ext:?} is too large: sigma or a contact force is \
+         not finite in f64"
+    )]
+    ResultNotFinite {
+        /// The method's name.
+        method: &'static str,
+        /// The external wrench of the instant.
+        w_ext: [f64; 6],
+    },
+
+    /// A baseline method's answer failed its own check (equilibrium, friction cones or
+    /// optimality, to working precision), so it is not reported as optimal.
+    #[error("{method}: the answer for the external wrench {w_ext:?} failed its check: {problem}")]
+    Inaccurate {
+        /// The method's name.
+        method: &'static str,
+        /// The external wrench of the instant.
+        w_ext: [f64; 6],
+        /// Which check failed, and by how much.
+        problem: String,
+    },
+}
+
+fn limit_text(limit: u64) -> String {
+    if limit >= 1 << 20 && limit % (1 << 20) == 0 {
+        format!("{} MiB", limit >> 20)
+    } else if limit >= 1 << 10 && limit % (1 << 10) == 0 {
+        format!("{} KiB", limit >> 10)
+    } else {
+        format!("{limit} bytes")
+    }
+}
+
+fn advice(what: &str) -> &'static str {
+    match what {
+        "table file" => " under the memory budget; raise the memory budget, or check the path",
+        _ => "; a grasp file is a few hundred bytes per contact, so check the path",
+    }
 }
 
 fn fit_advice(max_sides: Option<usize>) -> String {

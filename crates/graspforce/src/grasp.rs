@@ -5,7 +5,7 @@
 
 use crate::cone;
 use crate::error::{Error, Result};
-use crate::linalg::{Vec6, cross3, dot3, norm3, normalize3};
+use crate::linalg::{Vec6, cross3, dot3, norm3, normalize3, normalize3_safe, scale_to_unit_max};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -116,7 +116,6 @@ impl PrimitiveWrenches {
 }
 
 const PARALLEL_TOL: f64 = 1e-9;
-const ZERO_NORMAL: f64 = 1e-12;
 
 /// Default first tangent: `o = normalize(z × n)`, or `x` when `n ∥ z`.
 pub fn default_tangent(normal: &[f64; 3]) -> [f64; 3] {
@@ -129,13 +128,11 @@ pub fn default_tangent(normal: &[f64; 3]) -> [f64; 3] {
 }
 
 impl Grasp {
-    /// Reads a grasp file: JSON when the name ends in `.json`, TOML otherwise.
+    /// Reads a grasp file: JSON when the name ends in `.json`, TOML otherwise. At most
+    /// [`MAX_GRASP_BYTES`] are read: a larger file (or a device such as `/dev/zero`) is
+    /// refused before it fills memory.
     pub fn load(path: &Path) -> Result<Grasp> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-            path: path.to_owned(),
-            action: "cannot read the grasp file",
-            source,
-        })?;
+        let text = read_bounded(path, MAX_GRASP_BYTES, "grasp file")?;
         let origin = path.display().to_string();
         let is_json = path
             .extension()
@@ -152,14 +149,14 @@ impl Grasp {
         if text.trim().is_empty() {
             return Err(empty(origin));
         }
-        let spec: GraspSpec = toml::from_str(text).map_err(|e| Error::Parse {
+        let raw: RawGraspSpec = toml::from_str(text).map_err(|e| Error::Parse {
             origin: origin.to_owned(),
             message: format!(
                 "not a valid grasp file (TOML): {}",
                 e.to_string().trim_end()
             ),
         })?;
-        Grasp::from_spec(&spec, origin)
+        Grasp::from_spec(&raw.into_spec(origin)?, origin)
     }
 
     /// Parses and validates JSON text with the same fields as the TOML form.
@@ -167,11 +164,11 @@ impl Grasp {
         if text.trim().is_empty() {
             return Err(empty(origin));
         }
-        let spec: GraspSpec = serde_json::from_str(text).map_err(|e| Error::Parse {
+        let raw: RawGraspSpec = serde_json::from_str(text).map_err(|e| Error::Parse {
             origin: origin.to_owned(),
             message: format!("not a valid grasp file (JSON): {e}"),
         })?;
-        Grasp::from_spec(&spec, origin)
+        Grasp::from_spec(&raw.into_spec(origin)?, origin)
     }
 
     /// Validates a specification: finite numbers, nonzero normals, `mu >= 0`, `f^U > 0`,
@@ -266,6 +263,279 @@ impl Grasp {
     }
 }
 
+/// The most bytes [`Grasp::load`] reads: 64 MiB, a thousand times the largest grasp the
+/// offline phase takes ([`crate::budget::MAX_WRENCHES`] wrenches need at most that many
+/// contacts, a few hundred bytes each).
+pub const MAX_GRASP_BYTES: u64 = 64 << 20;
+
+/// Reads at most `limit + 1` bytes of `path` (never more, whatever the file is: a device,
+/// a pipe), and refuses the file if there were more than `limit`.
+pub(crate) fn read_bounded_bytes(path: &Path, limit: u64, what: &'static str) -> Result<Vec<u8>> {
+    use std::io::Read;
+    let io = |source| Error::Io {
+        path: path.to_owned(),
+        action: match what {
+            "table file" => "cannot read the table file",
+            _ => "cannot read the grasp file",
+        },
+        source,
+    };
+    let file = std::fs::File::open(path).map_err(io)?;
+    // A regular file's size sizes the buffer; a device or a pipe starts small.
+    let hint = file.metadata().map(|m| m.len()).unwrap_or(0).min(limit) as usize;
+    let mut bytes = Vec::with_capacity(hint.saturating_add(1));
+    file.take(limit.saturating_add(1))
+        .read_to_end(&mut bytes)
+        .map_err(io)?;
+    if bytes.len() as u64 > limit {
+        return Err(Error::InputTooLarge {
+            origin: path.display().to_string(),
+            what,
+            limit,
+        });
+    }
+    Ok(bytes)
+}
+
+fn read_bounded(path: &Path, limit: u64, what: &'static str) -> Result<String> {
+    let bytes = read_bounded_bytes(path, limit, what)?;
+    String::from_utf8(bytes).map_err(|e| Error::Parse {
+        origin: path.display().to_string(),
+        message: format!(
+            "not a text file: invalid UTF-8 at byte {}; a grasp file is TOML or JSON text",
+            e.utf8_error().valid_up_to()
+        ),
+    })
+}
+
+/// A grasp file as parsed, before its 3-vectors are checked: the same fields as
+/// [`GraspSpec`], with each 3-vector kept as written so that a wrong length or a
+/// non-number is reported with its contact and field (serde's fixed-size arrays would
+/// silently drop extra TOML elements).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawGraspSpec {
+    friction_sides: usize,
+    contacts: Vec<RawContactSpec>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawContactSpec {
+    position: RawVec3,
+    normal: RawVec3,
+    friction: f64,
+    max_force: f64,
+    #[serde(default)]
+    tangent: Option<RawVec3>,
+}
+
+impl RawGraspSpec {
+    fn into_spec(self, origin: &str) -> Result<GraspSpec> {
+        let contacts = self
+            .contacts
+            .into_iter()
+            .enumerate()
+            .map(|(i, c)| {
+                let vec3 = |field: &'static str, v: &RawVec3| {
+                    v.numbers().ok_or_else(|| Error::Contact {
+                        origin: origin.to_owned(),
+                        contact: i + 1,
+                        field,
+                        problem: format!(
+                            "is {}; it must be an array of exactly three numbers, such as \
+                             [0.0, 0.0, 1.0]",
+                            v.describe()
+                        ),
+                    })
+                };
+                Ok(ContactSpec {
+                    position: vec3("position", &c.position)?,
+                    normal: vec3("normal", &c.normal)?,
+                    friction: c.friction,
+                    max_force: c.max_force,
+                    tangent: c.tangent.as_ref().map(|t| vec3("tangent", t)).transpose()?,
+                })
+            })
+            .collect::<Result<Vec<_>>>()?;
+        Ok(GraspSpec {
+            friction_sides: self.friction_sides,
+            contacts,
+        })
+    }
+}
+
+/// The elements of an array kept (the rest only counted), for messages.
+const KEPT: usize = 8;
+
+/// A value where a 3-vector belongs, as written.
+enum RawVec3 {
+    /// An array: its first [`KEPT`] elements and its length.
+    Array(Vec<RawScalar>, usize),
+    /// Anything else, described.
+    Other(String),
+}
+
+/// An array element, as written.
+enum RawScalar {
+    Number(f64, String),
+    Other(String),
+}
+
+impl RawVec3 {
+    fn numbers(&self) -> Option<[f64; 3]> {
+        match self {
+            RawVec3::Array(items, 3) => {
+                let mut out = [0.0; 3];
+                for (o, x) in out.iter_mut().zip(items) {
+                    match x {
+                        RawScalar::Number(v, _) => *o = *v,
+                        RawScalar::Other(_) => return None,
+                    }
+                }
+                Some(out)
+            }
+            _ => None,
+        }
+    }
+
+    fn describe(&self) -> String {
+        match self {
+            RawVec3::Other(d) => d.clone(),
+            RawVec3::Array(items, len) => {
+                let shown: Vec<&str> = items
+                    .iter()
+                    .map(|x| match x {
+                        RawScalar::Number(_, t) | RawScalar::Other(t) => t.as_str(),
+                    })
+                    .collect();
+                let more = if *len > items.len() { ", ..." } else { "" };
+                let others = items
+                    .iter()
+                    .filter(|x| matches!(x, RawScalar::Other(_)))
+                    .count();
+                let what = match (*len, others) {
+                    (3, _) => format!("{others} of them not numbers"),
+                    (n, 0) => format!("{n} numbers"),
+                    (n, _) => format!("{n} elements, not all numbers"),
+                };
+                format!("[{}{more}] ({what})", shown.join(", "))
+            }
+        }
+    }
+}
+
+/// Describes scalars as a message shows them; arrays and tables by their kind.
+struct Describe;
+
+impl<'de> serde::de::Visitor<'de> for Describe {
+    type Value = (Option<f64>, String);
+
+    fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("a value")
+    }
+    fn visit_bool<E>(self, v: bool) -> std::result::Result<Self::Value, E> {
+        Ok((None, v.to_string()))
+    }
+    fn visit_i64<E>(self, v: i64) -> std::result::Result<Self::Value, E> {
+        Ok((Some(v as f64), v.to_string()))
+    }
+    fn visit_u64<E>(self, v: u64) -> std::result::Result<Self::Value, E> {
+        Ok((Some(v as f64), v.to_string()))
+    }
+    fn visit_f64<E>(self, v: f64) -> std::result::Result<Self::Value, E> {
+        Ok((Some(v), format!("{v:?}")))
+    }
+    fn visit_str<E>(self, v: &str) -> std::result::Result<Self::Value, E> {
+        let shown: String = v.chars().take(40).collect();
+        Ok((None, format!("{shown:?}")))
+    }
+    fn visit_unit<E>(self) -> std::result::Result<Self::Value, E> {
+        Ok((None, "null".to_owned()))
+    }
+    fn visit_none<E>(self) -> std::result::Result<Self::Value, E> {
+        Ok((None, "null".to_owned()))
+    }
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(
+        self,
+        mut seq: A,
+    ) -> std::result::Result<Self::Value, A::Error> {
+        while seq.next_element::<serde::de::IgnoredAny>()?.is_some() {}
+        Ok((None, "an array".to_owned()))
+    }
+    fn visit_map<A: serde::de::MapAccess<'de>>(
+        self,
+        mut map: A,
+    ) -> std::result::Result<Self::Value, A::Error> {
+        while map
+            .next_entry::<serde::de::IgnoredAny, serde::de::IgnoredAny>()?
+            .is_some()
+        {}
+        Ok((None, "a table".to_owned()))
+    }
+}
+
+impl<'de> Deserialize<'de> for RawScalar {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        Ok(match d.deserialize_any(Describe)? {
+            (Some(v), text) => RawScalar::Number(v, text),
+            (None, text) => RawScalar::Other(text),
+        })
+    }
+}
+
+impl<'de> Deserialize<'de> for RawVec3 {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        struct Array;
+        impl<'de> serde::de::Visitor<'de> for Array {
+            type Value = RawVec3;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("an array of three numbers")
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                mut seq: A,
+            ) -> std::result::Result<RawVec3, A::Error> {
+                let mut items = Vec::new();
+                let mut len = 0;
+                while let Some(x) = seq.next_element::<RawScalar>()? {
+                    if items.len() < KEPT {
+                        items.push(x);
+                    }
+                    len += 1;
+                }
+                Ok(RawVec3::Array(items, len))
+            }
+            fn visit_bool<E>(self, v: bool) -> std::result::Result<RawVec3, E> {
+                Ok(RawVec3::Other(v.to_string()))
+            }
+            fn visit_i64<E>(self, v: i64) -> std::result::Result<RawVec3, E> {
+                Ok(RawVec3::Other(format!("the single number {v}")))
+            }
+            fn visit_u64<E>(self, v: u64) -> std::result::Result<RawVec3, E> {
+                Ok(RawVec3::Other(format!("the single number {v}")))
+            }
+            fn visit_f64<E>(self, v: f64) -> std::result::Result<RawVec3, E> {
+                Ok(RawVec3::Other(format!("the single number {v:?}")))
+            }
+            fn visit_str<E>(self, v: &str) -> std::result::Result<RawVec3, E> {
+                let shown: String = v.chars().take(40).collect();
+                Ok(RawVec3::Other(format!("the text {shown:?}")))
+            }
+            fn visit_unit<E>(self) -> std::result::Result<RawVec3, E> {
+                Ok(RawVec3::Other("null".to_owned()))
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                map: A,
+            ) -> std::result::Result<RawVec3, A::Error> {
+                Ok(RawVec3::Other(Describe.visit_map(map)?.1))
+            }
+        }
+        d.deserialize_any(Array)
+    }
+}
+
 fn empty(origin: &str) -> Error {
     Error::Parse {
         origin: origin.to_owned(),
@@ -312,48 +582,98 @@ fn validate_contact(c: &ContactSpec, number: usize, origin: &str) -> Result<Cont
             ),
         ));
     }
-    let len = norm3(&c.normal);
-    if len < ZERO_NORMAL {
+    // Any finite nonzero normal is a direction, however large or small its components:
+    // normalized by its largest component first, so that nothing overflows or underflows.
+    let Some(normal) = normalize3_safe(&c.normal) else {
         return Err(err(
             "normal",
-            format!(
-                "is {:?}, of length {len:e}; give a nonzero inward normal",
-                c.normal
-            ),
+            format!("is {:?}, zero; give a nonzero inward normal", c.normal),
         ));
-    }
-    let normal = normalize3(&c.normal);
+    };
     let tangent = match &c.tangent {
         None => default_tangent(&normal),
         Some(t) => {
             finite3("tangent", t)?;
-            let tn = dot3(t, &normal);
-            let proj = [
-                t[0] - tn * normal[0],
-                t[1] - tn * normal[1],
-                t[2] - tn * normal[2],
-            ];
-            if norm3(&proj) <= PARALLEL_TOL * norm3(t).max(f64::MIN_POSITIVE) || norm3(t) == 0.0 {
-                return Err(err(
+            let parallel = || {
+                err(
                     "tangent",
                     format!(
                         "is {t:?}, parallel to the normal (or zero); give a direction in the \
                          contact's tangent plane, or leave it out for the default"
                     ),
-                ));
+                )
+            };
+            // Scaled to a largest component of 1 first, as the normal.
+            let t = scale_to_unit_max(t).ok_or_else(parallel)?;
+            let tn = dot3(&t, &normal);
+            let proj = [
+                t[0] - tn * normal[0],
+                t[1] - tn * normal[1],
+                t[2] - tn * normal[2],
+            ];
+            if norm3(&proj) <= PARALLEL_TOL * norm3(&t) {
+                return Err(parallel());
             }
             normalize3(&proj)
         }
     };
     let bitangent = cross3(&normal, &tangent);
-    Ok(Contact {
+    let contact = Contact {
         position: c.position,
         normal,
         tangent,
         bitangent,
         friction: c.friction,
         max_force: c.max_force,
-    })
+    };
+    check_wrenches_finite(&contact, &err)?;
+    Ok(contact)
+}
+
+/// Refuses a contact whose primitive wrenches (eq. 9) would not be finite in `f64`: a cone
+/// edge `f^U (n + mu (cos o + sin t))` of length `f^U sqrt(1 + mu^2)`, or its moment
+/// `r × f`, past `f64::MAX`. Every later sum (the force of a contact, the wrench of a
+/// basis) stays below this bound times a few, so the limit is kept 1e6 below `f64::MAX`.
+fn check_wrenches_finite(
+    c: &Contact,
+    err: &dyn Fn(&'static str, String) -> Error,
+) -> Result<()> {
+    const HEADROOM: f64 = 1e-6;
+    let edge = c.max_force * (1.0 + c.friction);
+    if !(edge <= HEADROOM * f64::MAX) {
+        let field = if c.friction > c.max_force {
+            "friction"
+        } else {
+            "max_force"
+        };
+        return Err(err(
+            field,
+            format!(
+                "makes cone edges of length f^U (1 + mu) = {edge:e} (friction {:e}, max_force \
+                 {:e}), too large for f64 arithmetic (at most {:e}); express the grasp in \
+                 other units",
+                c.friction,
+                c.max_force,
+                HEADROOM * f64::MAX
+            ),
+        ));
+    }
+    let r = c.position.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let moment = r * edge;
+    if !(moment <= HEADROOM * f64::MAX) {
+        return Err(err(
+            "position",
+            format!(
+                "is {:?}: with max_force {:e} its moments r × f reach {moment:e}, too large \
+                 for f64 arithmetic (at most {:e}); express the grasp in other units (for \
+                 example millimetres as metres, or newtons as kilonewtons)",
+                c.position,
+                c.max_force,
+                HEADROOM * f64::MAX
+            ),
+        ));
+    }
+    Ok(())
 }
 
 #[cfg(test)]

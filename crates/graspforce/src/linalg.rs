@@ -213,6 +213,26 @@ pub fn normalize3(a: &[f64; 3]) -> [f64; 3] {
     [a[0] / n, a[1] / n, a[2] / n]
 }
 
+/// `a` divided by its largest component's magnitude, so that the largest is ±1 exactly:
+/// the same direction, and squares that neither overflow nor underflow. `None` when `a`
+/// is zero or not finite.
+pub fn scale_to_unit_max(a: &[f64; 3]) -> Option<[f64; 3]> {
+    let m = a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    if m > 0.0 && a.iter().all(|x| x.is_finite()) {
+        Some(a.map(|x| x / m))
+    } else {
+        None
+    }
+}
+
+/// `a` scaled to unit length without overflow or underflow, for any finite nonzero `a`
+/// (including components near `f64::MAX` or subnormal ones): divided first by its largest
+/// component's magnitude, then by the norm of the result, which lies in `[1, √3]`.
+/// `None` when `a` is zero or not finite.
+pub fn normalize3_safe(a: &[f64; 3]) -> Option<[f64; 3]> {
+    scale_to_unit_max(a).map(|s| normalize3(&s))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -271,6 +291,25 @@ mod tests {
         for (a, b) in got.iter().flatten().zip(want.iter().flatten()) {
             assert!((a - b).abs() < 1e-12, "{a} vs {b}");
         }
+    }
+
+    #[test]
+    fn safe_normalisation_takes_any_finite_nonzero_vector() {
+        for (v, want) in [
+            ([0.0, 0.0, 1e308], [0.0, 0.0, 1.0]),
+            ([0.0, -f64::MAX, 0.0], [0.0, -1.0, 0.0]),
+            ([5e-324, 0.0, 0.0], [1.0, 0.0, 0.0]),
+            ([0.0, 0.0, -1e-320], [0.0, 0.0, -1.0]),
+        ] {
+            assert_eq!(normalize3_safe(&v), Some(want), "{v:?}");
+        }
+        let big = normalize3_safe(&[1e308, 1e308, 0.0]).unwrap();
+        assert!((big[0] - std::f64::consts::FRAC_1_SQRT_2).abs() <= 2e-16, "{big:?}");
+        let tiny = normalize3_safe(&[3e-310, 4e-310, 0.0]).unwrap();
+        assert!((tiny[0] - 0.6).abs() < 1e-12 && (norm3(&tiny) - 1.0).abs() < 1e-15, "{tiny:?}");
+        assert_eq!(normalize3_safe(&[0.0; 3]), None);
+        assert_eq!(normalize3_safe(&[f64::INFINITY, 0.0, 0.0]), None);
+        assert_eq!(normalize3_safe(&[f64::NAN, 1.0, 0.0]), None);
     }
 
     #[test]

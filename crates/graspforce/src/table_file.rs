@@ -78,24 +78,30 @@ impl ForceTable {
         out
     }
 
-    /// Writes a table file.
+    /// Writes a table file atomically: the bytes go to a temporary file in the same
+    /// directory, which is flushed to disk and then renamed over `path`. A reader sees the
+    /// old file or the new one, never half of one, and a failed write (a full disk, an
+    /// interrupted program) leaves the old file in place.
     pub fn save(&self, path: &Path) -> Result<()> {
-        std::fs::write(path, self.to_bytes()).map_err(|source| Error::Io {
+        write_atomically(path, &self.to_bytes()).map_err(|source| Error::Io {
             path: path.to_owned(),
             action: "cannot write the table file",
             source,
         })
     }
 
-    /// Reads a table file, refusing one larger than `max_bytes`.
+    /// Reads a table file, refusing one larger than `max_bytes`. At most `max_bytes + 1`
+    /// bytes are read whatever the path is (a regular file larger than the budget is refused
+    /// from its size without reading it; a device or a pipe is read only up to the budget).
     pub fn load(path: &Path, max_bytes: usize) -> Result<ForceTable> {
-        let io = |source| Error::Io {
-            path: path.to_owned(),
-            action: "cannot read the table file",
-            source,
-        };
-        let len = std::fs::metadata(path).map_err(io)?.len();
         let origin = path.display().to_string();
+        let len = std::fs::metadata(path)
+            .map_err(|source| Error::Io {
+                path: path.to_owned(),
+                action: "cannot read the table file",
+                source,
+            })?
+            .len();
         if len > max_bytes as u64 {
             return Err(Error::TableTooLarge {
                 origin,
@@ -103,7 +109,7 @@ impl ForceTable {
                 budget: max_bytes,
             });
         }
-        let bytes = std::fs::read(path).map_err(io)?;
+        let bytes = crate::grasp::read_bounded_bytes(path, max_bytes as u64, "table file")?;
         ForceTable::from_bytes(&bytes, &origin)
     }
 
@@ -145,6 +151,34 @@ impl ForceTable {
             .map_err(|e| fail(format!("has table data that does not decode ({e})")))?;
         assemble(data).map_err(|p| fail(format!("has inconsistent table data: {p}")))
     }
+}
+
+/// Writes `bytes` to a temporary file beside `path`, syncs it, and renames it over `path`
+/// (the temporary file is removed if anything fails). The new file gets the permissions
+/// of the one it replaces, or the usual ones for a new file.
+fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    use std::io::Write;
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(".graspforce-").suffix(".tmp");
+    let permissions = std::fs::metadata(path).ok().map(|m| m.permissions());
+    #[cfg(unix)]
+    let permissions = permissions.or_else(|| {
+        use std::os::unix::fs::PermissionsExt;
+        // Masked by the umask, as any new file.
+        Some(std::fs::Permissions::from_mode(0o666))
+    });
+    if let Some(p) = permissions {
+        builder.permissions(p);
+    }
+    let mut file = builder.tempfile_in(dir)?;
+    file.write_all(bytes)?;
+    file.as_file().sync_all()?;
+    file.persist(path).map_err(|e| e.error)?;
+    Ok(())
 }
 
 fn bad(origin: &str, problem: String) -> Error {
