@@ -27,8 +27,15 @@ impl Method for AllVertices<'_> {
     fn solve(&mut self, w_ext: &Vec6, out: &mut Solution) -> Result<()> {
         let w = hand_wrench(w_ext)?;
         let (l, sigma) = self.table.best_vertex(&w);
-        write_mapped(self.table, l as usize, &w, sigma, 0, out);
-        Ok(())
+        write_mapped(
+            self.table,
+            l as usize,
+            &w,
+            sigma,
+            0,
+            out,
+            MethodKind::AllVertices,
+        )
     }
 
     fn reset(&mut self) {}

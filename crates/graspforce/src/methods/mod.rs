@@ -30,6 +30,10 @@ pub trait Method {
     /// The method's name, as [`MethodKind::name`] writes it.
     fn name(&self) -> &'static str;
     /// Solves for the external wrench `w_ext` (the hand produces `w = −w_ext`, eq. 4).
+    ///
+    /// Every method refuses a non-finite `w_ext` ([`Error::NonFiniteWrench`]) and an answer
+    /// that is not finite in `f64` ([`Error::ResultNotFinite`]: the wrench is too large);
+    /// after an error `out` holds no answer to use, and the next instant can be solved.
     fn solve(&mut self, w_ext: &Vec6, out: &mut Solution) -> Result<()>;
     /// Forgets what the previous instants taught (the warm start).
     fn reset(&mut self);
@@ -104,9 +108,19 @@ pub(crate) fn hand_wrench(w_ext: &Vec6) -> Result<Vec6> {
     }
 }
 
-/// Forces by the precomputed maps of vertex `l`: `f_i = D_{i,l} w` (eq. 11).
+/// Forces by the precomputed maps of vertex `l`: `f_i = D_{i,l} w` (eq. 11); an error
+/// when sigma or a force is not finite (the wrench is too large for `f64`).
 #[inline]
-fn write_mapped(t: &ForceTable, l: usize, w: &Vec6, sigma: f64, steps: u32, out: &mut Solution) {
+fn write_mapped(
+    t: &ForceTable,
+    l: usize,
+    w: &Vec6,
+    sigma: f64,
+    steps: u32,
+    out: &mut Solution,
+    method: MethodKind,
+) -> Result<()> {
+    let mut total = sigma;
     for ((f, d), c) in out
         .forces
         .iter_mut()
@@ -118,10 +132,27 @@ fn write_mapped(t: &ForceTable, l: usize, w: &Vec6, sigma: f64, steps: u32, out:
             local,
             object: c.to_object(&local),
         };
+        total += f.local.iter().chain(&f.object).sum::<f64>();
     }
     out.sigma = sigma;
     out.vertex = l as u32;
     out.basis = None;
     out.steps = steps;
     out.status = Status::ForceMap;
+    finite_answer(total, w, method)
+}
+
+/// `Ok` when `total`, a sum of every number of an answer, is finite (a NaN or an infinity
+/// anywhere makes it NaN or infinite); otherwise [`Error::ResultNotFinite`] for the hand
+/// wrench `w`.
+#[inline]
+pub(crate) fn finite_answer(total: f64, w: &Vec6, method: MethodKind) -> Result<()> {
+    if total.is_finite() {
+        Ok(())
+    } else {
+        Err(Error::ResultNotFinite {
+            method: method.name(),
+            w_ext: w.map(|x| -x),
+        })
+    }
 }

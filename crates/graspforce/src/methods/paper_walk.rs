@@ -60,8 +60,8 @@ impl Method for PaperWalk<'_> {
             }
             break;
         }
+        write_mapped(t, l1, &w, v1, steps, out, MethodKind::Paper)?;
         self.current = l1 as u32;
-        write_mapped(t, l1, &w, v1, steps, out);
         Ok(())
     }
 

@@ -11,7 +11,7 @@
 //! Reads a [`ForceTable`] and nothing else; never allocates.
 
 use super::{Method, MethodKind, hand_wrench};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::linalg::{Vec6, dot6};
 use crate::polytope::NO_NEIGHBOUR;
 use crate::solution::{ContactForce, Solution, Status};
@@ -26,6 +26,8 @@ pub struct Solver<'t> {
     table: &'t ForceTable,
     current: Option<u32>,
     max_steps: u32,
+    /// The largest `Σ_j |λ_j|` whose forces are surely finite (see [`lambda_limit`]).
+    lambda_limit: f64,
 }
 
 impl<'t> Solver<'t> {
@@ -35,6 +37,7 @@ impl<'t> Solver<'t> {
             table,
             current: None,
             max_steps: default_step_bound(table),
+            lambda_limit: lambda_limit(table),
         }
     }
 
@@ -66,6 +69,11 @@ impl<'t> Solver<'t> {
     }
 
     /// Solves one instant: `w = −w_ext`, walk to the optimal basis, then the forces.
+    ///
+    /// Errors, after which the warm start is kept and the next instant can be solved:
+    /// [`Error::NonFiniteWrench`] for a NaN or infinite component of `w_ext`, and
+    /// [`Error::ResultNotFinite`] when `w_ext` is so large that sigma or a force is not
+    /// finite in `f64` (`out` then holds no answer to use).
     pub fn solve(&mut self, w_ext: &Vec6, out: &mut Solution) -> Result<()> {
         let w = hand_wrench(w_ext)?;
         let t = self.table;
@@ -79,10 +87,30 @@ impl<'t> Solver<'t> {
             steps,
             status,
         } = walk(t, b, &w, self.max_steps);
+        // One test covers every number of the answer: each force component is at most
+        // Σ|λ_j| times the largest edge component, and sigma at most Σ|λ_j| (false for NaN).
+        let size = lambda.iter().fold(0.0, |s, x| s + x.abs());
+        if !(size <= self.lambda_limit) {
+            return Err(Error::ResultNotFinite {
+                method: MethodKind::Walk.name(),
+                w_ext: *w_ext,
+            });
+        }
         self.current = Some(b);
         write_solution(t, b, &lambda, steps, status, out);
         Ok(())
     }
+}
+
+/// The largest `Σ_j |λ_j|` for which every force `Σ_j λ_j s_j` (local and object frame)
+/// is finite, with room for the six additions: `f64::MAX / (8 max |s_jc|)`.
+fn lambda_limit(t: &ForceTable) -> f64 {
+    let largest = t
+        .edges()
+        .iter()
+        .flat_map(|e| e.force.iter())
+        .fold(0.0f64, |m, x| m.max(x.abs()));
+    f64::MAX / (8.0 * largest.max(1.0))
 }
 
 impl Method for Solver<'_> {
