@@ -545,7 +545,7 @@ fn empty(origin: &str) -> Error {
     }
 }
 
-fn validate_contact(c: &ContactSpec, number: usize, origin: &str) -> Result<Contact> {
+pub(crate) fn validate_contact(c: &ContactSpec, number: usize, origin: &str) -> Result<Contact> {
     let err = |field: &'static str, problem: String| Error::Contact {
         origin: origin.to_owned(),
         contact: number,
