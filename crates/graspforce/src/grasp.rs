@@ -634,10 +634,7 @@ pub(crate) fn validate_contact(c: &ContactSpec, number: usize, origin: &str) -> 
 /// edge `f^U (n + mu (cos o + sin t))` of length `f^U sqrt(1 + mu^2)`, or its moment
 /// `r × f`, past `f64::MAX`. Every later sum (the force of a contact, the wrench of a
 /// basis) stays below this bound times a few, so the limit is kept 1e6 below `f64::MAX`.
-fn check_wrenches_finite(
-    c: &Contact,
-    err: &dyn Fn(&'static str, String) -> Error,
-) -> Result<()> {
+fn check_wrenches_finite(c: &Contact, err: &dyn Fn(&'static str, String) -> Error) -> Result<()> {
     const HEADROOM: f64 = 1e-6;
     let edge = c.max_force * (1.0 + c.friction);
     if !(edge <= HEADROOM * f64::MAX) {

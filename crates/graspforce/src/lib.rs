@@ -116,7 +116,9 @@ mod vertex_blocks;
 pub use build::BuildOptions;
 pub use certificate::Certificate;
 pub use error::{Error, Result};
-pub use grasp::{Contact, ContactSpec, Grasp, GraspSpec, PrimitiveWrenches, default_tangent};
+pub use grasp::{
+    Contact, ContactSpec, Grasp, GraspSpec, MAX_GRASP_BYTES, PrimitiveWrenches, default_tangent,
+};
 pub use linalg::{Mat6, Vec6};
 pub use methods::{AllVertices, Method, MethodKind, PaperWalk, Simplex, Solver};
 pub use quality::Quality;

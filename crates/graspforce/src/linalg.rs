@@ -304,9 +304,15 @@ mod tests {
             assert_eq!(normalize3_safe(&v), Some(want), "{v:?}");
         }
         let big = normalize3_safe(&[1e308, 1e308, 0.0]).unwrap();
-        assert!((big[0] - std::f64::consts::FRAC_1_SQRT_2).abs() <= 2e-16, "{big:?}");
+        assert!(
+            (big[0] - std::f64::consts::FRAC_1_SQRT_2).abs() <= 2e-16,
+            "{big:?}"
+        );
         let tiny = normalize3_safe(&[3e-310, 4e-310, 0.0]).unwrap();
-        assert!((tiny[0] - 0.6).abs() < 1e-12 && (norm3(&tiny) - 1.0).abs() < 1e-15, "{tiny:?}");
+        assert!(
+            (tiny[0] - 0.6).abs() < 1e-12 && (norm3(&tiny) - 1.0).abs() < 1e-15,
+            "{tiny:?}"
+        );
         assert_eq!(normalize3_safe(&[0.0; 3]), None);
         assert_eq!(normalize3_safe(&[f64::INFINITY, 0.0, 0.0]), None);
         assert_eq!(normalize3_safe(&[f64::NAN, 1.0, 0.0]), None);

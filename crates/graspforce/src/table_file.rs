@@ -326,7 +326,8 @@ fn check_contacts(contacts: &[Contact]) -> std::result::Result<(), String> {
         };
         let again = crate::grasp::validate_contact(&spec, i + 1, "the table")
             .map_err(|e| format!("contact {}: {e}", i + 1))?;
-        let close = |a: &[f64; 3], b: &[f64; 3]| a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-14);
+        let close =
+            |a: &[f64; 3], b: &[f64; 3]| a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-14);
         if !(close(&again.normal, &c.normal)
             && close(&again.tangent, &c.tangent)
             && close(&again.bitangent, &c.bitangent))
@@ -581,23 +582,22 @@ mod tests {
     /// `max w·u` subject to `w_k·u <= 1` by microlp, with each coordinate scaled by the
     /// largest magnitude of the wrenches in it (`w·u` does not change).
     fn lp_sigma(wrenches: &[Vec6], w: &Vec6) -> f64 {
-        let s: Vec6 = std::array::from_fn(|i| {
-            1.0 / wrenches.iter().map(|x| x[i].abs()).fold(0.0, f64::max)
-        });
+        let s: Vec6 =
+            std::array::from_fn(|i| 1.0 / wrenches.iter().map(|x| x[i].abs()).fold(0.0, f64::max));
         let mut lp = Problem::new(OptimizationDirection::Maximize);
         let u: Vec<_> = (0..6)
             .map(|i| lp.add_var(w[i] * s[i], (f64::NEG_INFINITY, f64::INFINITY)))
             .collect();
         for wk in wrenches {
-            lp.add_constraint(
-                (0..6).map(|i| (u[i], wk[i] * s[i])),
-                ComparisonOp::Le,
-                1.0,
-            );
+            lp.add_constraint((0..6).map(|i| (u[i], wk[i] * s[i])), ComparisonOp::Le, 1.0);
         }
         let mut o = SolveOptions::default();
         o.tolerances.feasibility = 1e-10;
-        lp.solve_with(o).unwrap().into_solution().unwrap().objective()
+        lp.solve_with(o)
+            .unwrap()
+            .into_solution()
+            .unwrap()
+            .objective()
     }
 
     fn encode(d: &TableData<'_>) -> Vec<u8> {
@@ -666,7 +666,11 @@ mod tests {
                 for (w_ext, sigma) in &self.wrenches[..count] {
                     solver.solve(w_ext, &mut sol).unwrap();
                     let rel = (sol.sigma - sigma).abs() / sigma.abs();
-                    assert!(rel <= 1e-9, "{what}, {kind}: sigma {} vs the LP's {sigma}", sol.sigma);
+                    assert!(
+                        rel <= 1e-9,
+                        "{what}, {kind}: sigma {} vs the LP's {sigma}",
+                        sol.sigma
+                    );
                     let mut total = *w_ext;
                     let mut size = w_ext.iter().map(|x| x.abs()).sum::<f64>();
                     for (f, c) in sol.forces.iter().zip(&self.grasp.contacts) {
@@ -686,10 +690,16 @@ mod tests {
                     }
                     // Forces then moments, each against its own size.
                     let off = total.iter().map(|x| x.abs()).sum::<f64>() / size;
-                    assert!(off <= 1e-9, "{what}, {kind}: {off:e} of the wrench unbalanced");
+                    assert!(
+                        off <= 1e-9,
+                        "{what}, {kind}: {off:e} of the wrench unbalanced"
+                    );
                     if kind != MethodKind::Paper && kind != MethodKind::AllVertices {
                         let (v, i) = sol.cone_violation(t);
-                        assert!(v <= 1e-9, "{what}, {kind}: contact {i} outside its cone by {v:e}");
+                        assert!(
+                            v <= 1e-9,
+                            "{what}, {kind}: contact {i} outside its cone by {v:e}"
+                        );
                     }
                 }
             }
@@ -711,10 +721,16 @@ mod tests {
             at % v.len()
         }
         fn step(x: &mut u32, rel: f64) {
-            *x = if rel > 0.5e-6 { x.wrapping_add(1) } else { x.wrapping_sub(1) };
+            *x = if rel > 0.5e-6 {
+                x.wrapping_add(1)
+            } else {
+                x.wrapping_sub(1)
+            };
         }
         vec![
-            ("friction_sides", |d, _, rel| step(&mut d.friction_sides, rel)),
+            ("friction_sides", |d, _, rel| {
+                step(&mut d.friction_sides, rel)
+            }),
             ("contact position", |d, at, rel| {
                 let c = d.contacts.to_mut();
                 let i = pick(c, at);
@@ -760,7 +776,9 @@ mod tests {
                 let i = pick(w, at);
                 nudge(&mut w[i][at % 3], rel)
             }),
-            ("whitening", |d, at, rel| nudge(&mut d.whitening[at % 6][at / 6 % 6], rel)),
+            ("whitening", |d, at, rel| {
+                nudge(&mut d.whitening[at % 6][at / 6 % 6], rel)
+            }),
             ("whitened wrench", |d, at, rel| {
                 let w = d.internal.to_mut();
                 let i = pick(w, at);
@@ -830,7 +848,9 @@ mod tests {
             ("basis dropped", |d, at, _| {
                 // A facet with several bases loses its last one; indices past it move down.
                 let fb = d.facet_bases.to_mut();
-                let Some(l) = (0..fb.len()).map(|j| (j + at) % fb.len()).find(|&j| fb[j][1] > 1)
+                let Some(l) = (0..fb.len())
+                    .map(|j| (j + at) % fb.len())
+                    .find(|&j| fb[j][1] > 1)
                 else {
                     return;
                 };
@@ -877,7 +897,9 @@ mod tests {
                 let i = pick(s, at);
                 step(&mut s[i].basis, rel)
             }),
-            ("offline time", |d, _, _| d.offline_ns = d.offline_ns.wrapping_mul(3)),
+            ("offline time", |d, _, _| {
+                d.offline_ns = d.offline_ns.wrapping_mul(3)
+            }),
         ]
     }
 
@@ -909,6 +931,9 @@ mod tests {
                 }
             }
         }
-        assert!(refused > 0 && loaded > 0, "{refused} refused, {loaded} loaded");
+        assert!(
+            refused > 0 && loaded > 0,
+            "{refused} refused, {loaded} loaded"
+        );
     }
 }

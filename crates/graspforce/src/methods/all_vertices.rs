@@ -1,6 +1,6 @@
 //! The maximum over every vertex (eq. 17), then the force maps (eq. 11).
 
-use super::{Method, MethodKind, hand_wrench, write_mapped};
+use super::{Method, MethodKind, hand_wrench, solve_scaled, write_mapped};
 use crate::error::Result;
 use crate::linalg::Vec6;
 use crate::solution::Solution;
@@ -26,16 +26,11 @@ impl Method for AllVertices<'_> {
 
     fn solve(&mut self, w_ext: &Vec6, out: &mut Solution) -> Result<()> {
         let w = hand_wrench(w_ext)?;
-        let (l, sigma) = self.table.best_vertex(&w);
-        write_mapped(
-            self.table,
-            l as usize,
-            &w,
-            sigma,
-            0,
-            out,
-            MethodKind::AllVertices,
-        )
+        let t = self.table;
+        solve_scaled(&w, out, MethodKind::AllVertices, |w, out| {
+            let (l, sigma) = t.best_vertex(w);
+            write_mapped(t, l as usize, w, sigma, 0, out, MethodKind::AllVertices)
+        })
     }
 
     fn reset(&mut self) {}

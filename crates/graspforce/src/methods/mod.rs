@@ -120,7 +120,21 @@ fn write_mapped(
     out: &mut Solution,
     method: MethodKind,
 ) -> Result<()> {
-    let mut total = sigma;
+    let total = write_mapped_once(t, l, w, sigma, steps, out);
+    finite_answer(total, w, method)
+}
+
+/// [`write_mapped`] without the check; returns the sum of every number written.
+#[inline]
+fn write_mapped_once(
+    t: &ForceTable,
+    l: usize,
+    w: &Vec6,
+    sigma: f64,
+    steps: u32,
+    out: &mut Solution,
+) -> f64 {
+    let mut total = sigma * 0.0;
     for ((f, d), c) in out
         .forces
         .iter_mut()
@@ -132,18 +146,83 @@ fn write_mapped(
             local,
             object: c.to_object(&local),
         };
-        total += f.local.iter().chain(&f.object).sum::<f64>();
+        total += f
+            .local
+            .iter()
+            .chain(&f.object)
+            .map(|x| x * 0.0)
+            .sum::<f64>();
     }
     out.sigma = sigma;
     out.vertex = l as u32;
     out.basis = None;
     out.steps = steps;
     out.status = Status::ForceMap;
+    total
+}
+
+/// `w` scaled by a power of two (exactly, unless subnormal) to a largest component in
+/// `[1, 2)`, and the factor `2^e` that scales it back (`e` in `-1074..=1023`, so the
+/// factor is representable); `None` for a zero wrench.
+pub(crate) fn unit_scaled(w: &Vec6) -> Option<(Vec6, f64)> {
+    let max = w.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    if !(max > 0.0 && max.is_finite()) {
+        return None;
+    }
+    let e = (max.log2().floor() as i32).clamp(-1074, 1023);
+    // Two steps, so that neither factor overflows or underflows on its own.
+    let (a, b) = (e / 2, e - e / 2);
+    let unit = w.map(|x| x * 2f64.powi(-a) * 2f64.powi(-b));
+    Some((unit, 2f64.powi(a) * 2f64.powi(b)))
+}
+
+/// Solves with `solve_hand` (a method's answer for a hand wrench, an error if it is not
+/// finite); if the answer overflowed, solves again for `w` scaled to unit size and scales
+/// the answer back (the LP is homogeneous in `w`, so the vertex and forces are the same),
+/// an error only if the answer itself is not finite in `f64`.
+#[inline]
+pub(crate) fn solve_scaled(
+    w: &Vec6,
+    out: &mut Solution,
+    method: MethodKind,
+    mut solve_hand: impl FnMut(&Vec6, &mut Solution) -> Result<()>,
+) -> Result<()> {
+    if solve_hand(w, out).is_ok() {
+        return Ok(());
+    }
+    rescaled(w, out, method, solve_hand)
+}
+
+#[cold]
+fn rescaled(
+    w: &Vec6,
+    out: &mut Solution,
+    method: MethodKind,
+    mut solve_hand: impl FnMut(&Vec6, &mut Solution) -> Result<()>,
+) -> Result<()> {
+    let too_large = || Error::ResultNotFinite {
+        method: method.name(),
+        w_ext: w.map(|x| -x),
+    };
+    let (unit, factor) = unit_scaled(w).ok_or_else(too_large)?;
+    solve_hand(&unit, out).map_err(|_| too_large())?;
+    out.sigma *= factor;
+    let mut total = out.sigma * 0.0;
+    for f in out.forces.iter_mut() {
+        for x in f.local.iter_mut().chain(f.object.iter_mut()) {
+            *x *= factor;
+            total += *x * 0.0;
+        }
+    }
+    for l in out.lambda.iter_mut() {
+        *l *= factor;
+    }
     finite_answer(total, w, method)
 }
 
-/// `Ok` when `total`, a sum of every number of an answer, is finite (a NaN or an infinity
-/// anywhere makes it NaN or infinite); otherwise [`Error::ResultNotFinite`] for the hand
+/// `Ok` when `total`, the sum of `x * 0.0` over every number `x` of an answer, is finite:
+/// it is zero when every number is finite and NaN otherwise (unlike a plain sum, it cannot
+/// overflow); otherwise [`Error::ResultNotFinite`] for the hand
 /// wrench `w`.
 #[inline]
 pub(crate) fn finite_answer(total: f64, w: &Vec6, method: MethodKind) -> Result<()> {

@@ -1,6 +1,6 @@
 //! The paper's walk as published (Section IV-B with eq. 11).
 
-use super::{Method, MethodKind, hand_wrench, write_mapped};
+use super::{Method, MethodKind, hand_wrench, solve_scaled, write_mapped};
 use crate::error::Result;
 use crate::linalg::{Vec6, dot6};
 use crate::solution::Solution;
@@ -43,6 +43,18 @@ impl Method for PaperWalk<'_> {
 
     fn solve(&mut self, w_ext: &Vec6, out: &mut Solution) -> Result<()> {
         let w = hand_wrench(w_ext)?;
+        solve_scaled(&w, out, MethodKind::Paper, |w, out| self.solve_hand(w, out))
+    }
+
+    fn reset(&mut self) {
+        self.current = 0;
+    }
+}
+
+impl PaperWalk<'_> {
+    /// The walk and the forces for the hand wrench `w`.
+    fn solve_hand(&mut self, w: &Vec6, out: &mut Solution) -> Result<()> {
+        let w = *w;
         let t = self.table;
         let vertices = t.vertices();
         let mut l1 = self.current as usize;
@@ -63,9 +75,5 @@ impl Method for PaperWalk<'_> {
         write_mapped(t, l1, &w, v1, steps, out, MethodKind::Paper)?;
         self.current = l1 as u32;
         Ok(())
-    }
-
-    fn reset(&mut self) {
-        self.current = 0;
     }
 }

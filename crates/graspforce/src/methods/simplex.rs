@@ -92,11 +92,12 @@ impl<'t> Simplex<'t> {
             .into_solution()
             .map_err(|e| fail(format!("{:?}", e.termination_reason())))?;
         let start: Vec<f64> = vars.iter().map(|&v| solution.var_value(v)).collect();
-        let polished = polish(&self.columns, &rhs, &start).map_err(|problem| Error::Inaccurate {
-            method: "simplex",
-            w_ext: w.map(|x| -x),
-            problem,
-        })?;
+        let polished =
+            polish(&self.columns, &rhs, &start).map_err(|problem| Error::Inaccurate {
+                method: "simplex",
+                w_ext: w.map(|x| -x),
+                problem,
+            })?;
         Ok(polished.into_iter().map(|x| x * size).collect())
     }
 }
@@ -277,7 +278,7 @@ impl Method for Simplex<'_> {
             .forces
             .iter()
             .flat_map(|f| f.local.iter().chain(&f.object))
-            .fold(sigma, |s, x| s + x);
+            .fold(sigma * 0.0, |s, x| s + x * 0.0);
         finite_answer(total, &w, MethodKind::Simplex)
     }
 

@@ -81,23 +81,58 @@ impl<'t> Solver<'t> {
             Some(b) => b,
             None => cold_start(t, &w),
         };
+        let walked = walk(t, b, &w, self.max_steps);
+        // One test covers every number of the answer: each force component is at most
+        // Σ|λ_j| times the largest edge component, and sigma at most Σ|λ_j| (false for NaN).
+        let size = walked.lambda.iter().fold(0.0, |s, x| s + x.abs());
+        if !(size <= self.lambda_limit) {
+            return self.rescaled(b, &w, w_ext, out);
+        }
         let Walked {
             basis: b,
             lambda,
             steps,
             status,
-        } = walk(t, b, &w, self.max_steps);
-        // One test covers every number of the answer: each force component is at most
-        // Σ|λ_j| times the largest edge component, and sigma at most Σ|λ_j| (false for NaN).
-        let size = lambda.iter().fold(0.0, |s, x| s + x.abs());
-        if !(size <= self.lambda_limit) {
-            return Err(Error::ResultNotFinite {
-                method: MethodKind::Walk.name(),
-                w_ext: *w_ext,
-            });
-        }
+        } = walked;
         self.current = Some(b);
         write_solution(t, b, &lambda, steps, status, out);
+        Ok(())
+    }
+}
+
+impl Solver<'_> {
+    /// The walk again for a wrench so large that `M_B^{-1} w` overflowed on the way, or
+    /// whose answer may be near `f64::MAX`: the LP is homogeneous (`λ(c w) = c λ(w)`), so
+    /// the walk is run on `w` scaled by a power of two to a largest component near 1
+    /// (exactly), `λ` is scaled back and the answer written; an error if a number of it is
+    /// not finite. Off the usual path: it costs nothing unless needed.
+    #[cold]
+    fn rescaled(&mut self, start: u32, w: &Vec6, w_ext: &Vec6, out: &mut Solution) -> Result<()> {
+        let too_large = || Error::ResultNotFinite {
+            method: MethodKind::Walk.name(),
+            w_ext: *w_ext,
+        };
+        let (unit, factor) = super::unit_scaled(w).ok_or_else(too_large)?;
+        let walked = walk(self.table, start, &unit, self.max_steps);
+        let lambda = walked.lambda.map(|x| x * factor);
+        write_solution(
+            self.table,
+            walked.basis,
+            &lambda,
+            walked.steps,
+            walked.status,
+            out,
+        );
+        // Every number, each tested (`x * 0` is NaN exactly when `x` is not finite).
+        let total = out
+            .forces
+            .iter()
+            .flat_map(|f| f.local.iter().chain(&f.object))
+            .fold(out.sigma * 0.0, |s, x| s + x * 0.0);
+        if !total.is_finite() {
+            return Err(too_large());
+        }
+        self.current = Some(walked.basis);
         Ok(())
     }
 }
