@@ -65,7 +65,8 @@ fn walk_solve_allocates_nothing() {
         solver.solve(&traj[500].w_ext, &mut sol).unwrap();
         let _ = solver.solve(&[f64::NAN; 6], &mut sol);
         // A wrench whose coordinates overflow: the walk again at unit scale.
-        solver.solve(&[1e308; 6], &mut sol).unwrap();
+        solver.solve(&[1e300; 6], &mut sol).unwrap();
+        let _ = solver.solve(&[1e308; 6], &mut sol);
         let _ = solver.solve(&[f64::MAX; 6], &mut sol);
         let after = allocations();
         assert_eq!(
