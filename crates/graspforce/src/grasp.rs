@@ -637,7 +637,8 @@ pub(crate) fn validate_contact(c: &ContactSpec, number: usize, origin: &str) -> 
 fn check_wrenches_finite(c: &Contact, err: &dyn Fn(&'static str, String) -> Error) -> Result<()> {
     const HEADROOM: f64 = 1e-6;
     let edge = c.max_force * (1.0 + c.friction);
-    if !(edge <= HEADROOM * f64::MAX) {
+    // Written so that NaN is refused too.
+    if edge.is_nan() || edge > HEADROOM * f64::MAX {
         let field = if c.friction > c.max_force {
             "friction"
         } else {
@@ -657,7 +658,7 @@ fn check_wrenches_finite(c: &Contact, err: &dyn Fn(&'static str, String) -> Erro
     }
     let r = c.position.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     let moment = r * edge;
-    if !(moment <= HEADROOM * f64::MAX) {
+    if moment.is_nan() || moment > HEADROOM * f64::MAX {
         return Err(err(
             "position",
             format!(

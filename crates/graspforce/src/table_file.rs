@@ -353,7 +353,7 @@ fn check_numbers(p: &Polytope, w: &[Vec6]) -> std::result::Result<(), String> {
     }
     let mut worst = (0.0f64, String::new());
     let mut note = |e: f64, what: &dyn Fn() -> String| {
-        if !(e <= worst.0) {
+        if e.is_nan() || e > worst.0 {
             worst = (if e.is_nan() { f64::INFINITY } else { e }, what());
         }
     };
@@ -492,7 +492,7 @@ fn check_triangulation(p: &Polytope, w: &[Vec6]) -> std::result::Result<(), Stri
                     let (_, b2, s2) = faces[at + 1];
                     let (x, y) = (&p.bases[b1 as usize], &p.bases[b2 as usize]);
                     let alpha = x.coordinates(&w[y.members[s2 as usize] as usize]);
-                    if !(alpha[s1 as usize] < 0.0) {
+                    if alpha[s1 as usize].is_nan() || alpha[s1 as usize] >= 0.0 {
                         return Err(format!(
                             "vertex {l}: its bases {b1} and {b2} overlap (they lie on the same \
                              side of a shared face)"

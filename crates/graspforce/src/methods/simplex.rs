@@ -181,7 +181,7 @@ fn polish(a: &[Vec6], b: &Vec6, start: &[f64]) -> std::result::Result<Vec<f64>, 
     // The checks of an optimal basic solution, on the final basis.
     let abs_sum: f64 = lambda.iter().map(|x| x.abs()).sum();
     let min = lambda.iter().copied().fold(f64::INFINITY, f64::min);
-    if !(min >= -PRIMAL * abs_sum) {
+    if min.is_nan() || min < -PRIMAL * abs_sum {
         return Err(format!(
             "a force coefficient is {min:e} (of {abs_sum:e} in all): not in its friction cone"
         ));
@@ -195,7 +195,7 @@ fn polish(a: &[Vec6], b: &Vec6, start: &[f64]) -> std::result::Result<Vec<f64>, 
         size += l.abs() * a[j].iter().map(|x| x * x).sum::<f64>().sqrt();
     }
     let residual = r.iter().map(|x| x * x).sum::<f64>().sqrt();
-    if !(residual <= RESIDUAL * size) {
+    if residual.is_nan() || residual > RESIDUAL * size {
         return Err(format!(
             "the forces leave {:e} of the wrench unbalanced (relative)",
             residual / size.max(f64::MIN_POSITIVE)
@@ -208,7 +208,7 @@ fn polish(a: &[Vec6], b: &Vec6, start: &[f64]) -> std::result::Result<Vec<f64>, 
             (dot6(aj, &u) - 1.0) / size.max(1.0)
         })
         .fold(f64::NEG_INFINITY, f64::max);
-    if !(worst <= DUAL) {
+    if worst.is_nan() || worst > DUAL {
         return Err(format!(
             "no optimal basis was found (a reduced cost is {:e}): sigma may not be the least",
             -worst

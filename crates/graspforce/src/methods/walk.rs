@@ -85,7 +85,7 @@ impl<'t> Solver<'t> {
         // One test covers every number of the answer: each force component is at most
         // Σ|λ_j| times the largest edge component, and sigma at most Σ|λ_j| (false for NaN).
         let size = walked.lambda.iter().fold(0.0, |s, x| s + x.abs());
-        if !(size <= self.lambda_limit) {
+        if size > self.lambda_limit || size.is_nan() {
             return self.rescaled(b, &w, w_ext, out);
         }
         let Walked {
