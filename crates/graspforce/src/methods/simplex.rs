@@ -16,7 +16,7 @@ use microlp::{ComparisonOp, OptimizationDirection, Problem, SolveOptions};
 /// well scaled; for microlp, entries below 1e-13 of a row's largest (round-off of zeros
 /// such as `sin(pi)`) are set to zero. microlp holds each constraint only to its
 /// feasibility tolerance and reports no basis, so its answer is the start of a polish
-/// ([`polish`]): the basis it points at is refactored in full precision from the exact
+/// (`polish`): the basis it points at is refactored in full precision from the exact
 /// coefficients, and primal simplex steps (Bland's rule) continue from there until the
 /// basis is primal and dual feasible to working precision. An answer that still fails
 /// the check is an error ([`Error::Inaccurate`]), never a row reported as optimal.
