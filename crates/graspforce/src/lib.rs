@@ -80,7 +80,8 @@
 //!
 //! A table can be saved with [`ForceTable::save`] and loaded with [`ForceTable::load`],
 //! so a controller need not run the offline phase at start-up. A non-finite wrench (a
-//! glitched sensor sample) is an error value, and the solver keeps its warm start.
+//! glitched sensor sample) is an error value, and the solver keeps its warm start; so is
+//! a wrench whose answer is too large for `f64` ([`Error::ResultNotFinite`]).
 //!
 //! ## Layout
 //!
