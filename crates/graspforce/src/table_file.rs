@@ -905,18 +905,31 @@ mod tests {
 
     #[test]
     fn every_forged_field_is_refused_or_changes_no_answer() {
-        let grasp = grasp("teapot_a.toml");
+        forge_and_check(
+            "teapot_a.toml",
+            &[0, 7, 400, 1001, 12345],
+            &[1e-2, 1e-6, 1e-10, 1e-14],
+        );
+    }
+
+    #[test]
+    fn every_forged_field_of_grasp_b_is_refused_or_changes_no_answer() {
+        forge_and_check("teapot_b.toml", &[3, 999], &[1e-3, 1e-9]);
+    }
+
+    fn forge_and_check(name: &str, positions: &[usize], changes: &[f64]) {
+        let grasp = grasp(name);
         let built = ForceTable::build(&grasp).unwrap();
         let good = built.to_bytes();
         let oracle = Oracle::new(&grasp, &built);
         oracle.answers_exactly(&ForceTable::from_bytes(&good, "t").unwrap(), "unforged");
         let (mut refused, mut loaded) = (0, 0);
         for (family, forge) in forgeries() {
-            for at in [0, 7, 400, 1001, 12345] {
-                for rel in [1e-2, 1e-6, 1e-10, 1e-14] {
+            for &at in positions {
+                for &rel in changes {
                     let mut d: TableData<'_> = postcard::from_bytes(&good[HEADER..]).unwrap();
                     forge(&mut d, at, rel);
-                    let what = format!("{family} forged at {at} by {rel:e}");
+                    let what = format!("{name}: {family} forged at {at} by {rel:e}");
                     match ForceTable::from_bytes(&encode(&d), "forged.gft") {
                         Err(e) => {
                             let e = e.to_string();
