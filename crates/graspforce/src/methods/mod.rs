@@ -214,9 +214,6 @@ fn rescaled(
             total += *x * 0.0;
         }
     }
-    for l in out.lambda.iter_mut() {
-        *l *= factor;
-    }
     finite_answer(total, w, method)
 }
 
