@@ -281,8 +281,8 @@ fn assemble(d: TableData<'_>) -> std::result::Result<ForceTable, String> {
     ))
 }
 
-// Why a table that loads cannot mislead. The loader takes nothing on trust but the
-// offline time (shown, never used):
+// Why a table that loads cannot mislead. The loader takes nothing on trust but two
+// numbers it shows and never uses (see the last item):
 //
 // - the contacts are the ones a grasp file would give (unit normals, orthonormal frames,
 //   finite primitive wrenches: [`check_contacts`]), and the primitive wrenches are
@@ -302,7 +302,9 @@ fn assemble(d: TableData<'_>) -> std::result::Result<ForceTable, String> {
 // - a seed's vertex is its basis's vertex ([`check_seeds`]); where a basis's links lead
 //   is checked to share the face (a wrong link could only slow the walk: it ends only at
 //   `λ >= 0`, which certifies optimality whatever the path, and its step bound ends in
-//   the exact fallback).
+//   the exact fallback);
+// - the counts of unmatched faces and ridges are shown by `info` and used by no method;
+//   the offline time likewise.
 //
 // With these, the walk's sigma and forces are an optimal primal–dual pair of eq. 14, the
 // paper's walk ends only at the optimal vertex (a linear function's local maximum on a
@@ -418,12 +420,10 @@ fn check_triangulation(p: &Polytope, w: &[Vec6]) -> std::result::Result<(), Stri
         }
         face
     };
-    let mut unmatched = 0;
     for (i, b) in p.bases.iter().enumerate() {
         for slot in 0..6 {
             let next = b.neighbour[slot];
             if next == NO_NEIGHBOUR {
-                unmatched += 1;
                 continue;
             }
             let other = &p.bases[next as usize].members;
@@ -434,12 +434,6 @@ fn check_triangulation(p: &Polytope, w: &[Vec6]) -> std::result::Result<(), Stri
                 ));
             }
         }
-    }
-    if unmatched != p.unmatched_faces {
-        return Err(format!(
-            "{unmatched} basis faces have no neighbour but the table says {}",
-            p.unmatched_faces
-        ));
     }
     // Faces of one facet's bases: (the five members but one, basis, slot), reused.
     let mut faces: Vec<([u32; 5], u32, u8)> = Vec::new();
