@@ -897,6 +897,99 @@ mod tests {
         ]
     }
 
+    /// A table assembled without the loader's checks, as a defeated build could leave it.
+    fn unchecked(d: TableData<'_>) -> ForceTable {
+        let grasp = Grasp {
+            contacts: d.contacts.into_owned(),
+            friction_sides: d.friction_sides as usize,
+        };
+        let wrenches = grasp.primitive_wrenches();
+        let polytope = Polytope {
+            whitening: d.whitening,
+            internal: d.internal.into_owned(),
+            vertices: d.vertices.into_owned(),
+            incidence: Csr::from_parts(d.incidence.0.into_owned(), d.incidence.1.into_owned())
+                .unwrap(),
+            adjacency: Csr::from_parts(d.adjacency.0.into_owned(), d.adjacency.1.into_owned())
+                .unwrap(),
+            bases: d.bases.into_owned(),
+            facet_bases: d.facet_bases.into_owned(),
+            unmatched_faces: 0,
+            unmatched_ridges: 0,
+        };
+        ForceTable::assemble(
+            grasp,
+            wrenches,
+            polytope,
+            d.force_maps.into_owned(),
+            d.seeds.into_owned(),
+            Duration::ZERO,
+        )
+    }
+
+    #[test]
+    fn the_walk_refuses_an_answer_from_a_facet_its_bases_do_not_cover() {
+        let grasp = grasp("teapot_a.toml");
+        let built = ForceTable::build(&grasp).unwrap();
+        let good = built.to_bytes();
+        let oracle = Oracle::new(&grasp, &built);
+        let drop_basis = forgeries()
+            .into_iter()
+            .find(|(name, _)| *name == "basis dropped")
+            .unwrap()
+            .1;
+        let primitive = grasp.primitive_wrenches().wrench;
+        let (mut refused, mut exact) = (0, 0);
+        for at in [0, 100, 500] {
+            let mut d: TableData<'_> = postcard::from_bytes(&good[HEADER..]).unwrap();
+            // The basis the forgery drops, and a wrench at the centre of its members: inside
+            // its simplex, which no other basis covers.
+            let fb = &d.facet_bases;
+            let l = (0..fb.len())
+                .map(|j| (j + at) % fb.len())
+                .find(|&j| fb[j][1] > 1)
+                .unwrap();
+            let gone = (fb[l][0] + fb[l][1] - 1) as usize;
+            let mut centre = [0.0; 6];
+            for &k in &d.bases[gone].members {
+                for (c, x) in centre.iter_mut().zip(&primitive[k as usize]) {
+                    *c -= x / 6.0;
+                }
+            }
+            let mut wrenches = oracle.wrenches.clone();
+            wrenches.push((centre, lp_sigma(&primitive, &centre.map(|x| -x))));
+            drop_basis(&mut d, at, 0.0);
+            // The loader refuses it.
+            assert!(ForceTable::from_bytes(&encode(&d), "x").is_err());
+            let t = unchecked(d);
+            let mut solver = crate::Solver::new(&t);
+            let mut sol = Solution::new(&t);
+            for (w_ext, sigma) in &wrenches {
+                // Every instant by the exact fallback, as after an unmatched face.
+                solver.set_max_steps(0);
+                solver.reset_warm_start();
+                match solver.solve(w_ext, &mut sol) {
+                    Ok(()) => {
+                        // An answer of the walk is optimal with a certificate that holds.
+                        let (v, _) = sol.cone_violation(&t);
+                        let rel = (sol.sigma - sigma).abs() / sigma.abs();
+                        let certified =
+                            crate::Certificate::of(&t, w_ext, &sol).is_some_and(|c| c.holds(1e-9));
+                        assert!(
+                            rel <= 1e-9 && v <= 1e-9 && certified,
+                            "a wrong answer: sigma off by {rel:e}, cones by {v:e}, \
+                             certificate {certified}"
+                        );
+                        exact += 1;
+                    }
+                    Err(crate::Error::Inaccurate { method: "walk", .. }) => refused += 1,
+                    Err(e) => panic!("{e}"),
+                }
+            }
+        }
+        assert!(refused > 0 && exact > 0, "{refused} refused, {exact} exact");
+    }
+
     #[test]
     fn every_forged_field_is_refused_or_changes_no_answer() {
         forge_and_check(

@@ -88,6 +88,9 @@ impl<'t> Solver<'t> {
         if size > self.lambda_limit || size.is_nan() {
             return self.rescaled(b, &w, w_ext, out);
         }
+        if walked.status == Status::Fallback {
+            uncovered(&walked.lambda, w_ext)?;
+        }
         let Walked {
             basis: b,
             lambda,
@@ -114,6 +117,9 @@ impl Solver<'_> {
         };
         let (unit, factor) = super::unit_scaled(w).ok_or_else(too_large)?;
         let walked = walk(self.table, start, &unit, self.max_steps);
+        if walked.status == Status::Fallback {
+            uncovered(&walked.lambda, w_ext)?;
+        }
         let lambda = walked.lambda.map(|x| x * factor);
         write_solution(
             self.table,
@@ -134,6 +140,29 @@ impl Solver<'_> {
         }
         self.current = Some(walked.basis);
         Ok(())
+    }
+}
+
+/// The exact fallback's answer must have `λ >= 0` to 1e-9 of `Σ|λ|`: the bases of a
+/// vertex cover its facet, so one of them does (for a table the loader accepted, this is
+/// proved; see [`crate::table_file`]). Otherwise the table is numerically defeated and the
+/// answer is an error, never a row reported as optimal.
+#[cold]
+fn uncovered(lambda: &Vec6, w_ext: &Vec6) -> Result<()> {
+    let scale: f64 = lambda.iter().map(|x| x.abs()).sum();
+    let min = lambda.iter().copied().fold(f64::INFINITY, f64::min);
+    if min >= -1e-9 * scale {
+        Ok(())
+    } else {
+        Err(Error::Inaccurate {
+            method: MethodKind::Walk.name(),
+            w_ext: *w_ext,
+            problem: format!(
+                "no basis of the optimal vertex has nonnegative coordinates (the smallest is \
+                 {min:e} of {scale:e}), so the table's bases do not cover that facet; \
+                 rebuild the table"
+            ),
+        })
     }
 }
 
