@@ -80,7 +80,8 @@
 //!
 //! A table can be saved with [`ForceTable::save`] and loaded with [`ForceTable::load`],
 //! so a controller need not run the offline phase at start-up. A non-finite wrench (a
-//! glitched sensor sample) is an error value, and the solver keeps its warm start.
+//! glitched sensor sample) is an error value, and the solver keeps its warm start; so is
+//! a wrench whose answer is too large for `f64` ([`Error::ResultNotFinite`]).
 //!
 //! ## Layout
 //!
@@ -116,7 +117,9 @@ mod vertex_blocks;
 pub use build::BuildOptions;
 pub use certificate::Certificate;
 pub use error::{Error, Result};
-pub use grasp::{Contact, ContactSpec, Grasp, GraspSpec, PrimitiveWrenches, default_tangent};
+pub use grasp::{
+    Contact, ContactSpec, Grasp, GraspSpec, MAX_GRASP_BYTES, PrimitiveWrenches, default_tangent,
+};
 pub use linalg::{Mat6, Vec6};
 pub use methods::{AllVertices, Method, MethodKind, PaperWalk, Simplex, Solver};
 pub use quality::Quality;

@@ -11,7 +11,7 @@
 //! Reads a [`ForceTable`] and nothing else; never allocates.
 
 use super::{Method, MethodKind, hand_wrench};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::linalg::{Vec6, dot6};
 use crate::polytope::NO_NEIGHBOUR;
 use crate::solution::{ContactForce, Solution, Status};
@@ -26,6 +26,8 @@ pub struct Solver<'t> {
     table: &'t ForceTable,
     current: Option<u32>,
     max_steps: u32,
+    /// The largest `Σ_j |λ_j|` whose forces are surely finite (see [`lambda_limit`]).
+    lambda_limit: f64,
 }
 
 impl<'t> Solver<'t> {
@@ -35,6 +37,7 @@ impl<'t> Solver<'t> {
             table,
             current: None,
             max_steps: default_step_bound(table),
+            lambda_limit: lambda_limit(table),
         }
     }
 
@@ -66,6 +69,11 @@ impl<'t> Solver<'t> {
     }
 
     /// Solves one instant: `w = −w_ext`, walk to the optimal basis, then the forces.
+    ///
+    /// Errors, after which the warm start is kept and the next instant can be solved:
+    /// [`Error::NonFiniteWrench`] for a NaN or infinite component of `w_ext`, and
+    /// [`Error::ResultNotFinite`] when `w_ext` is so large that sigma or a force is not
+    /// finite in `f64` (`out` then holds no answer to use).
     pub fn solve(&mut self, w_ext: &Vec6, out: &mut Solution) -> Result<()> {
         let w = hand_wrench(w_ext)?;
         let t = self.table;
@@ -73,16 +81,100 @@ impl<'t> Solver<'t> {
             Some(b) => b,
             None => cold_start(t, &w),
         };
+        let walked = walk(t, b, &w, self.max_steps);
+        // One test covers every number of the answer: each force component is at most
+        // Σ|λ_j| times the largest edge component, and sigma at most Σ|λ_j| (false for NaN).
+        let size = walked.lambda.iter().fold(0.0, |s, x| s + x.abs());
+        if size > self.lambda_limit || size.is_nan() {
+            return self.rescaled(b, &w, w_ext, out);
+        }
+        if walked.status == Status::Fallback {
+            uncovered(&walked.lambda, w_ext)?;
+        }
         let Walked {
             basis: b,
             lambda,
             steps,
             status,
-        } = walk(t, b, &w, self.max_steps);
+        } = walked;
         self.current = Some(b);
         write_solution(t, b, &lambda, steps, status, out);
         Ok(())
     }
+}
+
+impl Solver<'_> {
+    /// The walk again for a wrench so large that `M_B^{-1} w` overflowed on the way, or
+    /// whose answer may be near `f64::MAX`: the LP is homogeneous (`λ(c w) = c λ(w)`), so
+    /// the walk is run on `w` scaled by a power of two to a largest component near 1
+    /// (exactly), `λ` is scaled back and the answer written; an error if a number of it is
+    /// not finite. Off the usual path: it costs nothing unless needed.
+    #[cold]
+    fn rescaled(&mut self, start: u32, w: &Vec6, w_ext: &Vec6, out: &mut Solution) -> Result<()> {
+        let too_large = || Error::ResultNotFinite {
+            method: MethodKind::Walk.name(),
+            w_ext: *w_ext,
+        };
+        let (unit, factor) = super::unit_scaled(w).ok_or_else(too_large)?;
+        let walked = walk(self.table, start, &unit, self.max_steps);
+        if walked.status == Status::Fallback {
+            uncovered(&walked.lambda, w_ext)?;
+        }
+        let lambda = walked.lambda.map(|x| x * factor);
+        write_solution(
+            self.table,
+            walked.basis,
+            &lambda,
+            walked.steps,
+            walked.status,
+            out,
+        );
+        // Every number, each tested (`x * 0` is NaN exactly when `x` is not finite).
+        let total = out
+            .forces
+            .iter()
+            .flat_map(|f| f.local.iter().chain(&f.object))
+            .fold(out.sigma * 0.0, |s, x| s + x * 0.0);
+        if !total.is_finite() {
+            return Err(too_large());
+        }
+        self.current = Some(walked.basis);
+        Ok(())
+    }
+}
+
+/// The exact fallback's answer must have `λ >= 0` to 1e-9 of `Σ|λ|`: the bases of a
+/// vertex cover its facet, so one of them does (for a table the loader accepted, this is
+/// proved; see [`crate::table_file`]). Otherwise the table is numerically defeated and the
+/// answer is an error, never a row reported as optimal.
+#[cold]
+fn uncovered(lambda: &Vec6, w_ext: &Vec6) -> Result<()> {
+    let scale: f64 = lambda.iter().map(|x| x.abs()).sum();
+    let min = lambda.iter().copied().fold(f64::INFINITY, f64::min);
+    if min >= -1e-9 * scale {
+        Ok(())
+    } else {
+        Err(Error::Inaccurate {
+            method: MethodKind::Walk.name(),
+            w_ext: *w_ext,
+            problem: format!(
+                "no basis of the optimal vertex has nonnegative coordinates (the smallest is \
+                 {min:e} of {scale:e}), so the table's bases do not cover that facet; \
+                 rebuild the table"
+            ),
+        })
+    }
+}
+
+/// The largest `Σ_j |λ_j|` for which every force `Σ_j λ_j s_j` (local and object frame)
+/// is finite, with room for the six additions: `f64::MAX / (8 max |s_jc|)`.
+fn lambda_limit(t: &ForceTable) -> f64 {
+    let largest = t
+        .edges()
+        .iter()
+        .flat_map(|e| e.force.iter())
+        .fold(0.0f64, |m, x| m.max(x.abs()));
+    f64::MAX / (8.0 * largest.max(1.0))
 }
 
 impl Method for Solver<'_> {
