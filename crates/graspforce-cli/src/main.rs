@@ -15,8 +15,6 @@ mod info;
 mod offline;
 mod output;
 mod plot;
-// Its summary still uses eprintln!, until it moves to note! as well.
-#[allow(clippy::print_stderr)]
 mod solve;
 mod timing;
 
