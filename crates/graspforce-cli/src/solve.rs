@@ -158,7 +158,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     if failed > 0 {
         summary.push(match failed {
             1 => "1 instant was not solved".to_owned(),
-            n => format!("{n} instants were not solved"),
+            n => format!("{} not solved", count(n, "instant was", "instants were")),
         });
     }
     if stopped {
@@ -518,6 +518,36 @@ impl Stats {
         s: &WrenchSample,
         sol: &Solution,
     ) -> Result<(f64, f64), String> {
+        // Both measures are relative, so an answer too large for the torques of its forces
+        // is measured scaled down by a power of two (exact), as the methods solve it.
+        let big = s
+            .w_ext
+            .iter()
+            .chain(sol.forces.iter().flat_map(|f| f.object.iter()))
+            .fold(0.0f64, |m, x| m.max(x.abs()));
+        if big > 1e150 && big.is_finite() {
+            let c = 2f64.powi(100 - big.log2().ceil() as i32);
+            let mut scaled = sol.clone();
+            for f in &mut scaled.forces {
+                f.local = f.local.map(|x| x * c);
+                f.object = f.object.map(|x| x * c);
+            }
+            let sample = WrenchSample {
+                t: s.t,
+                w_ext: s.w_ext.map(|x| x * c),
+            };
+            return self.measure_exact(table, &sample, &scaled, sol.sigma);
+        }
+        self.measure_exact(table, s, sol, sol.sigma)
+    }
+
+    fn measure_exact(
+        &mut self,
+        table: &ForceTable,
+        s: &WrenchSample,
+        sol: &Solution,
+        sigma: f64,
+    ) -> Result<(f64, f64), String> {
         let r = sol.resultant(table);
         let sum: Vec6 = std::array::from_fn(|a| r[a] + s.w_ext[a]);
         let residual = norm(&sum) / norm(&s.w_ext).max(1e-300);
@@ -550,7 +580,7 @@ impl Stats {
             Err(format!(
                 "the answer (sigma = {}) cannot be checked in double precision: the torques of \
                  its forces overflow; give the wrench in larger units",
-                Num(sol.sigma)
+                Num(sigma)
             ))
         }
     }
@@ -594,37 +624,45 @@ impl Stats {
             return;
         }
         note!(
-            "{} instants by {method} in {:.3} ms: sigma {} to {}, {} vertex changes",
-            self.count,
+            "{} by {method} in {:.3} ms: sigma {} to {}, {} vertex changes",
+            count(self.count, "instant", "instants"),
             self.time.as_secs_f64() * 1e3,
             Short(self.sigma_min),
             Short(self.sigma_max),
             self.changes,
         );
         note!(
-            "equilibrium residual at most {:.1e} (relative); {} instants put a force outside its \
+            "equilibrium residual at most {:.1e} (relative); {} a force outside its \
              linearized friction cone (worst {:.1e} of the larger of max_force and the force)",
             self.residual,
-            self.outside,
+            count(self.outside, "instant puts", "instants put"),
             self.violation
         );
         if self.over_bound > 0 {
             note!(
-                "{} instants need sigma > 1, more force than the bounds allow (the sum of \
+                "{} sigma > 1, more force than the bounds allow (the sum of \
                  f_n / max_force over the contacts is above 1); at {} of them a normal force \
                  exceeds its contact's max_force",
-                self.over_bound,
+                count(self.over_bound, "instant needs", "instants need"),
                 self.over_max_force
             );
         }
         if self.fallbacks > 0 {
             note!(
-                "{} instants hit the walk's step bound and were answered by the exact fallback",
-                self.fallbacks
+                "{} the walk's step bound and answered by the exact fallback",
+                count(self.fallbacks, "instant hit", "instants hit")
             );
         }
         for (status, n) in &self.unusual {
-            note!("{n} instants were answered with status {status}: not a certified optimum");
+            note!(
+                "{} with status {status}: not a certified optimum",
+                count(*n, "instant was answered", "instants were answered")
+            );
         }
     }
+}
+
+/// `n` with the singular or the plural words after it: "1 instant", "3 instants".
+fn count(n: usize, one: &str, many: &str) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
 }

@@ -55,10 +55,11 @@ fn a_bad_instant_is_left_out_and_the_others_are_written() {
          0.2,0,0,-3\n\
          0.3,0,0,-3,0,0,NaN\n\
          0.4,0.5,0.2,-4,1,-2,0.5\n\
-         0.5,1e308,0,0,0,0,0\n\
+         0.5,1e308,1e308,1e308,1e308,1e308,1e308\n\
          0.6,0,0,-3,0,0,1\n",
     );
-    let grasp = example("teapot_a.toml");
+    // Grasp (b) needs forces of about 2.7e308 for the instant at 0.5: past f64::MAX.
+    let grasp = example("teapot_b.toml");
     let out = run(&["solve", s(&grasp), "--wrenches", s(&w)]);
     let err = text(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
@@ -79,7 +80,7 @@ fn a_bad_instant_is_left_out_and_the_others_are_written() {
     let times: Vec<&str> = got.iter().map(|r| r[0].as_str()).collect();
     assert_eq!(times, ["0", "0.4", "0.6"]);
     for r in &got {
-        assert_eq!(r.len(), 27);
+        assert_eq!(r.len(), 3 + 5 * 6);
         for x in r {
             assert!(x.parse::<f64>().unwrap().is_finite(), "{x} in {r:?}");
         }
