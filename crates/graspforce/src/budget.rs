@@ -117,7 +117,8 @@ pub(crate) fn limits(
     }
     let e = estimate(grasp, |pilot| {
         let w = pilot.primitive_wrenches();
-        polytope::build(&w.wrench, tolerances, &limits)
+        let weight = crate::build::whitening_weights(pilot, &w);
+        polytope::build(&w.wrench, &weight, tolerances, &limits)
             .ok()
             .map(|p| p.len())
     });

@@ -11,6 +11,25 @@ use crate::polytope::{self, BuildError, Limits, Progress, Tolerances};
 use crate::table::{ForceTable, Seed};
 use std::time::{Duration, Instant};
 
+mod screen;
+
+/// The weight `f_ref / f_i^U` of each primitive wrench of contact `i` for the whitening
+/// (eq. 9 scaled back to unit force bounds), `f_ref` the geometric mean of the bounds: the
+/// cone of the wrenches, and so force closure, does not depend on force bounds.
+pub(crate) fn whitening_weights(grasp: &Grasp, pw: &crate::grasp::PrimitiveWrenches) -> Vec<f64> {
+    let m = grasp.len().max(1) as f64;
+    let log_mean = grasp
+        .contacts
+        .iter()
+        .map(|c| c.max_force.ln())
+        .sum::<f64>()
+        / m;
+    pw.contact
+        .iter()
+        .map(|&c| (log_mean - grasp.contacts[c as usize].max_force.ln()).exp())
+        .collect()
+}
+
 /// Options of the offline phase.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BuildOptions {
@@ -59,10 +78,36 @@ impl ForceTable {
             options.max_bytes,
         )?;
         let wrenches = grasp.primitive_wrenches();
-        let polytope =
-            polytope::build_with_progress(&wrenches.wrench, &options.tolerances, &limits, progress)
-                .map_err(|e| build_error(e, grasp, options))?;
-        let maps = force_maps(grasp.len(), &wrenches, &polytope)?;
+        let screened = screen::screen(grasp, &wrenches)?;
+        let weight = whitening_weights(grasp, &wrenches);
+        let refuse = || screen::diagnose(grasp, &screened.features, &screened.snapped);
+        let polytope = polytope::build_with_progress(
+            &screened.wrenches,
+            &weight,
+            &options.tolerances,
+            &limits,
+            progress,
+        )
+        .map_err(|e| match e {
+            BuildError::Numerical(_) => refuse(),
+            BuildError::RankDeficient { .. } | BuildError::Unbounded { .. }
+                if !screened.snapped.is_empty() =>
+            {
+                // Not force-closure once the wrenches within round-off of each other (or
+                // of a cone's axis) coincide: within round-off of the boundary.
+                refuse()
+            }
+            e => build_error(e, grasp, options),
+        })?;
+        if screened.delicate
+            && (polytope.validate(&wrenches.wrench).is_err() || polytope.unmatched_ridges() > 0)
+        {
+            return Err(refuse());
+        }
+        let maps = force_maps(grasp.len(), &wrenches, &polytope).map_err(|e| match e {
+            Error::Numerical(_) => refuse(),
+            e => e,
+        })?;
         let mut table = ForceTable::assemble(
             grasp.clone(),
             wrenches,

@@ -177,6 +177,32 @@ pub enum Error {
     /// The offline phase met a numerical inconsistency it could not resolve.
     #[error("offline phase: {0}")]
     Numerical(String),
+
+    /// The grasp is too degenerate to build reliably in double precision (friction cones
+    /// so thin, or contacts so close, that the facets of conv{w_k} differ only within
+    /// round-off, or a grasp within round-off of the edge of force closure); nothing was
+    /// built.
+    #[error("{}: {reason}; nothing was built. {advice}", contacts_text(.contacts))]
+    Degenerate {
+        /// The contacts involved, 1-based, ascending.
+        contacts: Vec<usize>,
+        /// What makes them degenerate.
+        reason: String,
+        /// What would be valid.
+        advice: String,
+    },
+}
+
+/// `contact 3`, `contacts 2 and 5`, `contacts 1, 2 and 4`.
+fn contacts_text(contacts: &[usize]) -> String {
+    match contacts {
+        [] => "the grasp".to_owned(),
+        [c] => format!("contact {c}"),
+        [init @ .., last] => {
+            let init: Vec<String> = init.iter().map(|c| c.to_string()).collect();
+            format!("contacts {} and {last}", init.join(", "))
+        }
+    }
 }
 
 fn fit_advice(max_sides: Option<usize>) -> String {

@@ -26,28 +26,41 @@ use rustc_hash::FxHashMap;
 /// with nearly frictionless contacts.
 const AMBIGUOUS: f64 = 100.0;
 
-/// Builds the polar polytope of `wrenches` (user units).
+/// Builds the polar polytope of `wrenches` (user units); `weight[k] > 0` rescales wrench
+/// `k` for the whitening and its rank test only (see [`build_with_progress`]).
 pub(crate) fn build(
     wrenches: &[Vec6],
+    weight: &[f64],
     tol: &Tolerances,
     limits: &Limits,
 ) -> Result<Polytope, BuildError> {
-    build_with_progress(wrenches, tol, limits, &mut |_| {})
+    build_with_progress(wrenches, weight, tol, limits, &mut |_| {})
 }
 
 /// [`build`], reporting progress about every thousand vertices.
+///
+/// The whitening `Φ` and the rank test are computed on the wrenches `weight[k] w_k`
+/// (the contact's `1 / f_i^U`): positive scaling of the wrenches changes neither the rank
+/// nor the cone they span, so neither force closure (the origin inside conv{w_k}) nor the
+/// choice of `Φ` depends on force bounds of very different sizes.
 pub(crate) fn build_with_progress(
     wrenches: &[Vec6],
+    weight: &[f64],
     tol: &Tolerances,
     limits: &Limits,
     progress: &mut dyn FnMut(Progress),
 ) -> Result<Polytope, BuildError> {
+    let scaled: Vec<Vec6> = wrenches
+        .iter()
+        .zip(weight.iter().chain(std::iter::repeat(&1.0)))
+        .map(|(w, &s)| w.map(|x| x * s))
+        .collect();
     if wrenches.len() < 7 {
         return Err(BuildError::RankDeficient {
-            direction: rank_deficient_direction(wrenches),
+            direction: rank_deficient_direction(&scaled),
         });
     }
-    let phi = whitening(wrenches).map_err(|direction| BuildError::RankDeficient { direction })?;
+    let phi = whitening(&scaled).map_err(|direction| BuildError::RankDeficient { direction })?;
     let phi_inv = invert6(&phi, 1e-14)
         .ok_or_else(|| BuildError::Numerical("the whitening transform is singular".into()))?;
     let internal: Vec<Vec6> = wrenches.iter().map(|w| mat_vec6(&phi, w)).collect();

@@ -1,0 +1,259 @@
+//! A scale-aware look at a grasp's primitive wrenches (eq. 9) before the hull: friction
+//! cones so thin, or wrenches of two contacts so close, that the facets of conv{w_k} they
+//! form differ only within round-off.
+//!
+//! Distances are measured in a scaled wrench space, forces by their own size and torques by
+//! that times the grasp's length `L` (the largest `|r_i|`), and always relative to the
+//! wrenches compared, so nothing depends on units, on `f_i^U` or on the grasp's size.
+//!
+//! Below [`SNAP`] the difference cannot change sigma by more than about `SNAP` relative
+//! (far below the 1e-9 the online answers keep), and the wrenches are made to coincide
+//! exactly, which the hull handles (equal wrenches are a clean degeneracy: a frictionless
+//! contact has `n` of them). Between [`SNAP`] and the thresholds below, the grasp is
+//! refused with [`Error::Degenerate`], naming the contacts.
+
+use crate::error::Error;
+use crate::grasp::{Grasp, PrimitiveWrenches};
+use crate::linalg::{Vec6, norm6};
+use std::f64::consts::TAU;
+
+/// Relative differences up to this are treated as exact coincidence.
+pub(super) const SNAP: f64 = 1e-11;
+
+/// The least thinness `mu (1 − cos(2 pi / n))` of a friction cone with friction: the gap
+/// between an edge of eq. 5 and the chord of its neighbours, relative to the normal force.
+/// Thinner cones put facets of conv{w_k} within round-off of each other (friction 1e-4
+/// with ten sides is above it, 1e-5 below).
+const THIN: f64 = 1.5e-5;
+
+/// The least relative distance between wrenches of two contacts, unless they coincide.
+const APART: f64 = 1e-4;
+
+/// Below these a grasp counts as delicate: the build is validated before it is returned.
+const DELICATE_THIN: f64 = 1e-2;
+const DELICATE_APART: f64 = 1e-2;
+const DELICATE_RATIO: f64 = 1e3;
+
+/// What the screen found.
+pub(super) struct Screen {
+    /// The wrenches to build the hull of: the primitive wrenches, with those that
+    /// coincide within [`SNAP`] made equal.
+    pub wrenches: Vec<Vec6>,
+    /// The contacts (0-based) whose wrenches were moved.
+    pub snapped: Vec<usize>,
+    /// Whether the grasp is close enough to a degeneracy to validate its build.
+    pub delicate: bool,
+    /// The features that make it delicate, for a diagnosis if the build fails.
+    pub features: Vec<Feature>,
+}
+
+/// One near-degenerate feature of a grasp.
+#[derive(Clone, Debug)]
+pub(super) enum Feature {
+    /// A thin friction cone: contact, friction, thinness.
+    Thin(usize, f64),
+    /// Two contacts with close wrenches, and their relative distance.
+    Close(usize, usize, f64),
+    /// A contact whose force bound is far from the others' (ratio to the median).
+    Bound(usize, f64),
+}
+
+/// `mu (1 − cos(2 pi / n))`.
+fn thinness(friction: f64, sides: usize) -> f64 {
+    friction * (1.0 - (TAU / sides as f64).cos())
+}
+
+/// The least friction that passes [`THIN`] with `sides` cone sides, rounded up to one
+/// significant digit.
+fn least_friction(sides: usize) -> f64 {
+    let mu = THIN / (1.0 - (TAU / sides as f64).cos());
+    let e = mu.log10().floor();
+    let p = 10f64.powf(e);
+    (mu / p).ceil() * p
+}
+
+/// Screens `grasp`, whose primitive wrenches are `pw`.
+pub(super) fn screen(grasp: &Grasp, pw: &PrimitiveWrenches) -> Result<Screen, Error> {
+    let n = grasp.friction_sides;
+    let m = grasp.len();
+    let length = grasp
+        .contacts
+        .iter()
+        .map(|c| crate::linalg::norm3(&c.position))
+        .fold(0.0f64, f64::max);
+    let inv_length = if length > 0.0 { 1.0 / length } else { 1.0 };
+    let mut wrenches = pw.wrench.clone();
+    let mut snapped = Vec::new();
+    let mut features = Vec::new();
+    let mut thin = Vec::new();
+    for (i, c) in grasp.contacts.iter().enumerate() {
+        if c.friction == 0.0 {
+            continue;
+        }
+        let t = thinness(c.friction, n);
+        if c.friction <= SNAP {
+            // The cone is its axis within round-off: the frictionless contact.
+            let axis = c.wrench_of(&c.normal.map(|x| x * c.max_force));
+            wrenches[i * n..(i + 1) * n].fill(axis);
+            snapped.push(i);
+        } else if t < THIN {
+            thin.push(i);
+        } else if t < DELICATE_THIN {
+            features.push(Feature::Thin(i, t));
+        }
+    }
+    if !thin.is_empty() {
+        let frictions: Vec<String> = thin
+            .iter()
+            .map(|&i| format!("{:e}", grasp.contacts[i].friction))
+            .collect();
+        return Err(Error::Degenerate {
+            contacts: thin.iter().map(|i| i + 1).collect(),
+            reason: format!(
+                "friction {} makes the {n} edges of a friction cone (eq. 5) so close that the \
+                 facets of the convex hull of the primitive wrenches they form differ only \
+                 within round-off",
+                frictions.join(", ")
+            ),
+            advice: format!(
+                "Set `friction = 0` for a frictionless contact, or at least {:e} with \
+                 {n}-sided cones",
+                least_friction(n)
+            ),
+        });
+    }
+    // Scaled copies: torques by 1/L, so that a relative distance means the same in any
+    // units and at any size.
+    let scaled: Vec<Vec6> = wrenches
+        .iter()
+        .map(|w| [w[0], w[1], w[2], w[3] * inv_length, w[4] * inv_length, w[5] * inv_length])
+        .collect();
+    let norms: Vec<f64> = scaled.iter().map(norm6).collect();
+    let mut closest: Vec<(usize, usize, f64)> = Vec::new();
+    for l in 0..wrenches.len() {
+        let cl = pw.contact[l] as usize;
+        for k in 0..l {
+            let ck = pw.contact[k] as usize;
+            if ck == cl {
+                continue;
+            }
+            let size = norms[k].max(norms[l]);
+            let d: f64 = (0..6).map(|i| (scaled[k][i] - scaled[l][i]).powi(2)).sum();
+            let d = d.sqrt() / size;
+            if d == 0.0 {
+                continue;
+            }
+            if d <= SNAP {
+                wrenches[l] = wrenches[k];
+                if !snapped.contains(&cl) {
+                    snapped.push(cl);
+                }
+                break;
+            }
+            if d < DELICATE_APART {
+                match closest.iter_mut().find(|e| (e.0, e.1) == (ck, cl)) {
+                    Some(e) => e.2 = e.2.min(d),
+                    None => closest.push((ck, cl, d)),
+                }
+            }
+        }
+    }
+    let refused: Vec<&(usize, usize, f64)> = closest.iter().filter(|e| e.2 < APART).collect();
+    if let Some(worst) = refused.iter().min_by(|a, b| a.2.total_cmp(&b.2)) {
+        let mut contacts: Vec<usize> = refused.iter().flat_map(|e| [e.0 + 1, e.1 + 1]).collect();
+        contacts.sort_unstable();
+        contacts.dedup();
+        return Err(Error::Degenerate {
+            contacts,
+            reason: format!(
+                "the primitive wrenches (eq. 9) of contacts {} and {} nearly coincide (relative \
+                 distance {:.1e}), so the facets of the convex hull they form differ only \
+                 within round-off",
+                worst.0 + 1,
+                worst.1 + 1,
+                worst.2
+            ),
+            advice: format!(
+                "Merge such contacts into one (same position, normal and friction), or place \
+                 them at least {APART:e} of the grasp's size apart"
+            ),
+        });
+    }
+    features.extend(closest.iter().map(|&(a, b, d)| Feature::Close(a, b, d)));
+    let mut bounds: Vec<f64> = grasp.contacts.iter().map(|c| c.max_force).collect();
+    bounds.sort_unstable_by(f64::total_cmp);
+    let median = bounds[m / 2];
+    for (i, c) in grasp.contacts.iter().enumerate() {
+        let r = c.max_force / median;
+        if r.max(1.0 / r) > DELICATE_RATIO {
+            features.push(Feature::Bound(i, r));
+        }
+    }
+    snapped.sort_unstable();
+    Ok(Screen {
+        wrenches,
+        delicate: !features.is_empty() || !snapped.is_empty(),
+        snapped,
+        features,
+    })
+}
+
+/// The refusal for a build that failed numerically (or did not validate) on a grasp with
+/// the near-degenerate `features` (the contacts named are theirs; all when none was
+/// found).
+pub(super) fn diagnose(grasp: &Grasp, features: &[Feature], snapped: &[usize]) -> Error {
+    let mut contacts: Vec<usize> = Vec::new();
+    let mut reasons: Vec<String> = Vec::new();
+    for f in features {
+        match *f {
+            Feature::Thin(i, _) => {
+                contacts.push(i + 1);
+                reasons.push(format!(
+                    "contact {} has a thin friction cone (friction {:e})",
+                    i + 1,
+                    grasp.contacts[i].friction
+                ));
+            }
+            Feature::Close(a, b, d) => {
+                contacts.extend([a + 1, b + 1]);
+                reasons.push(format!(
+                    "contacts {} and {} have primitive wrenches {d:.1e} apart (relative)",
+                    a + 1,
+                    b + 1
+                ));
+            }
+            Feature::Bound(i, r) => {
+                contacts.push(i + 1);
+                reasons.push(format!(
+                    "the force bound of contact {} is {r:.1e} times the median",
+                    i + 1
+                ));
+            }
+        }
+    }
+    for &i in snapped {
+        contacts.push(i + 1);
+        reasons.push(format!(
+            "contact {} coincides with another or has friction within round-off of 0",
+            i + 1
+        ));
+    }
+    if contacts.is_empty() {
+        contacts.extend(1..=grasp.len());
+        reasons.push("its primitive wrenches are nearly degenerate".to_owned());
+    }
+    contacts.sort_unstable();
+    contacts.dedup();
+    Error::Degenerate {
+        contacts,
+        reason: format!(
+            "the facets of the convex hull of the primitive wrenches cannot be told apart \
+             reliably in double precision ({})",
+            reasons.join("; ")
+        ),
+        advice: "Use friction at least 1e-3 or exactly 0, keep contacts that are not copies \
+                 of each other at least 1e-3 of the grasp's size apart, and force bounds \
+                 within a factor 1e3 of each other"
+            .to_owned(),
+    }
+}

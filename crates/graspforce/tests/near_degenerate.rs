@@ -1,0 +1,321 @@
+//! Near-degenerate grasps: tiny friction at one contact and at all, near-duplicate contacts,
+//! force bounds of very different sizes, and grasps from micrometres to kilometres. Each
+//! must either build a table that is exact — the walk's sigma equal to microlp's optimum of
+//! the dual LP (eq. 14) to 1e-9, every force inside its linearized cone (eq. 5–6) and in
+//! equilibrium (eq. 4) to 1e-9 of the forces, and the polytope valid — or be refused with
+//! [`Error::Degenerate`], whose message names contacts. Any other error fails the test.
+//!
+//! The default test runs a lighter sample of every family; `--ignored` runs all of them.
+//! With `--nocapture` both print how many grasps of each family built and how many were
+//! refused.
+
+mod common;
+
+use common::*;
+use graspforce::{Error, ForceTable, Grasp, GraspSpec, Solution, Solver};
+use rand::rngs::StdRng;
+use rand::{Rng, SeedableRng};
+use std::collections::BTreeMap;
+
+/// How one grasp ended.
+enum Outcome {
+    Built,
+    Refused,
+}
+
+/// Builds `spec` and checks the table against the LP on `wrenches` random external
+/// wrenches, or checks that the refusal names contacts. Panics on anything else.
+fn check(name: &str, spec: &GraspSpec, wrenches: usize, seed: u64) -> Outcome {
+    let grasp = Grasp::from_spec(spec, name).unwrap();
+    let prim = independent_wrenches(spec);
+    let table = match ForceTable::build(&grasp) {
+        Ok(t) => t,
+        Err(e @ Error::Degenerate { .. }) => {
+            let text = e.to_string();
+            assert!(
+                names_contacts(&text, spec.contacts.len()),
+                "{name}: a refusal that names no contact: {text}"
+            );
+            return Outcome::Refused;
+        }
+        Err(e @ Error::NotForceClosure { .. }) => {
+            // Only right when the grasp is not force-closure, or within round-off of the
+            // boundary, by the LP too.
+            let cost = lp_closure_cost(spec, &prim);
+            assert!(
+                cost.is_none_or(|c| c > 1e4),
+                "{name}: called not force-closure, but the LP balances every ±e_i at \
+                 cost at most {cost:?}: {e}"
+            );
+            return Outcome::Refused;
+        }
+        Err(e) => panic!("{name}: an error other than a diagnosed refusal: {e}"),
+    };
+    let p = table.polytope();
+    if let Err(e) = p.validate(&table.wrenches().wrench) {
+        panic!("{name}: the table built but is not valid: {e}");
+    }
+    let mut rng = StdRng::seed_from_u64(seed);
+    let f = spec.contacts.iter().map(|c| c.max_force).fold(0.0, f64::max);
+    let scale = oracle_scale(spec);
+    let mut solver = Solver::new(&table);
+    let mut sol = Solution::new(&table);
+    for w_ext in random_wrenches(&mut rng, wrenches, f, grasp_length(spec)) {
+        solver.solve(&w_ext, &mut sol).unwrap();
+        let want = lp_sigma(spec, &prim, &w_ext.map(|x| -x));
+        assert!(
+            rel(sol.sigma, want) <= 1e-9,
+            "{name}: sigma {} vs LP {want} (relative error {:e})",
+            sol.sigma,
+            rel(sol.sigma, want)
+        );
+        let v = worst_cone_violation(spec, &sol);
+        assert!(v <= 1e-9, "{name}: a force leaves its cone by {v:e} of the forces");
+        let r = backward_residual(spec, &sol, &w_ext, &scale);
+        assert!(r <= 1e-9, "{name}: equilibrium residual {r:e} of the forces");
+    }
+    Outcome::Built
+}
+
+/// Whether `text` starts by naming contacts, `contact 3` or `contacts 2 and 5`, all of them
+/// numbers of the grasp's contacts.
+fn names_contacts(text: &str, m: usize) -> bool {
+    let rest = if let Some(r) = text.strip_prefix("contacts ") {
+        r
+    } else if let Some(r) = text.strip_prefix("contact ") {
+        r
+    } else {
+        return false;
+    };
+    let list = rest.split(':').next().unwrap_or("");
+    let numbers: Vec<&str> = list
+        .split([',', ' '])
+        .filter(|w| !w.is_empty() && *w != "and")
+        .collect();
+    !numbers.is_empty()
+        && numbers
+            .iter()
+            .all(|w| w.parse::<usize>().is_ok_and(|c| (1..=m).contains(&c)))
+}
+
+/// How far forces lie outside their linearized cones, relative to the largest force of the
+/// answer (rather than to `f_i^U`, which can be 1e9 times smaller than another contact's).
+fn worst_cone_violation(spec: &GraspSpec, sol: &Solution) -> f64 {
+    let n = spec.friction_sides as f64;
+    let size = sol
+        .forces
+        .iter()
+        .map(|f| f.local.iter().map(|x| x * x).sum::<f64>().sqrt())
+        .fold(f64::MIN_POSITIVE, f64::max);
+    let mut worst = 0.0f64;
+    for (f, c) in sol.forces.iter().zip(&spec.contacts) {
+        let [fnorm, fo, ft] = f.local;
+        worst = worst.max(-fnorm / size);
+        for j in 0..spec.friction_sides {
+            let phi = 2.0 * std::f64::consts::PI * (j as f64 + 0.5) / n;
+            let over = fo * phi.cos() + ft * phi.sin()
+                - c.friction * fnorm * (std::f64::consts::PI / n).cos();
+            worst = worst.max(over / size);
+        }
+    }
+    worst
+}
+
+/// Every family's grasps, by name; `full` takes every value, otherwise a sample.
+fn families(full: bool) -> Vec<(&'static str, Vec<(String, GraspSpec)>)> {
+    let every = |v: Vec<f64>| -> Vec<f64> {
+        if full {
+            v
+        } else {
+            v.into_iter().step_by(2).collect()
+        }
+    };
+    let tiny: Vec<f64> = every((3..=12).map(|e| 10f64.powi(-e)).collect());
+    let a = paper_a().to_spec();
+    let b = paper_b().to_spec();
+    let mut rng = StdRng::seed_from_u64(12);
+    let randoms: Vec<GraspSpec> = (0..if full { 4 } else { 2 })
+        .map(|_| {
+            let m = rng.random_range(4..=6);
+            random_grasp(&mut rng, m, 8)
+        })
+        .collect();
+    let mut bases: Vec<(String, GraspSpec)> = vec![("a".into(), a.clone()), ("b".into(), b.clone())];
+    for (i, r) in randoms.iter().enumerate() {
+        bases.push((format!("random {i}"), r.clone()));
+    }
+    let mut out = Vec::new();
+
+    // Tiny friction at one contact.
+    let mut one = Vec::new();
+    for (gname, g) in &bases[..if full { bases.len() } else { 3 }] {
+        for c in 0..g.contacts.len() {
+            if !full && c % 2 == 1 {
+                continue;
+            }
+            for &mu in &tiny {
+                let mut s = g.clone();
+                s.contacts[c].friction = mu;
+                one.push((format!("{gname}, contact {} friction {mu:e}", c + 1), s));
+            }
+        }
+    }
+    out.push(("tiny friction at one contact", one));
+
+    // Tiny friction at every contact.
+    let mut all = Vec::new();
+    for (gname, g) in &bases {
+        for &mu in &tiny {
+            let mut s = g.clone();
+            s.contacts.iter_mut().for_each(|c| c.friction = mu);
+            all.push((format!("{gname}, all friction {mu:e}"), s));
+        }
+    }
+    out.push(("tiny friction at every contact", all));
+
+    // A contact beside another, moved by a relative offset in position, normal or both.
+    let mut dup = Vec::new();
+    for (gi, (gname, g)) in bases.iter().enumerate() {
+        let c = gi % g.contacts.len();
+        for &d in &tiny {
+            for how in ["position", "normal", "both"] {
+                let mut s = g.clone();
+                let mut extra = s.contacts[c].clone();
+                let len = grasp_length(g);
+                if how != "normal" {
+                    extra.position[0] += d * len;
+                    extra.position[1] -= 0.5 * d * len;
+                }
+                if how != "position" {
+                    extra.normal[1] += d;
+                    extra.normal[2] -= 0.7 * d;
+                }
+                s.contacts.push(extra);
+                dup.push((format!("{gname}, contact {} copied, {how} moved by {d:e}", c + 1), s));
+            }
+        }
+    }
+    out.push(("near-duplicate contacts", dup));
+
+    // One contact's force bound far from the others'.
+    let mut ratio = Vec::new();
+    for (gi, (gname, g)) in bases.iter().enumerate() {
+        for e in every((3..=9).collect::<Vec<i32>>().iter().map(|&e| e as f64).collect()) {
+            for up in [true, false] {
+                let mut s = g.clone();
+                let c = (gi + e as usize) % s.contacts.len();
+                let k = 10f64.powf(if up { e } else { -e });
+                s.contacts[c].max_force *= k;
+                ratio.push((format!("{gname}, contact {} max_force times {k:e}", c + 1), s));
+            }
+        }
+    }
+    out.push(("force bounds apart", ratio));
+
+    // The whole grasp scaled.
+    let mut size = Vec::new();
+    for (gname, g) in &bases {
+        for e in -6..=3 {
+            if !full && e % 2 != 0 {
+                continue;
+            }
+            let k = 10f64.powi(e) / grasp_length(g);
+            let mut s = g.clone();
+            s.contacts
+                .iter_mut()
+                .for_each(|c| c.position = c.position.map(|x| x * k));
+            size.push((format!("{gname}, size 1e{e} m"), s));
+        }
+    }
+    out.push(("sizes 1e-6 m to 1e3 m", size));
+
+    // Mixtures on random grasps: a tiny friction, a near copy and a force-bound ratio.
+    let mut mix = Vec::new();
+    let mut rng = StdRng::seed_from_u64(77);
+    for i in 0..if full { 40 } else { 16 } {
+        let m = rng.random_range(4..=6);
+        let sides = rng.random_range(4..=10);
+        let mut s = random_grasp(&mut rng, m, sides);
+        let c = rng.random_range(0..m);
+        s.contacts[c].friction = 10f64.powf(-rng.random_range(3.0..12.0));
+        let d = rng.random_range(0..m);
+        let mut extra = s.contacts[d].clone();
+        let off = 10f64.powf(-rng.random_range(3.0..12.0));
+        extra.position[2] += off * grasp_length(&s);
+        s.contacts.push(extra);
+        let e = rng.random_range(0..m);
+        s.contacts[e].max_force *= 10f64.powf(rng.random_range(-9.0..9.0));
+        mix.push((format!("mixture {i}"), s));
+    }
+    out.push(("mixtures on random grasps", mix));
+    out
+}
+
+fn run(full: bool, minimum: usize) {
+    let mut counts: BTreeMap<&str, (usize, usize)> = BTreeMap::new();
+    let mut total = 0;
+    let mut failures: Vec<String> = Vec::new();
+    let verbose = std::env::var_os("NEAR_DEGENERATE_VERBOSE").is_some();
+    for (family, grasps) in families(full) {
+        for (i, (name, spec)) in grasps.iter().enumerate() {
+            total += 1;
+            let wrenches = if full { 40 } else { 12 };
+            let outcome = match std::panic::catch_unwind(|| check(name, spec, wrenches, i as u64)) {
+                Ok(o) => o,
+                Err(e) => {
+                    let m = e
+                        .downcast_ref::<String>()
+                        .cloned()
+                        .or_else(|| e.downcast_ref::<&str>().map(|s| s.to_string()))
+                        .unwrap_or_default();
+                    failures.push(m);
+                    continue;
+                }
+            };
+            let e = counts.entry(family).or_default();
+            match outcome {
+                Outcome::Built => e.0 += 1,
+                Outcome::Refused => e.1 += 1,
+            }
+            if verbose {
+                let what = match outcome {
+                    Outcome::Built => "built".to_owned(),
+                    Outcome::Refused => {
+                        let g = Grasp::from_spec(spec, name).unwrap();
+                        format!("refused: {}", ForceTable::build(&g).unwrap_err())
+                    }
+                };
+                println!("{name}: {what}");
+            }
+        }
+    }
+    println!("{:<34} {:>6} {:>8}", "family", "built", "refused");
+    for (family, (b, r)) in &counts {
+        println!("{family:<34} {b:>6} {r:>8}");
+    }
+    let built: usize = counts.values().map(|c| c.0).sum();
+    let refused: usize = counts.values().map(|c| c.1).sum();
+    println!(
+        "{:<34} {built:>6} {refused:>8}  ({} failed)",
+        "all",
+        failures.len()
+    );
+    assert!(
+        failures.is_empty(),
+        "{} of {total} grasps failed:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+    assert!(total >= minimum, "only {total} grasps");
+}
+
+#[test]
+fn near_degenerate_grasps_build_exactly_or_are_refused_by_name() {
+    run(false, 100);
+}
+
+#[test]
+#[ignore = "the full sweep; run with --ignored"]
+fn all_near_degenerate_grasps_build_exactly_or_are_refused_by_name() {
+    run(true, 200);
+}
