@@ -13,6 +13,10 @@ use std::time::{Duration, Instant};
 
 mod screen;
 
+/// The largest violation of a constraint of eq. 12 at a vertex of a delicate grasp's table
+/// (relative, see `Polytope::worst_violation`).
+const STRICT: f64 = 1e-10;
+
 /// The weight `f_ref / f_i^U` of each primitive wrench of contact `i` for the whitening
 /// (eq. 9 scaled back to unit force bounds), `f_ref` the geometric mean of the bounds: the
 /// cone of the wrenches, and so force closure, does not depend on force bounds.
@@ -81,7 +85,7 @@ impl ForceTable {
         let screened = screen::screen(grasp, &wrenches)?;
         let weight = whitening_weights(grasp, &wrenches);
         let refuse = || screen::diagnose(grasp, &screened.features, &screened.snapped);
-        let polytope = polytope::build_with_progress(
+        let mut polytope = polytope::build_with_progress(
             &screened.wrenches,
             &weight,
             &options.tolerances,
@@ -89,7 +93,12 @@ impl ForceTable {
             progress,
         )
         .map_err(|e| match e {
-            BuildError::Numerical(_) => refuse(),
+            BuildError::Numerical(m) => {
+        if std::env::var_os("GF_DEBUG").is_some() {
+                    eprintln!("numerical {m}");
+                }
+                refuse()
+            }
             BuildError::RankDeficient { .. } | BuildError::Unbounded { .. }
                 if !screened.snapped.is_empty() =>
             {
@@ -99,8 +108,26 @@ impl ForceTable {
             }
             e => build_error(e, grasp, options),
         })?;
+        if !screened.snapped.is_empty() {
+            // The hull is that of the snapped wrenches; the whitened copies (for the force
+            // maps of eq. 11 and the checks) are of the primitive wrenches themselves.
+            let phi = *polytope.whitening();
+            polytope.internal = wrenches.wrench.iter().map(|w| mat_vec6(&phi, w)).collect();
+        }
+        if !screened.snapped.is_empty() {
+            // The hull is that of the snapped wrenches; the whitened copies (for the force
+            // maps of eq. 11 and the checks) are of the primitive wrenches themselves.
+            let phi = *polytope.whitening();
+            polytope.internal = wrenches.wrench.iter().map(|w| mat_vec6(&phi, w)).collect();
+        }
+        if std::env::var_os("GF_DEBUG").is_some() {
+            eprintln!("validate {:?} unmatched {} {} worst {:e}", polytope.validate(&wrenches.wrench), polytope.unmatched_ridges(), polytope.unmatched_faces(), polytope.worst_violation(&screened.wrenches));
+        }
+        // A delicate grasp's table is checked before it is returned: consistent, and every
+        // vertex feasible to 1e-10, so that sigma is within 1e-10 of the optimum (eq. 14).
         if screened.delicate
-            && (polytope.validate(&wrenches.wrench).is_err() || polytope.unmatched_ridges() > 0)
+            && (polytope.validate(&wrenches.wrench).is_err()
+                || !(polytope.worst_violation(&screened.wrenches) <= STRICT))
         {
             return Err(refuse());
         }

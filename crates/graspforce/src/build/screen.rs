@@ -22,12 +22,14 @@ pub(super) const SNAP: f64 = 1e-11;
 
 /// The least thinness `mu (1 − cos(2 pi / n))` of a friction cone with friction: the gap
 /// between an edge of eq. 5 and the chord of its neighbours, relative to the normal force.
-/// Thinner cones put facets of conv{w_k} within round-off of each other (friction 1e-4
-/// with ten sides is above it, 1e-5 below).
-const THIN: f64 = 1.5e-5;
+/// Thinner cones put facets of conv{w_k} within round-off of each other: on the paper's
+/// grasps and random ones, one contact with ten sides and friction 1e-5 builds, 1e-6 does
+/// about half the time and 1e-7 .. 1e-10 rarely (a failed build is refused too, after it).
+const THIN: f64 = 1e-7;
 
-/// The least relative distance between wrenches of two contacts, unless they coincide.
-const APART: f64 = 1e-4;
+/// The least relative distance between wrenches of two contacts, unless they coincide:
+/// copies moved by 1e-5 of the grasp's size build, by 1e-6 .. 1e-9 rarely.
+const APART: f64 = 3e-6;
 
 /// Below these a grasp counts as delicate: the build is validated before it is returned.
 const DELICATE_THIN: f64 = 1e-2;

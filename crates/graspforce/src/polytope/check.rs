@@ -166,6 +166,23 @@ impl Polytope {
         Ok(())
     }
 
+    /// The largest violation `w_k·u_l − 1` of a constraint of eq. 12 at a vertex, over
+    /// every vertex and wrench, relative to `max(1, 1e-3 Σ_i |w_ki u_li|)` (the rounding
+    /// of the inner product, with room). By weak duality a walk that stops at `λ >= 0`
+    /// has sigma within this (relative) of the optimum, so it bounds the error of every
+    /// online answer (see [`crate::Certificate`]).
+    pub(crate) fn worst_violation(&self, wrenches: &[Vec6]) -> f64 {
+        let mut worst = 0.0f64;
+        for u in &self.vertices {
+            for w in wrenches {
+                let size: f64 = u.iter().zip(w).map(|(a, x)| (a * x).abs()).sum();
+                let v = (dot6(u, w) - 1.0) / (1e-3 * size).max(1.0);
+                worst = if v > worst || v.is_nan() { v } else { worst };
+            }
+        }
+        worst
+    }
+
     fn check_vertices(&self, wrenches: &[Vec6]) -> Result<(), Inconsistency> {
         for (v, u) in self.vertices.iter().enumerate() {
             if !u.iter().all(|x| x.is_finite()) {

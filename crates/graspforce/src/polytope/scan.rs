@@ -37,18 +37,24 @@ impl Columns {
         min_step(rate, slack, weight, threshold)
     }
 
-    /// After a step `t`, slacks `s_k − t r_k`: pushes the `k` within `tol` of zero onto
-    /// `tight` and returns the least slack (at most 0) and the least `|s|` beyond `tol`
-    /// (how close the decision came for the wrenches left out).
+    /// After a step `t`, slacks `s_k − t r_k`: pushes the `k` within their tolerance of
+    /// zero onto `tight` and returns, in units of each wrench's tolerance, the least slack
+    /// (at most 0) and the least `|s|` beyond it (how close the decision came for the
+    /// wrenches left out). Wrench `k`'s tolerance is `max(tol, rel |w_k|)`: rounding in
+    /// `1 − w_k·u` is relative to `|w_k||u|`, which is large for a long wrench (a contact
+    /// with a far larger force bound than the others) when `u` is nearly orthogonal to it.
+    #[allow(clippy::too_many_arguments)]
     pub(super) fn tight(
         &self,
         slack: &[f64],
         rate: &[f64],
         t: f64,
         tol: f64,
+        norms: &[f64],
+        rel: f64,
         tight: &mut Vec<u32>,
     ) -> (f64, f64) {
-        tight_scan(slack, rate, t, tol, tight)
+        tight_scan(slack, rate, t, tol, norms, rel, tight)
     }
 }
 
@@ -119,19 +125,24 @@ fn tight_portable(
     rate: &[f64],
     t: f64,
     tol: f64,
+    norms: &[f64],
+    rel: f64,
     tight: &mut Vec<u32>,
 ) -> (f64, f64) {
-    let rate = &rate[..slack.len()];
-    if slack.len() < 64 {
+    let n = slack.len();
+    let (rate, norms) = (&rate[..n], &norms[..n]);
+    if n < 64 {
         // Few wrenches: one plain pass.
         let (mut worst, mut near) = (0.0f64, f64::INFINITY);
-        for (k, (&s, &r)) in slack.iter().zip(rate).enumerate() {
-            let s = s - t * r;
-            worst = if s < worst { s } else { worst };
-            if s.abs() <= tol {
+        for k in 0..n {
+            let s = slack[k] - t * rate[k];
+            let tk = tol.max(rel * norms[k]);
+            let q = s / tk;
+            worst = if q < worst { q } else { worst };
+            if s.abs() <= tk {
                 tight.push(k as u32);
             } else {
-                near = near.min(s.abs());
+                near = near.min(q.abs());
             }
         }
         return (worst, near);
@@ -139,32 +150,40 @@ fn tight_portable(
     let mut lanes = [0.0f64; 8];
     let mut near8 = [f64::INFINITY; 8];
     let mut k0 = 0;
-    for (s8, r8) in slack.chunks_exact(8).zip(rate.chunks_exact(8)) {
+    for ((s8, r8), n8) in slack
+        .chunks_exact(8)
+        .zip(rate.chunks_exact(8))
+        .zip(norms.chunks_exact(8))
+    {
         let mut any = false;
         for i in 0..8 {
             let s = s8[i] - t * r8[i];
-            lanes[i] = if s < lanes[i] { s } else { lanes[i] };
-            let inside = s.abs() <= tol;
-            let a = if inside { f64::INFINITY } else { s.abs() };
+            let tk = tol.max(rel * n8[i]);
+            let q = s / tk;
+            lanes[i] = if q < lanes[i] { q } else { lanes[i] };
+            let inside = s.abs() <= tk;
+            let a = if inside { f64::INFINITY } else { q.abs() };
             near8[i] = if a < near8[i] { a } else { near8[i] };
             any |= inside;
         }
         if any {
             for i in 0..8 {
-                if (s8[i] - t * r8[i]).abs() <= tol {
+                if (s8[i] - t * r8[i]).abs() <= tol.max(rel * n8[i]) {
                     tight.push((k0 + i) as u32);
                 }
             }
         }
         k0 += 8;
     }
-    for k in k0..slack.len() {
+    for k in k0..n {
         let s = slack[k] - t * rate[k];
-        lanes[0] = if s < lanes[0] { s } else { lanes[0] };
-        if s.abs() <= tol {
+        let tk = tol.max(rel * norms[k]);
+        let q = s / tk;
+        lanes[0] = if q < lanes[0] { q } else { lanes[0] };
+        if s.abs() <= tk {
             tight.push(k as u32);
         } else {
-            near8[0] = near8[0].min(s.abs());
+            near8[0] = near8[0].min(q.abs());
         }
     }
     (
@@ -174,7 +193,7 @@ fn tight_portable(
 }
 
 wide! {
-    tight_scan / tight_avx2 => tight_portable(slack: &[f64], rate: &[f64], t: f64, tol: f64, tight: &mut Vec<u32>) -> (f64, f64)
+    tight_scan / tight_avx2 => tight_portable(slack: &[f64], rate: &[f64], t: f64, tol: f64, norms: &[f64], rel: f64, tight: &mut Vec<u32>) -> (f64, f64)
 }
 
 /// The hash-map key of a sorted set of indices: exact for up to ten indices below 4096
@@ -259,8 +278,12 @@ mod tests {
         assert_eq!(rate, portable_rate);
         assert_eq!(min_step_portable(&rate, &slack, &weight, 1e-10), (t, at));
         let (mut a, mut b) = (Vec::new(), Vec::new());
-        let wide = cols.tight(&slack, &rate, t, 1e-9, &mut a);
-        assert_eq!(tight_portable(&slack, &rate, t, 1e-9, &mut b), wide);
+        let norms: Vec<f64> = w.iter().map(crate::linalg::norm6).collect();
+        let wide = cols.tight(&slack, &rate, t, 1e-9, &norms, 1e-12, &mut a);
+        assert_eq!(
+            tight_portable(&slack, &rate, t, 1e-9, &norms, 1e-12, &mut b),
+            wide
+        );
         assert_eq!(a, b);
         assert!(!a.is_empty());
     }

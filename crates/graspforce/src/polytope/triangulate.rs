@@ -37,7 +37,9 @@ pub(super) struct FacetTriangulation {
     pub bases: Vec<Cell>,
     pub boundary: Vec<BoundaryFace>,
     index: FxHashMap<[u32; 6], u32>,
-    others: Vec<(u32, Vec6)>,
+    /// The incident wrenches outside the current basis: index, coordinates `α` and the
+    /// tolerance below which each coordinate counts as zero.
+    others: Vec<(u32, Vec6, Vec6)>,
     ridge: Vec<u32>,
 }
 
@@ -64,10 +66,11 @@ impl FacetTriangulation {
             self.others.clear();
             for &k in points {
                 if !e.members.contains(&k) {
-                    self.others.push((k, mat_vec6(&e.inverse, &w[k as usize])));
+                    let (a, tol) = coordinates(&e.inverse, &w[k as usize], zero_tol);
+                    self.others.push((k, a, tol));
                 }
             }
-            lex_feasible(&e.members, &self.others, zero_tol)
+            lex_feasible(&e.members, &self.others)
         });
         let start = match usable {
             Some(e) => *e,
@@ -88,23 +91,23 @@ impl FacetTriangulation {
             self.others.clear();
             for &k in points {
                 if !members.contains(&k) {
-                    self.others
-                        .push((k, mat_vec6(&current.inverse, &w[k as usize])));
+                    let (a, tol) = coordinates(&current.inverse, &w[k as usize], zero_tol);
+                    self.others.push((k, a, tol));
                 }
             }
             debug_assert!(
-                lex_feasible(&members, &self.others, zero_tol),
+                lex_feasible(&members, &self.others),
                 "basis {members:?} is not lexicographically feasible"
             );
             let mut neighbour = [BOUNDARY; 6];
             for (slot, nb) in neighbour.iter_mut().enumerate() {
                 let mut entering: Option<usize> = None;
-                for (i, (k, a)) in self.others.iter().enumerate() {
-                    if a[slot] < -zero_tol {
+                for (i, (k, a, tol)) in self.others.iter().enumerate() {
+                    if a[slot] < -tol[slot] {
                         let better = match entering {
                             None => true,
                             Some(e) => {
-                                let (l, b) = &self.others[e];
+                                let (l, b, _) = &self.others[e];
                                 lex_less(*k, a, *l, b, &members, slot, zero_tol)
                             }
                         };
@@ -126,8 +129,8 @@ impl FacetTriangulation {
                         self.ridge.extend(
                             self.others
                                 .iter()
-                                .filter(|(_, a)| a[slot].abs() <= zero_tol)
-                                .map(|(k, _)| *k),
+                                .filter(|(_, a, tol)| a[slot].abs() <= tol[slot])
+                                .map(|(k, _, _)| *k),
                         );
                         self.ridge.sort_unstable();
                         self.boundary.push(BoundaryFace {
@@ -137,7 +140,7 @@ impl FacetTriangulation {
                         });
                     }
                     Some(e) => {
-                        let (k, alpha) = self.others[e];
+                        let (k, alpha, _) = self.others[e];
                         let mut m = members;
                         m[slot] = k;
                         m.sort_unstable();
@@ -200,6 +203,20 @@ fn greedy_basis(points: &[u32], w: &[Vec6], tol: f64) -> Option<[u32; 6]> {
     None
 }
 
+/// The coordinates `α = M_B^{-1} w` of an incident wrench in a basis (eq. 10 restricted
+/// to the facet), and for each the tolerance under which it counts as zero: `zero_tol`
+/// times the size of the terms it sums (at least 1), so that the test is relative to the
+/// magnitudes involved — a wrench 1e6 times longer than the basis's members, from a
+/// contact with a larger force bound, has coordinates and rounding 1e6 times larger.
+fn coordinates(inverse: &crate::linalg::Mat6, w: &Vec6, zero_tol: f64) -> (Vec6, Vec6) {
+    let a = mat_vec6(inverse, w);
+    let tol = std::array::from_fn(|i| {
+        let size: f64 = inverse[i].iter().zip(w).map(|(x, y)| (x * y).abs()).sum();
+        zero_tol * size.max(1.0)
+    });
+    (a, tol)
+}
+
 /// Lexicographic ratio test between two entering candidates `k` and `l` for leaving slot
 /// `slot`: is `ρ_k <lex ρ_l`, where `ρ_k = (e_k − Σ_i α_ki e_{b_i}) / (−α_k,slot)` is the
 /// perturbation part of the step length, compared in increasing wrench index?
@@ -246,13 +263,14 @@ fn lex_less(
 
 /// Lexicographic feasibility of a basis for the incident wrenches outside it: for each,
 /// the first nonzero term of its perturbed slack `ε^k − Σ_i α_ki ε^{b_i}` is positive.
-fn lex_feasible(members: &[u32; 6], others: &[(u32, Vec6)], zero_tol: f64) -> bool {
-    others.iter().all(|(k, a)| {
+fn lex_feasible(members: &[u32; 6], others: &[(u32, Vec6, Vec6)]) -> bool {
+    others.iter().all(|(k, a, tol)| {
         let first = members
             .iter()
             .zip(a)
-            .filter(|&(_, x)| x.abs() > zero_tol)
-            .map(|(&m, &x)| (m, x))
+            .zip(tol)
+            .filter(|&((_, x), t)| x.abs() > *t)
+            .map(|((&m, &x), _)| (m, x))
             .min_by_key(|&(m, _)| m);
         match first {
             Some((m, x)) if m < *k => x < 0.0,

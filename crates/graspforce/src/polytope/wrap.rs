@@ -26,6 +26,10 @@ use rustc_hash::FxHashMap;
 /// with nearly frictionless contacts.
 const AMBIGUOUS: f64 = 100.0;
 
+/// The incidence tolerance relative to `|w_k||u|` (where it exceeds the absolute one):
+/// about 1e3 times the rounding of the inner product `w_k·u` in the slack `1 − w_k·u`.
+const RELATIVE: f64 = 1e-13;
+
 /// Builds the polar polytope of `wrenches` (user units); `weight[k] > 0` rescales wrench
 /// `k` for the whitening and its rank test only (see [`build_with_progress`]).
 pub(crate) fn build(
@@ -215,8 +219,8 @@ impl<'a> Wrap<'a> {
             *s = 1.0 - *s;
         }
         self.rate.fill(0.0);
-        let (_, worst) = self.tight_after(0.0, 0);
-        if worst < -1e3 * self.tol.incidence {
+        let (_, worst) = self.tight_after(0.0, 0, norm6(&u));
+        if worst < -1e3 {
             return Err(BuildError::Numerical(
                 "the first vertex is infeasible".into(),
             ));
@@ -478,10 +482,14 @@ impl<'a> Wrap<'a> {
         }
         // The neighbour's incidence set, and the wrench that enters its first basis: the
         // newly tight one with the largest rate (the best-conditioned pivot).
-        let (k, worst) = self.tight_after(t, stamp);
-        if worst < -1e3 * self.tol.incidence {
+        let u_next = {
+            let u = &self.vertices[f];
+            std::array::from_fn(|i| u[i] - t * row[i])
+        };
+        let (k, worst) = self.tight_after(t, stamp, norm6(&u_next));
+        if worst < -1e3 {
             return Err(BuildError::Numerical(format!(
-                "a vertex violates a constraint by {:e}",
+                "a vertex violates a constraint by {:e} tolerances",
                 -worst
             ))
             .into());
@@ -548,19 +556,30 @@ impl<'a> Wrap<'a> {
         self.columns.dots(u, &mut self.rate);
         self.scratch.clear();
         let ones = &self.ones[..];
-        self.columns
-            .tight(ones, &self.rate, 1.0, self.tol.incidence, &mut self.scratch);
+        let rel = RELATIVE * norm6(u);
+        self.columns.tight(
+            ones,
+            &self.rate,
+            1.0,
+            self.tol.incidence,
+            &self.norms,
+            rel,
+            &mut self.scratch,
+        );
     }
 
     /// After a step `t` (slacks `s_k − t r_k`): the incident wrenches into `self.scratch`,
     /// the newly tight wrench with the largest rate, and the most negative slack.
-    fn tight_after(&mut self, t: f64, stamp: u32) -> (Option<usize>, f64) {
+    /// `reach` is `|u|` at the point reached, for the tolerances relative to `|w_k||u|`.
+    fn tight_after(&mut self, t: f64, stamp: u32, reach: f64) -> (Option<usize>, f64) {
         self.scratch.clear();
         let (worst, near) = self.columns.tight(
             &self.slack,
             &self.rate,
             t,
             self.tol.incidence,
+            &self.norms,
+            RELATIVE * reach,
             &mut self.scratch,
         );
         let entering = self
@@ -569,12 +588,23 @@ impl<'a> Wrap<'a> {
             .map(|&k| k as usize)
             .filter(|&k| self.stamp[k] != stamp)
             .max_by(|&a, &b| self.rate[a].total_cmp(&self.rate[b]));
-        self.ambiguous = near <= AMBIGUOUS * self.tol.incidence;
+        self.ambiguous = near <= AMBIGUOUS;
         (entering, worst)
     }
 
-    fn finish(self, phi: Mat6, internal: Vec<Vec6>) -> Polytope {
+    fn finish(mut self, phi: Mat6, internal: Vec<Vec6>) -> Polytope {
         let l = self.vertices.len();
+        // A ridge wrapped back to its own facet (a numerically degenerate grasp) is no
+        // edge of the polytope: it is counted with the ridges left unmatched.
+        let before = self.edges.len();
+        self.edges.retain(|&(a, b)| a != b);
+        self.inconsistent += before - self.edges.len();
+        // And an edge found from both sides (ridges whose incidence sets disagreed) once.
+        for e in &mut self.edges {
+            *e = (e.0.min(e.1), e.0.max(e.1));
+        }
+        self.edges.sort_unstable();
+        self.edges.dedup();
         let mut degree = vec![0u32; l + 1];
         for &(a, b) in &self.edges {
             degree[a as usize + 1] += 1;
