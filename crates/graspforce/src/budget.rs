@@ -21,9 +21,10 @@ pub const MAX_WRENCHES: usize = 4096;
 pub const PILOT_SIDES: usize = 6;
 /// Exponent of `L ∝ n^GROWTH`.
 pub const GROWTH: f64 = 2.4;
-/// Bases per vertex, a generous average (simplicial vertices have one; a vertex whose
-/// facet holds a whole cone's `n`-gon has about `n − 2`).
-const BASES_PER_VERTEX: f64 = 1.8;
+/// Bases per vertex, a generous average: 1.14 to 1.37 measured on the paper's grasps and
+/// ten contacts with 32 to 100 sides (simplicial vertices have one; a vertex whose facet
+/// holds a whole cone's `n`-gon has about `n − 2`).
+const BASES_PER_VERTEX: f64 = 1.4;
 
 /// A predicted table size.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -32,17 +33,26 @@ pub struct SizeEstimate {
     pub vertices: usize,
     /// Predicted peak memory of the build, in bytes.
     pub bytes: usize,
-    /// Vertices of the pilot build, and its cone sides (0 when no pilot was needed).
+    /// Vertices of the pilot build, and its cone sides (0 when no pilot was needed, or
+    /// when the pilot did not build: then there is no estimate, and only the vertex limit
+    /// of the build guards it).
     pub pilot: (usize, usize),
 }
 
-/// Peak bytes of a build per vertex, for `m` contacts: the vertex and its blocked copy,
-/// the force maps `D_{i,l}` (`3 × 6` per contact), incidence and adjacency rows, hash-map
-/// entries, and the bases in both their build and walk layouts.
+/// Peak bytes of a build per vertex, for `m` contacts: the larger of the finished table
+/// and the moment the offline phase turns its working form into it.
+///
+/// The table holds per vertex `u_l` and its blocked copy (2 × 48), the force maps
+/// `D_{i,l}` (`3 × 6` doubles, 144 per contact), incidence and adjacency rows (about 32
+/// each), the vertex's basis range (8), and about [`BASES_PER_VERTEX`] bases of 384. When
+/// the polytope is assembled, the working bases (352 each, with their links) and the hash
+/// maps of facets, ridges and faces (about 270 per vertex with the vertices and
+/// incidence) are still alive beside the new bases. Measured peaks (`/usr/bin/time -v`)
+/// of builds from 88,000 to 507,000 vertices are 0.94 to 1.01 times this estimate.
 pub fn bytes_per_vertex(contacts: usize) -> usize {
-    let vertex = 48 + 48 + 144 * contacts + 2 * (4 * 8) + 3 * 48;
-    let bases = (BASES_PER_VERTEX * (344.0 + 384.0 + 1.0)) as usize;
-    vertex + bases
+    let table = 2.0 * 48.0 + 144.0 * contacts as f64 + 2.0 * 32.0 + 8.0 + BASES_PER_VERTEX * 384.0;
+    let assembly = 270.0 + BASES_PER_VERTEX * (352.0 + 384.0);
+    table.max(assembly).ceil() as usize
 }
 
 /// The vertices a build may reach within `max_bytes`.
@@ -51,8 +61,13 @@ pub fn vertex_budget(contacts: usize, max_bytes: usize) -> usize {
 }
 
 /// The size of a build of `grasp`, from a pilot build with [`PILOT_SIDES`] sides (when the
-/// grasp has more) counted by `pilot`.
-pub fn estimate(grasp: &Grasp, pilot: impl FnOnce(&Grasp) -> Option<usize>) -> SizeEstimate {
+/// grasp has more) counted by `pilot`: `Ok(vertices)`, or `Err(limit)` when the pilot
+/// stopped at a vertex limit (the estimate is then from that limit, a lower bound), or
+/// `Err(0)` when the pilot did not build at all (no estimate).
+pub fn estimate(
+    grasp: &Grasp,
+    pilot: impl FnOnce(&Grasp) -> std::result::Result<usize, usize>,
+) -> SizeEstimate {
     let n = grasp.friction_sides;
     let m = grasp.len();
     let k = m * n;
@@ -61,16 +76,26 @@ pub fn estimate(grasp: &Grasp, pilot: impl FnOnce(&Grasp) -> Option<usize>) -> S
         let vertices = k * k;
         return SizeEstimate {
             vertices,
-            bytes: vertices * bytes_per_vertex(m),
+            bytes: vertices.saturating_mul(bytes_per_vertex(m)),
             pilot: (0, 0),
         };
     }
     let pilot_grasp = grasp.with_sides(PILOT_SIDES);
-    let l0 = pilot(&pilot_grasp).unwrap_or(k * k);
+    let l0 = match pilot(&pilot_grasp) {
+        Ok(l0) => l0,
+        Err(0) => {
+            return SizeEstimate {
+                vertices: 0,
+                bytes: 0,
+                pilot: (0, 0),
+            };
+        }
+        Err(limit) => limit,
+    };
     let vertices = (l0 as f64 * (n as f64 / PILOT_SIDES as f64).powf(GROWTH)) as usize;
     SizeEstimate {
         vertices,
-        bytes: vertices * bytes_per_vertex(m),
+        bytes: vertices.saturating_mul(bytes_per_vertex(m)),
         pilot: (l0, PILOT_SIDES),
     }
 }
@@ -115,13 +140,27 @@ pub(crate) fn limits(
     if plausible <= max_bytes as f64 / 8.0 {
         return Ok(limits);
     }
+    let mut stopped = false;
     let e = estimate(grasp, |pilot| {
         let w = pilot.primitive_wrenches();
         let weight = crate::build::whitening_weights(pilot, &w);
-        polytope::build(&w.wrench, &weight, tolerances, &limits)
-            .ok()
-            .map(|p| p.len())
+        match polytope::build(&w.wrench, &weight, tolerances, &limits) {
+            Ok(p) => Ok(p.len()),
+            Err(polytope::BuildError::TooManyVertices(limit)) => {
+                stopped = true;
+                Err(limit)
+            }
+            Err(_) => Err(0),
+        }
     });
+    if stopped {
+        return Err(Error::PilotOverBudget {
+            pilot_vertices: e.pilot.0,
+            pilot_sides: e.pilot.1,
+            budget: max_bytes,
+            contacts: grasp.len(),
+        });
+    }
     if e.pilot.0 == 0 || e.bytes <= max_bytes {
         return Ok(limits);
     }
@@ -148,12 +187,26 @@ mod tests {
         .unwrap();
         let e = estimate(&g, |p| {
             assert_eq!(p.friction_sides, PILOT_SIDES);
-            Some(1000)
+            Ok(1000)
         });
         assert_eq!(e.pilot, (1000, PILOT_SIDES));
         assert_eq!(e.vertices, (1000.0 * 8f64.powf(GROWTH)) as usize);
         let n = sides_within(&e, 1, e.bytes).unwrap();
         assert!((47..=48).contains(&n), "{n}");
         assert_eq!(human_bytes(3 << 29), "1.5 GiB");
+        // A pilot that did not build gives no estimate (not a made-up count).
+        let none = estimate(&g, |_| Err(0));
+        assert_eq!((none.vertices, none.pilot), (0, (0, 0)));
+        // One that stopped at a vertex limit is reported with that limit.
+        let stopped = estimate(&g, |_| Err(5000));
+        assert_eq!(stopped.pilot, (5000, PILOT_SIDES));
+    }
+
+    #[test]
+    fn the_bound_per_vertex_follows_the_table_layout() {
+        // Measured peaks of 1262 and 1216 bytes per vertex (four contacts, 64 and 100
+        // sides) and 2134 (ten contacts, 32 sides, with the process's own few MB).
+        assert!((1262..1400).contains(&bytes_per_vertex(4)));
+        assert!((2050..2300).contains(&bytes_per_vertex(10)));
     }
 }

@@ -191,6 +191,25 @@ pub enum Error {
         /// What would be valid.
         advice: String,
     },
+
+    /// Even the pilot build of [`crate::budget::estimate`], with few cone sides, outgrew the
+    /// memory budget; nothing was built.
+    #[error(
+        "even a pilot build with {pilot_sides}-sided cones has more than {pilot_vertices} \
+         vertices, the most that fit in the memory budget of {} for {contacts} contacts; \
+         nothing was built. Use fewer contacts, or raise the memory budget",
+        human_bytes(*budget)
+    )]
+    PilotOverBudget {
+        /// The vertex limit the pilot reached.
+        pilot_vertices: usize,
+        /// Cone sides of the pilot build.
+        pilot_sides: usize,
+        /// The memory budget, in bytes.
+        budget: usize,
+        /// Contacts `m`.
+        contacts: usize,
+    },
 }
 
 /// `contact 3`, `contacts 2 and 5`, `contacts 1, 2 and 4`.
