@@ -93,12 +93,7 @@ impl ForceTable {
             progress,
         )
         .map_err(|e| match e {
-            BuildError::Numerical(m) => {
-        if std::env::var_os("GF_DEBUG").is_some() {
-                    eprintln!("numerical {m}");
-                }
-                refuse()
-            }
+            BuildError::Numerical(_) => refuse(),
             BuildError::RankDeficient { .. } | BuildError::Unbounded { .. }
                 if !screened.snapped.is_empty() =>
             {
@@ -113,15 +108,6 @@ impl ForceTable {
             // maps of eq. 11 and the checks) are of the primitive wrenches themselves.
             let phi = *polytope.whitening();
             polytope.internal = wrenches.wrench.iter().map(|w| mat_vec6(&phi, w)).collect();
-        }
-        if !screened.snapped.is_empty() {
-            // The hull is that of the snapped wrenches; the whitened copies (for the force
-            // maps of eq. 11 and the checks) are of the primitive wrenches themselves.
-            let phi = *polytope.whitening();
-            polytope.internal = wrenches.wrench.iter().map(|w| mat_vec6(&phi, w)).collect();
-        }
-        if std::env::var_os("GF_DEBUG").is_some() {
-            eprintln!("validate {:?} unmatched {} {} worst {:e}", polytope.validate(&wrenches.wrench), polytope.unmatched_ridges(), polytope.unmatched_faces(), polytope.worst_violation(&screened.wrenches));
         }
         // A delicate grasp's table is checked before it is returned: consistent, and every
         // vertex feasible to 1e-10, so that sigma is within 1e-10 of the optimum (eq. 14).

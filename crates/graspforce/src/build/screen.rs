@@ -140,11 +140,11 @@ pub(super) fn screen(grasp: &Grasp, pw: &PrimitiveWrenches) -> Result<Screen, Er
                 continue;
             }
             let size = norms[k].max(norms[l]);
-            let d: f64 = (0..6).map(|i| (scaled[k][i] - scaled[l][i]).powi(2)).sum();
-            let d = d.sqrt() / size;
-            if d == 0.0 {
+            let d2: f64 = (0..6).map(|i| (scaled[k][i] - scaled[l][i]).powi(2)).sum();
+            if d2 == 0.0 || d2 >= (DELICATE_APART * size).powi(2) {
                 continue;
             }
+            let d = d2.sqrt() / size;
             if d <= SNAP {
                 wrenches[l] = wrenches[k];
                 if !snapped.contains(&cl) {

@@ -7,12 +7,15 @@ use crate::linalg::{Vec6, wide};
 /// (no FMA, so the results equal the portable ones bit for bit).
 pub(super) struct Columns {
     c: [Vec<f64>; 6],
+    /// The largest `|w_k|`.
+    longest: f64,
 }
 
 impl Columns {
     pub(super) fn new(w: &[Vec6]) -> Columns {
         Columns {
             c: std::array::from_fn(|i| w.iter().map(|wk| wk[i]).collect()),
+            longest: w.iter().map(crate::linalg::norm6).fold(0.0, f64::max),
         }
     }
 
@@ -37,12 +40,14 @@ impl Columns {
         min_step(rate, slack, weight, threshold)
     }
 
-    /// After a step `t`, slacks `s_k − t r_k`: pushes the `k` within their tolerance of
-    /// zero onto `tight` and returns, in units of each wrench's tolerance, the least slack
-    /// (at most 0) and the least `|s|` beyond it (how close the decision came for the
-    /// wrenches left out). Wrench `k`'s tolerance is `max(tol, rel |w_k|)`: rounding in
-    /// `1 − w_k·u` is relative to `|w_k||u|`, which is large for a long wrench (a contact
-    /// with a far larger force bound than the others) when `u` is nearly orthogonal to it.
+    /// After a step `t`, slacks `s_k − t r_k`: pushes the `k` within their tolerance `τ_k`
+    /// of zero onto `tight` and returns `min_k (s_k + VIOLATION τ_k)` (negative when a
+    /// constraint is violated by more than [`VIOLATION`] tolerances) and, over the wrenches
+    /// left out, `min_k (|s_k| − NEAR τ_k)` (at most 0 when the decision came within
+    /// [`NEAR`] tolerances). Wrench `k`'s tolerance is `τ_k = max(tol, rel |w_k|)`:
+    /// rounding in `1 − w_k·u` is relative to `|w_k||u|`, which is large for a long wrench
+    /// (a contact with a far larger force bound than the others) when `u` is nearly
+    /// orthogonal to it.
     #[allow(clippy::too_many_arguments)]
     pub(super) fn tight(
         &self,
@@ -54,9 +59,18 @@ impl Columns {
         rel: f64,
         tight: &mut Vec<u32>,
     ) -> (f64, f64) {
+        if rel * self.longest <= tol {
+            // Every tolerance is the absolute one.
+            return tight_abs(slack, rate, t, tol, tight);
+        }
         tight_scan(slack, rate, t, tol, norms, rel, tight)
     }
 }
+
+/// Tolerances by which a slack may be negative before a vertex counts as infeasible.
+pub(super) const VIOLATION: f64 = 1e3;
+/// Tolerances within which a wrench left out makes an incidence set ambiguous.
+pub(super) const NEAR: f64 = 100.0;
 
 #[inline(always)]
 fn dots_portable(c: &[Vec<f64>; 6], v: &Vec6, out: &mut [f64]) {
@@ -133,21 +147,20 @@ fn tight_portable(
     let (rate, norms) = (&rate[..n], &norms[..n]);
     if n < 64 {
         // Few wrenches: one plain pass.
-        let (mut worst, mut near) = (0.0f64, f64::INFINITY);
+        let (mut worst, mut near) = (f64::INFINITY, f64::INFINITY);
         for k in 0..n {
             let s = slack[k] - t * rate[k];
             let tk = tol.max(rel * norms[k]);
-            let q = s / tk;
-            worst = if q < worst { q } else { worst };
+            worst = worst.min(s + VIOLATION * tk);
             if s.abs() <= tk {
                 tight.push(k as u32);
             } else {
-                near = near.min(q.abs());
+                near = near.min(s.abs() - NEAR * tk);
             }
         }
         return (worst, near);
     }
-    let mut lanes = [0.0f64; 8];
+    let mut lanes = [f64::INFINITY; 8];
     let mut near8 = [f64::INFINITY; 8];
     let mut k0 = 0;
     for ((s8, r8), n8) in slack
@@ -159,10 +172,14 @@ fn tight_portable(
         for i in 0..8 {
             let s = s8[i] - t * r8[i];
             let tk = tol.max(rel * n8[i]);
-            let q = s / tk;
-            lanes[i] = if q < lanes[i] { q } else { lanes[i] };
+            let v = s + VIOLATION * tk;
+            lanes[i] = if v < lanes[i] { v } else { lanes[i] };
             let inside = s.abs() <= tk;
-            let a = if inside { f64::INFINITY } else { q.abs() };
+            let a = if inside {
+                f64::INFINITY
+            } else {
+                s.abs() - NEAR * tk
+            };
             near8[i] = if a < near8[i] { a } else { near8[i] };
             any |= inside;
         }
@@ -178,18 +195,84 @@ fn tight_portable(
     for k in k0..n {
         let s = slack[k] - t * rate[k];
         let tk = tol.max(rel * norms[k]);
-        let q = s / tk;
-        lanes[0] = if q < lanes[0] { q } else { lanes[0] };
+        lanes[0] = lanes[0].min(s + VIOLATION * tk);
         if s.abs() <= tk {
             tight.push(k as u32);
         } else {
-            near8[0] = near8[0].min(q.abs());
+            near8[0] = near8[0].min(s.abs() - NEAR * tk);
         }
     }
     (
-        lanes.iter().copied().fold(0.0, f64::min),
+        lanes.iter().copied().fold(f64::INFINITY, f64::min),
         near8.iter().copied().fold(f64::INFINITY, f64::min),
     )
+}
+
+/// [`tight_portable`] when every tolerance is `tol`: the least slack and the least `|s|`
+/// left out, as there, from one pass with no per-wrench tolerance.
+#[inline(always)]
+fn tight_abs_portable(
+    slack: &[f64],
+    rate: &[f64],
+    t: f64,
+    tol: f64,
+    tight: &mut Vec<u32>,
+) -> (f64, f64) {
+    let rate = &rate[..slack.len()];
+    let (worst, near) = if slack.len() < 64 {
+        let (mut worst, mut near) = (f64::INFINITY, f64::INFINITY);
+        for (k, (&s, &r)) in slack.iter().zip(rate).enumerate() {
+            let s = s - t * r;
+            worst = if s < worst { s } else { worst };
+            if s.abs() <= tol {
+                tight.push(k as u32);
+            } else {
+                near = near.min(s.abs());
+            }
+        }
+        (worst, near)
+    } else {
+        let mut lanes = [f64::INFINITY; 8];
+        let mut near8 = [f64::INFINITY; 8];
+        let mut k0 = 0;
+        for (s8, r8) in slack.chunks_exact(8).zip(rate.chunks_exact(8)) {
+            let mut any = false;
+            for i in 0..8 {
+                let s = s8[i] - t * r8[i];
+                lanes[i] = if s < lanes[i] { s } else { lanes[i] };
+                let inside = s.abs() <= tol;
+                let a = if inside { f64::INFINITY } else { s.abs() };
+                near8[i] = if a < near8[i] { a } else { near8[i] };
+                any |= inside;
+            }
+            if any {
+                for i in 0..8 {
+                    if (s8[i] - t * r8[i]).abs() <= tol {
+                        tight.push((k0 + i) as u32);
+                    }
+                }
+            }
+            k0 += 8;
+        }
+        for k in k0..slack.len() {
+            let s = slack[k] - t * rate[k];
+            lanes[0] = lanes[0].min(s);
+            if s.abs() <= tol {
+                tight.push(k as u32);
+            } else {
+                near8[0] = near8[0].min(s.abs());
+            }
+        }
+        (
+            lanes.iter().copied().fold(f64::INFINITY, f64::min),
+            near8.iter().copied().fold(f64::INFINITY, f64::min),
+        )
+    };
+    (worst + VIOLATION * tol, near - NEAR * tol)
+}
+
+wide! {
+    tight_abs / tight_abs_avx2 => tight_abs_portable(slack: &[f64], rate: &[f64], t: f64, tol: f64, tight: &mut Vec<u32>) -> (f64, f64)
 }
 
 wide! {
@@ -279,9 +362,14 @@ mod tests {
         assert_eq!(min_step_portable(&rate, &slack, &weight, 1e-10), (t, at));
         let (mut a, mut b) = (Vec::new(), Vec::new());
         let norms: Vec<f64> = w.iter().map(crate::linalg::norm6).collect();
-        let wide = cols.tight(&slack, &rate, t, 1e-9, &norms, 1e-12, &mut a);
+        // Relative tolerances below the absolute one: the scan without them agrees.
+        let (mut c, mut d) = (Vec::new(), Vec::new());
+        let abs = tight_abs_portable(&slack, &rate, t, 1e-9, &mut c);
+        assert_eq!(tight_portable(&slack, &rate, t, 1e-9, &norms, 1e-12, &mut d), abs);
+        assert_eq!(c, d);
+        let wide = cols.tight(&slack, &rate, t, 1e-9, &norms, 1e-6, &mut a);
         assert_eq!(
-            tight_portable(&slack, &rate, t, 1e-9, &norms, 1e-12, &mut b),
+            tight_portable(&slack, &rate, t, 1e-9, &norms, 1e-6, &mut b),
             wide
         );
         assert_eq!(a, b);

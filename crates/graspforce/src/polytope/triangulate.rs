@@ -39,7 +39,7 @@ pub(super) struct FacetTriangulation {
     index: FxHashMap<[u32; 6], u32>,
     /// The incident wrenches outside the current basis: index, coordinates `α` and the
     /// tolerance below which each coordinate counts as zero.
-    others: Vec<(u32, Vec6, Vec6)>,
+    others: Vec<(u32, Vec6, f64)>,
     ridge: Vec<u32>,
 }
 
@@ -49,6 +49,8 @@ impl FacetTriangulation {
     /// `zero_tol` decides when a coordinate `α` is zero; `pivot_tol` when a basis matrix
     /// is singular.
     ///
+    /// `norms` holds `|w_k|`.
+    ///
     /// `entry`, a basis of the facet already factored (the one that reached it), starts
     /// the split when it belongs to the triangulation.
     pub(super) fn split(
@@ -56,6 +58,7 @@ impl FacetTriangulation {
         points: &[u32],
         entry: Option<&Factored>,
         w: &[Vec6],
+        norms: &[f64],
         zero_tol: f64,
         pivot_tol: f64,
     ) -> Result<(), String> {
@@ -64,9 +67,10 @@ impl FacetTriangulation {
         self.index.clear();
         let usable = entry.filter(|e| {
             self.others.clear();
+            let rows = largest_row(&e.inverse);
             for &k in points {
                 if !e.members.contains(&k) {
-                    let (a, tol) = coordinates(&e.inverse, &w[k as usize], zero_tol);
+                    let (a, tol) = coordinates(&e.inverse, rows, &w[k as usize], norms[k as usize], zero_tol);
                     self.others.push((k, a, tol));
                 }
             }
@@ -89,9 +93,16 @@ impl FacetTriangulation {
             let current = self.bases[next].basis;
             let members = current.members;
             self.others.clear();
+            let rows = largest_row(&current.inverse);
             for &k in points {
                 if !members.contains(&k) {
-                    let (a, tol) = coordinates(&current.inverse, &w[k as usize], zero_tol);
+                    let (a, tol) = coordinates(
+                        &current.inverse,
+                        rows,
+                        &w[k as usize],
+                        norms[k as usize],
+                        zero_tol,
+                    );
                     self.others.push((k, a, tol));
                 }
             }
@@ -103,7 +114,7 @@ impl FacetTriangulation {
             for (slot, nb) in neighbour.iter_mut().enumerate() {
                 let mut entering: Option<usize> = None;
                 for (i, (k, a, tol)) in self.others.iter().enumerate() {
-                    if a[slot] < -tol[slot] {
+                    if a[slot] < -tol {
                         let better = match entering {
                             None => true,
                             Some(e) => {
@@ -129,7 +140,7 @@ impl FacetTriangulation {
                         self.ridge.extend(
                             self.others
                                 .iter()
-                                .filter(|(_, a, tol)| a[slot].abs() <= tol[slot])
+                                .filter(|(_, a, tol)| a[slot].abs() <= *tol)
                                 .map(|(k, _, _)| *k),
                         );
                         self.ridge.sort_unstable();
@@ -204,17 +215,26 @@ fn greedy_basis(points: &[u32], w: &[Vec6], tol: f64) -> Option<[u32; 6]> {
 }
 
 /// The coordinates `α = M_B^{-1} w` of an incident wrench in a basis (eq. 10 restricted
-/// to the facet), and for each the tolerance under which it counts as zero: `zero_tol`
-/// times the size of the terms it sums (at least 1), so that the test is relative to the
-/// magnitudes involved — a wrench 1e6 times longer than the basis's members, from a
-/// contact with a larger force bound, has coordinates and rounding 1e6 times larger.
-fn coordinates(inverse: &crate::linalg::Mat6, w: &Vec6, zero_tol: f64) -> (Vec6, Vec6) {
-    let a = mat_vec6(inverse, w);
-    let tol = std::array::from_fn(|i| {
-        let size: f64 = inverse[i].iter().zip(w).map(|(x, y)| (x * y).abs()).sum();
-        zero_tol * size.max(1.0)
-    });
-    (a, tol)
+/// to the facet), and the tolerance under which one counts as zero: `zero_tol` times a
+/// bound `max_i |row_i| |w|` on the size of the terms each sums (at least 1), so that the
+/// test is relative to the magnitudes involved — a wrench 1e6 times longer than the
+/// basis's members, from a contact with a larger force bound, has coordinates and
+/// rounding 1e6 times larger. `row` is the largest row norm of `inverse`, `wn` is `|w|`.
+#[inline]
+fn coordinates(
+    inverse: &crate::linalg::Mat6,
+    row: f64,
+    w: &Vec6,
+    wn: f64,
+    zero_tol: f64,
+) -> (Vec6, f64) {
+
+    (mat_vec6(inverse, w), zero_tol * (row * wn).max(1.0))
+}
+
+/// The largest norm of a row of `m`.
+fn largest_row(m: &crate::linalg::Mat6) -> f64 {
+    m.iter().map(|r| dot6(r, r)).fold(0.0, f64::max).sqrt()
 }
 
 /// Lexicographic ratio test between two entering candidates `k` and `l` for leaving slot
@@ -263,14 +283,13 @@ fn lex_less(
 
 /// Lexicographic feasibility of a basis for the incident wrenches outside it: for each,
 /// the first nonzero term of its perturbed slack `ε^k − Σ_i α_ki ε^{b_i}` is positive.
-fn lex_feasible(members: &[u32; 6], others: &[(u32, Vec6, Vec6)]) -> bool {
+fn lex_feasible(members: &[u32; 6], others: &[(u32, Vec6, f64)]) -> bool {
     others.iter().all(|(k, a, tol)| {
         let first = members
             .iter()
             .zip(a)
-            .zip(tol)
-            .filter(|&((_, x), t)| x.abs() > *t)
-            .map(|((&m, &x), _)| (m, x))
+            .filter(|&(_, x)| x.abs() > *tol)
+            .map(|(&m, &x)| (m, x))
             .min_by_key(|&(m, _)| m);
         match first {
             Some((m, x)) if m < *k => x < 0.0,

@@ -20,12 +20,6 @@ use crate::csr::Csr;
 use crate::linalg::{Mat6, Vec6, invert6, mat_t_vec6, mat_vec6, norm6};
 use rustc_hash::FxHashMap;
 
-/// A wrench whose updated slack lies within this many incidence tolerances of zero, but
-/// outside one, makes the incidence set of a new vertex worth recomputing from the
-/// vertex itself: the rounding of a slack update can reach several tolerances on grasps
-/// with nearly frictionless contacts.
-const AMBIGUOUS: f64 = 100.0;
-
 /// The incidence tolerance relative to `|w_k||u|` (where it exceeds the absolute one):
 /// about 1e3 times the rounding of the inner product `w_k·u` in the slack `1 − w_k·u`.
 const RELATIVE: f64 = 1e-13;
@@ -162,7 +156,9 @@ struct Wrap<'a> {
     rate: Vec<f64>,
     /// K ones: the slacks `1 − w_k·u` are `tight(ones, w·u, 1)`.
     ones: Vec<f64>,
-    /// The last tight scan left out a wrench within [`AMBIGUOUS`] tolerances of tight.
+    /// `|u|` of the vertex being processed.
+    reach: f64,
+    /// The last tight scan left out a wrench within [`NEAR`](super::scan::NEAR) tolerances of tight.
     ambiguous: bool,
     scratch: Vec<u32>,
     /// The basis a ratio test pivots to.
@@ -199,6 +195,7 @@ impl<'a> Wrap<'a> {
             slack: vec![0.0; w.len()],
             rate: vec![0.0; w.len()],
             ones: vec![1.0; w.len()],
+            reach: 0.0,
             ambiguous: false,
             scratch: Vec::new(),
             next: Factored {
@@ -220,7 +217,7 @@ impl<'a> Wrap<'a> {
         }
         self.rate.fill(0.0);
         let (_, worst) = self.tight_after(0.0, 0, norm6(&u));
-        if worst < -1e3 {
+        if worst < 0.0 {
             return Err(BuildError::Numerical(
                 "the first vertex is infeasible".into(),
             ));
@@ -299,6 +296,7 @@ impl<'a> Wrap<'a> {
                 self.weight[k as usize] = 0.0;
             }
             let u = self.vertices[f];
+            self.reach = norm6(&u);
             self.columns.dots(&u, &mut self.slack);
             for s in self.slack.iter_mut() {
                 *s = 1.0 - *s;
@@ -326,6 +324,7 @@ impl<'a> Wrap<'a> {
                     &points,
                     entry.as_ref(),
                     self.w,
+                    &self.norms,
                     self.tol.zero,
                     self.tol.pivot,
                 )
@@ -482,16 +481,12 @@ impl<'a> Wrap<'a> {
         }
         // The neighbour's incidence set, and the wrench that enters its first basis: the
         // newly tight one with the largest rate (the best-conditioned pivot).
-        let u_next = {
-            let u = &self.vertices[f];
-            std::array::from_fn(|i| u[i] - t * row[i])
-        };
-        let (k, worst) = self.tight_after(t, stamp, norm6(&u_next));
-        if worst < -1e3 {
-            return Err(BuildError::Numerical(format!(
-                "a vertex violates a constraint by {:e} tolerances",
-                -worst
-            ))
+        // |u − t row| <= |u| + t |row|, a bound on the reach of the point reached.
+        let (k, worst) = self.tight_after(t, stamp, self.reach + t * rn);
+        if worst < 0.0 {
+            return Err(BuildError::Numerical(
+                "a vertex violates a constraint by more than a thousand tolerances".into(),
+            )
             .into());
         }
         let Some(k) = k else {
@@ -521,7 +516,7 @@ impl<'a> Wrap<'a> {
         // The slack update s_k − t r_k carries the rounding of a whole step, which
         // near-coincident wrenches (narrow cones) and ill-conditioned bases (grasps near
         // the edge of force closure) bring up to the tolerance. When a wrench left out
-        // came within AMBIGUOUS tolerances of it, or a member of the basis was left out
+        // came within NEAR tolerances of it, or a member of the basis was left out
         // (members are tight at their basis's vertex by construction), the incidence set
         // is taken from the vertex's own slacks instead.
         let mut u = self.next.vertex();
@@ -588,7 +583,7 @@ impl<'a> Wrap<'a> {
             .map(|&k| k as usize)
             .filter(|&k| self.stamp[k] != stamp)
             .max_by(|&a, &b| self.rate[a].total_cmp(&self.rate[b]));
-        self.ambiguous = near <= AMBIGUOUS;
+        self.ambiguous = near <= 0.0;
         (entering, worst)
     }
 
@@ -599,12 +594,15 @@ impl<'a> Wrap<'a> {
         let before = self.edges.len();
         self.edges.retain(|&(a, b)| a != b);
         self.inconsistent += before - self.edges.len();
-        // And an edge found from both sides (ridges whose incidence sets disagreed) once.
-        for e in &mut self.edges {
-            *e = (e.0.min(e.1), e.0.max(e.1));
+        if self.inconsistent > 0 {
+            // And an edge found from both sides (ridges whose incidence sets disagreed)
+            // once; a consistent build wraps each ridge once.
+            for e in &mut self.edges {
+                *e = (e.0.min(e.1), e.0.max(e.1));
+            }
+            self.edges.sort_unstable();
+            self.edges.dedup();
         }
-        self.edges.sort_unstable();
-        self.edges.dedup();
         let mut degree = vec![0u32; l + 1];
         for &(a, b) in &self.edges {
             degree[a as usize + 1] += 1;
