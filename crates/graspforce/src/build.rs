@@ -22,12 +22,7 @@ const STRICT: f64 = 1e-10;
 /// cone of the wrenches, and so force closure, does not depend on force bounds.
 pub(crate) fn whitening_weights(grasp: &Grasp, pw: &crate::grasp::PrimitiveWrenches) -> Vec<f64> {
     let m = grasp.len().max(1) as f64;
-    let log_mean = grasp
-        .contacts
-        .iter()
-        .map(|c| c.max_force.ln())
-        .sum::<f64>()
-        / m;
+    let log_mean = grasp.contacts.iter().map(|c| c.max_force.ln()).sum::<f64>() / m;
     pw.contact
         .iter()
         .map(|&c| (log_mean - grasp.contacts[c as usize].max_force.ln()).exp())
@@ -90,6 +85,7 @@ impl ForceTable {
             &weight,
             &options.tolerances,
             &limits,
+            screened.delicate,
             progress,
         )
         .map_err(|e| match e {
@@ -111,11 +107,11 @@ impl ForceTable {
         }
         // A delicate grasp's table is checked before it is returned: consistent, and every
         // vertex feasible to 1e-10, so that sigma is within 1e-10 of the optimum (eq. 14).
-        if screened.delicate
-            && (polytope.validate(&wrenches.wrench).is_err()
-                || !(polytope.worst_violation(&screened.wrenches) <= STRICT))
-        {
-            return Err(refuse());
+        if screened.delicate {
+            let worst = polytope.worst_violation(&screened.wrenches);
+            if polytope.validate(&wrenches.wrench).is_err() || worst.is_nan() || worst > STRICT {
+                return Err(refuse());
+            }
         }
         let maps = force_maps(grasp.len(), &wrenches, &polytope).map_err(|e| match e {
             Error::Numerical(_) => refuse(),

@@ -5,9 +5,9 @@
 //! equilibrium (eq. 4) to 1e-9 of the forces, and the polytope valid — or be refused with
 //! [`Error::Degenerate`], whose message names contacts. Any other error fails the test.
 //!
-//! The default test runs a lighter sample of every family; `--ignored` runs all of them.
-//! With `--nocapture` both print how many grasps of each family built and how many were
-//! refused.
+//! With `--nocapture` it prints how many grasps of each family built and how many were
+//! refused (`NEAR_DEGENERATE_VERBOSE=1` adds one line per grasp). `families(false)` is a
+//! lighter sample of the same families, for quick experiments.
 
 mod common;
 
@@ -21,6 +21,8 @@ use std::collections::BTreeMap;
 enum Outcome {
     Built,
     Refused,
+    /// Not force-closure, by the LP too (or within round-off of its boundary).
+    NotClosure,
 }
 
 /// Builds `spec` and checks the table against the LP on `wrenches` random external
@@ -47,7 +49,7 @@ fn check(name: &str, spec: &GraspSpec, wrenches: usize, seed: u64) -> Outcome {
                 "{name}: called not force-closure, but the LP balances every ±e_i at \
                  cost at most {cost:?}: {e}"
             );
-            return Outcome::Refused;
+            return Outcome::NotClosure;
         }
         Err(e) => panic!("{name}: an error other than a diagnosed refusal: {e}"),
     };
@@ -56,7 +58,11 @@ fn check(name: &str, spec: &GraspSpec, wrenches: usize, seed: u64) -> Outcome {
         panic!("{name}: the table built but is not valid: {e}");
     }
     let mut rng = StdRng::seed_from_u64(seed);
-    let f = spec.contacts.iter().map(|c| c.max_force).fold(0.0, f64::max);
+    let f = spec
+        .contacts
+        .iter()
+        .map(|c| c.max_force)
+        .fold(0.0, f64::max);
     let scale = oracle_scale(spec);
     let mut solver = Solver::new(&table);
     let mut sol = Solution::new(&table);
@@ -74,9 +80,15 @@ fn check(name: &str, spec: &GraspSpec, wrenches: usize, seed: u64) -> Outcome {
             rel(sol.sigma, want)
         );
         let v = worst_cone_violation(spec, &sol);
-        assert!(v <= 1e-9, "{name}: a force leaves its cone by {v:e} of the forces");
+        assert!(
+            v <= 1e-9,
+            "{name}: a force leaves its cone by {v:e} of the forces"
+        );
         let r = backward_residual(spec, &sol, &w_ext, &scale);
-        assert!(r <= 1e-9, "{name}: equilibrium residual {r:e} of the forces");
+        assert!(
+            r <= 1e-9,
+            "{name}: equilibrium residual {r:e} of the forces"
+        );
     }
     assert!(
         undecided * 4 <= wrenches,
@@ -173,7 +185,8 @@ fn families(full: bool) -> Vec<(&'static str, Vec<(String, GraspSpec)>)> {
             random_grasp(&mut rng, m, 8)
         })
         .collect();
-    let mut bases: Vec<(String, GraspSpec)> = vec![("a".into(), a.clone()), ("b".into(), b.clone())];
+    let mut bases: Vec<(String, GraspSpec)> =
+        vec![("a".into(), a.clone()), ("b".into(), b.clone())];
     for (i, r) in randoms.iter().enumerate() {
         bases.push((format!("random {i}"), r.clone()));
     }
@@ -224,7 +237,10 @@ fn families(full: bool) -> Vec<(&'static str, Vec<(String, GraspSpec)>)> {
                     extra.normal[2] -= 0.7 * d;
                 }
                 s.contacts.push(extra);
-                dup.push((format!("{gname}, contact {} copied, {how} moved by {d:e}", c + 1), s));
+                dup.push((
+                    format!("{gname}, contact {} copied, {how} moved by {d:e}", c + 1),
+                    s,
+                ));
             }
         }
     }
@@ -233,13 +249,22 @@ fn families(full: bool) -> Vec<(&'static str, Vec<(String, GraspSpec)>)> {
     // One contact's force bound far from the others'.
     let mut ratio = Vec::new();
     for (gi, (gname, g)) in bases.iter().enumerate() {
-        for e in every((3..=9).collect::<Vec<i32>>().iter().map(|&e| e as f64).collect()) {
+        for e in every(
+            (3..=9)
+                .collect::<Vec<i32>>()
+                .iter()
+                .map(|&e| e as f64)
+                .collect(),
+        ) {
             for up in [true, false] {
                 let mut s = g.clone();
                 let c = (gi + e as usize) % s.contacts.len();
                 let k = 10f64.powf(if up { e } else { -e });
                 s.contacts[c].max_force *= k;
-                ratio.push((format!("{gname}, contact {} max_force times {k:e}", c + 1), s));
+                ratio.push((
+                    format!("{gname}, contact {} max_force times {k:e}", c + 1),
+                    s,
+                ));
             }
         }
     }
@@ -285,7 +310,7 @@ fn families(full: bool) -> Vec<(&'static str, Vec<(String, GraspSpec)>)> {
 }
 
 fn run(full: bool, minimum: usize) {
-    let mut counts: BTreeMap<&str, (usize, usize)> = BTreeMap::new();
+    let mut counts: BTreeMap<&str, (usize, usize, usize)> = BTreeMap::new();
     let mut total = 0;
     let mut failures: Vec<String> = Vec::new();
     let verbose = std::env::var_os("NEAR_DEGENERATE_VERBOSE").is_some();
@@ -309,11 +334,12 @@ fn run(full: bool, minimum: usize) {
             match outcome {
                 Outcome::Built => e.0 += 1,
                 Outcome::Refused => e.1 += 1,
+                Outcome::NotClosure => e.2 += 1,
             }
             if verbose {
                 let what = match outcome {
                     Outcome::Built => "built".to_owned(),
-                    Outcome::Refused => {
+                    Outcome::Refused | Outcome::NotClosure => {
                         let g = Grasp::from_spec(spec, name).unwrap();
                         format!("refused: {}", ForceTable::build(&g).unwrap_err())
                     }
@@ -322,14 +348,18 @@ fn run(full: bool, minimum: usize) {
             }
         }
     }
-    println!("{:<34} {:>6} {:>8}", "family", "built", "refused");
-    for (family, (b, r)) in &counts {
-        println!("{family:<34} {b:>6} {r:>8}");
+    println!(
+        "{:<34} {:>6} {:>8} {:>18}",
+        "family", "built", "refused", "not force-closure"
+    );
+    for (family, (b, r, n)) in &counts {
+        println!("{family:<34} {b:>6} {r:>8} {n:>18}");
     }
     let built: usize = counts.values().map(|c| c.0).sum();
     let refused: usize = counts.values().map(|c| c.1).sum();
+    let open: usize = counts.values().map(|c| c.2).sum();
     println!(
-        "{:<34} {built:>6} {refused:>8}  ({} failed)",
+        "{:<34} {built:>6} {refused:>8} {open:>18}  ({} failed)",
         "all",
         failures.len()
     );
@@ -344,11 +374,6 @@ fn run(full: bool, minimum: usize) {
 
 #[test]
 fn near_degenerate_grasps_build_exactly_or_are_refused_by_name() {
-    run(false, 100);
-}
-
-#[test]
-#[ignore = "the full sweep; run with --ignored"]
-fn all_near_degenerate_grasps_build_exactly_or_are_refused_by_name() {
+    // 714 grasps, about 5 s in the test profile.
     run(true, 200);
 }

@@ -52,8 +52,8 @@ pub(super) struct Screen {
 /// One near-degenerate feature of a grasp.
 #[derive(Clone, Debug)]
 pub(super) enum Feature {
-    /// A thin friction cone: contact, friction, thinness.
-    Thin(usize, f64),
+    /// A thin friction cone, of this contact.
+    Thin(usize),
     /// Two contacts with close wrenches, and their relative distance.
     Close(usize, usize, f64),
     /// A contact whose force bound is far from the others' (ratio to the median).
@@ -101,7 +101,7 @@ pub(super) fn screen(grasp: &Grasp, pw: &PrimitiveWrenches) -> Result<Screen, Er
         } else if t < THIN {
             thin.push(i);
         } else if t < DELICATE_THIN {
-            features.push(Feature::Thin(i, t));
+            features.push(Feature::Thin(i));
         }
     }
     if !thin.is_empty() {
@@ -128,7 +128,16 @@ pub(super) fn screen(grasp: &Grasp, pw: &PrimitiveWrenches) -> Result<Screen, Er
     // units and at any size.
     let scaled: Vec<Vec6> = wrenches
         .iter()
-        .map(|w| [w[0], w[1], w[2], w[3] * inv_length, w[4] * inv_length, w[5] * inv_length])
+        .map(|w| {
+            [
+                w[0],
+                w[1],
+                w[2],
+                w[3] * inv_length,
+                w[4] * inv_length,
+                w[5] * inv_length,
+            ]
+        })
         .collect();
     let norms: Vec<f64> = scaled.iter().map(norm6).collect();
     let mut closest: Vec<(usize, usize, f64)> = Vec::new();
@@ -208,7 +217,7 @@ pub(super) fn diagnose(grasp: &Grasp, features: &[Feature], snapped: &[usize]) -
     let mut reasons: Vec<String> = Vec::new();
     for f in features {
         match *f {
-            Feature::Thin(i, _) => {
+            Feature::Thin(i) => {
                 contacts.push(i + 1);
                 reasons.push(format!(
                     "contact {} has a thin friction cone (friction {:e})",

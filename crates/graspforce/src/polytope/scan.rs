@@ -365,7 +365,10 @@ mod tests {
         // Relative tolerances below the absolute one: the scan without them agrees.
         let (mut c, mut d) = (Vec::new(), Vec::new());
         let abs = tight_abs_portable(&slack, &rate, t, 1e-9, &mut c);
-        assert_eq!(tight_portable(&slack, &rate, t, 1e-9, &norms, 1e-12, &mut d), abs);
+        assert_eq!(
+            tight_portable(&slack, &rate, t, 1e-9, &norms, 1e-12, &mut d),
+            abs
+        );
         assert_eq!(c, d);
         let wide = cols.tight(&slack, &rate, t, 1e-9, &norms, 1e-6, &mut a);
         assert_eq!(

@@ -49,7 +49,8 @@ impl FacetTriangulation {
     /// `zero_tol` decides when a coordinate `α` is zero; `pivot_tol` when a basis matrix
     /// is singular.
     ///
-    /// `norms` holds `|w_k|`.
+    /// `norms` holds `|w_k|`. When `careful`, a basis found not lexicographically
+    /// feasible (which near-degenerate grasps can bring about) is an error.
     ///
     /// `entry`, a basis of the facet already factored (the one that reached it), starts
     /// the split when it belongs to the triangulation.
@@ -61,6 +62,7 @@ impl FacetTriangulation {
         norms: &[f64],
         zero_tol: f64,
         pivot_tol: f64,
+        careful: bool,
     ) -> Result<(), String> {
         self.bases.clear();
         self.boundary.clear();
@@ -70,7 +72,13 @@ impl FacetTriangulation {
             let rows = largest_row(&e.inverse);
             for &k in points {
                 if !e.members.contains(&k) {
-                    let (a, tol) = coordinates(&e.inverse, rows, &w[k as usize], norms[k as usize], zero_tol);
+                    let (a, tol) = coordinates(
+                        &e.inverse,
+                        rows,
+                        &w[k as usize],
+                        norms[k as usize],
+                        zero_tol,
+                    );
                     self.others.push((k, a, tol));
                 }
             }
@@ -106,10 +114,18 @@ impl FacetTriangulation {
                     self.others.push((k, a, tol));
                 }
             }
-            debug_assert!(
-                lex_feasible(&members, &self.others),
-                "basis {members:?} is not lexicographically feasible"
-            );
+            if careful {
+                if !lex_feasible(&members, &self.others) {
+                    return Err(format!(
+                        "basis {members:?} is not lexicographically feasible"
+                    ));
+                }
+            } else {
+                debug_assert!(
+                    lex_feasible(&members, &self.others),
+                    "basis {members:?} is not lexicographically feasible"
+                );
+            }
             let mut neighbour = [BOUNDARY; 6];
             for (slot, nb) in neighbour.iter_mut().enumerate() {
                 let mut entering: Option<usize> = None;
@@ -228,7 +244,6 @@ fn coordinates(
     wn: f64,
     zero_tol: f64,
 ) -> (Vec6, f64) {
-
     (mat_vec6(inverse, w), zero_tol * (row * wn).max(1.0))
 }
 

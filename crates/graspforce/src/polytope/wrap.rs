@@ -32,7 +32,7 @@ pub(crate) fn build(
     tol: &Tolerances,
     limits: &Limits,
 ) -> Result<Polytope, BuildError> {
-    build_with_progress(wrenches, weight, tol, limits, &mut |_| {})
+    build_with_progress(wrenches, weight, tol, limits, false, &mut |_| {})
 }
 
 /// [`build`], reporting progress about every thousand vertices.
@@ -40,12 +40,14 @@ pub(crate) fn build(
 /// The whitening `Φ` and the rank test are computed on the wrenches `weight[k] w_k`
 /// (the contact's `1 / f_i^U`): positive scaling of the wrenches changes neither the rank
 /// nor the cone they span, so neither force closure (the origin inside conv{w_k}) nor the
-/// choice of `Φ` depends on force bounds of very different sizes.
+/// choice of `Φ` depends on force bounds of very different sizes. `careful` adds checks
+/// of the triangulation's invariants, for near-degenerate grasps.
 pub(crate) fn build_with_progress(
     wrenches: &[Vec6],
     weight: &[f64],
     tol: &Tolerances,
     limits: &Limits,
+    careful: bool,
     progress: &mut dyn FnMut(Progress),
 ) -> Result<Polytope, BuildError> {
     let scaled: Vec<Vec6> = wrenches
@@ -98,6 +100,7 @@ pub(crate) fn build_with_progress(
         Start::Recession(d) => return Err(unbounded(d)),
     };
     let mut wrap = Wrap::new(&internal, *tol, *limits);
+    wrap.careful = careful;
     let entry = Factored::direct(first, &internal, tol.pivot)
         .ok_or_else(|| BuildError::Numerical("the first vertex is singular".into()))?;
     wrap.first_facet(entry).map_err(fix)?;
@@ -158,6 +161,8 @@ struct Wrap<'a> {
     ones: Vec<f64>,
     /// `|u|` of the vertex being processed.
     reach: f64,
+    /// Check the triangulation's invariants.
+    careful: bool,
     /// The last tight scan left out a wrench within [`NEAR`](super::scan::NEAR) tolerances of tight.
     ambiguous: bool,
     scratch: Vec<u32>,
@@ -196,6 +201,7 @@ impl<'a> Wrap<'a> {
             rate: vec![0.0; w.len()],
             ones: vec![1.0; w.len()],
             reach: 0.0,
+            careful: false,
             ambiguous: false,
             scratch: Vec::new(),
             next: Factored {
@@ -327,6 +333,7 @@ impl<'a> Wrap<'a> {
                     &self.norms,
                     self.tol.zero,
                     self.tol.pivot,
+                    self.careful,
                 )
                 .map_err(BuildError::Numerical)?;
                 for lb in &tri.bases {
