@@ -54,6 +54,7 @@ impl FacetTriangulation {
     ///
     /// `entry`, a basis of the facet already factored (the one that reached it), starts
     /// the split when it belongs to the triangulation.
+    #[allow(clippy::too_many_arguments)]
     pub(super) fn split(
         &mut self,
         points: &[u32],
