@@ -97,7 +97,7 @@ impl ForceTable {
                 // of a cone's axis) coincide: within round-off of the boundary.
                 refuse()
             }
-            e => build_error(e, grasp, options),
+            e => build_error(e, grasp, &wrenches, options),
         })?;
         if !screened.snapped.is_empty() {
             // The hull is that of the snapped wrenches; the whitened copies (for the force
@@ -166,7 +166,12 @@ fn seeds(t: &ForceTable) -> Vec<Seed> {
 }
 
 /// The library error for a failed polytope build.
-fn build_error(e: BuildError, grasp: &Grasp, options: &BuildOptions) -> Error {
+fn build_error(
+    e: BuildError,
+    grasp: &Grasp,
+    pw: &crate::grasp::PrimitiveWrenches,
+    options: &BuildOptions,
+) -> Error {
     match e {
         BuildError::RankDeficient { direction } => Error::NotForceClosure {
             reason: "the primitive wrenches do not span the six dimensions of wrench space"
@@ -179,13 +184,29 @@ fn build_error(e: BuildError, grasp: &Grasp, options: &BuildOptions) -> Error {
                 .to_owned(),
             unresisted: Some(unresisted),
         },
-        BuildError::NearBoundary { margin, unresisted } => Error::NotForceClosure {
-            reason: format!(
-                "the origin lies within {margin:.1e} of the boundary of the convex hull of the \
-                 primitive wrenches (in whitened units), too close to balance wrenches reliably"
-            ),
-            unresisted: Some(unresisted),
-        },
+        BuildError::NearBoundary {
+            margin,
+            unresisted,
+            incident,
+        } => {
+            let mut contacts: Vec<usize> = incident
+                .iter()
+                .map(|&k| pw.contact[k as usize] as usize + 1)
+                .collect();
+            contacts.sort_unstable();
+            contacts.dedup();
+            let names: Vec<String> = contacts.iter().map(|c| c.to_string()).collect();
+            Error::NotForceClosure {
+                reason: format!(
+                    "the origin lies within {margin:.1e} of the boundary of the convex hull of \
+                     the primitive wrenches (in whitened units), at a facet of the wrenches of \
+                     contacts {}: within round-off of losing force closure, too close to \
+                     balance wrenches reliably; raise their friction or move them",
+                    names.join(", ")
+                ),
+                unresisted: Some(unresisted),
+            }
+        }
         BuildError::TooManyVertices(n) => Error::BudgetReached {
             vertices: n,
             budget: options.max_bytes,

@@ -105,10 +105,11 @@ pub(super) fn screen(grasp: &Grasp, pw: &PrimitiveWrenches) -> Result<Screen, Er
         }
     }
     if !thin.is_empty() {
-        let frictions: Vec<String> = thin
+        let mut frictions: Vec<String> = thin
             .iter()
             .map(|&i| format!("{:e}", grasp.contacts[i].friction))
             .collect();
+        frictions.dedup();
         return Err(Error::Degenerate {
             contacts: thin.iter().map(|i| i + 1).collect(),
             reason: format!(
@@ -215,6 +216,12 @@ pub(super) fn screen(grasp: &Grasp, pw: &PrimitiveWrenches) -> Result<Screen, Er
 pub(super) fn diagnose(grasp: &Grasp, features: &[Feature], snapped: &[usize]) -> Error {
     let mut contacts: Vec<usize> = Vec::new();
     let mut reasons: Vec<String> = Vec::new();
+    let mut advice: Vec<&str> = Vec::new();
+    let mut advise = |a: &'static str| {
+        if !advice.contains(&a) {
+            advice.push(a);
+        }
+    };
     for f in features {
         match *f {
             Feature::Thin(i) => {
@@ -224,6 +231,7 @@ pub(super) fn diagnose(grasp: &Grasp, features: &[Feature], snapped: &[usize]) -
                     i + 1,
                     grasp.contacts[i].friction
                 ));
+                advise("use friction exactly 0 or at least 1e-3");
             }
             Feature::Close(a, b, d) => {
                 contacts.extend([a + 1, b + 1]);
@@ -232,6 +240,10 @@ pub(super) fn diagnose(grasp: &Grasp, features: &[Feature], snapped: &[usize]) -
                     a + 1,
                     b + 1
                 ));
+                advise(
+                    "merge contacts that are near copies into one, or keep them at least 1e-3 \
+                     of the grasp's size apart",
+                );
             }
             Feature::Bound(i, r) => {
                 contacts.push(i + 1);
@@ -239,32 +251,37 @@ pub(super) fn diagnose(grasp: &Grasp, features: &[Feature], snapped: &[usize]) -
                     "the force bound of contact {} is {r:.1e} times the median",
                     i + 1
                 ));
+                advise("keep force bounds within a factor 1e5 of each other");
             }
         }
     }
     for &i in snapped {
         contacts.push(i + 1);
         reasons.push(format!(
-            "contact {} coincides with another or has friction within round-off of 0",
+            "contact {} coincides with another within round-off, or its friction is within \
+             round-off of 0",
             i + 1
         ));
+        advise("make such a contact an exact copy, or set its friction exactly 0");
     }
     if contacts.is_empty() {
         contacts.extend(1..=grasp.len());
         reasons.push("its primitive wrenches are nearly degenerate".to_owned());
+        advise("move a contact slightly");
     }
     contacts.sort_unstable();
     contacts.dedup();
+    let mut advice = advice.join("; ");
+    if let Some(first) = advice.get(..1) {
+        advice = first.to_uppercase() + &advice[1..];
+    }
     Error::Degenerate {
         contacts,
         reason: format!(
-            "the facets of the convex hull of the primitive wrenches cannot be told apart \
-             reliably in double precision ({})",
+            "the facets of the convex hull of the primitive wrenches (eq. 9) cannot be told \
+             apart reliably in double precision ({})",
             reasons.join("; ")
         ),
-        advice: "Use friction at least 1e-3 or exactly 0, keep contacts that are not copies \
-                 of each other at least 1e-3 of the grasp's size apart, and force bounds \
-                 within a factor 1e3 of each other"
-            .to_owned(),
+        advice,
     }
 }

@@ -25,13 +25,18 @@ pub use basis::{Basis, NO_NEIGHBOUR};
 pub use check::Inconsistency;
 pub(crate) use wrap::{build, build_with_progress};
 
-/// Numerical tolerances of the offline phase, all relative to the whitened wrench space
-/// (see [`Polytope::whitening`]), where the wrenches have unit covariance.
+/// Numerical tolerances of the offline phase, in the whitened wrench space (see
+/// [`Polytope::whitening`]), where the wrenches scaled to unit force bounds have unit
+/// covariance, and relative to the magnitudes involved where those are large.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tolerances {
-    /// A wrench is incident to a vertex `u` when `|1 − w·u| <=` this.
+    /// A wrench is incident to a vertex `u` when `|1 − w·u| <=` this, or `1e-13 |w||u|`
+    /// where that is larger (the rounding of `w·u` for a long wrench, such as one of a
+    /// contact whose force bound is far above the others').
     pub incidence: f64,
-    /// A coordinate `α` of a wrench in a basis counts as zero when `|α| <=` this.
+    /// A coordinate `α` of a wrench in a basis counts as zero when `|α| <=` this times
+    /// `max(1, |row| |w|)`, a bound on the terms it sums (`row` the basis inverse's
+    /// largest row).
     pub zero: f64,
     /// A basis matrix counts as singular when a pivot falls below this fraction of its
     /// column's size.
@@ -103,6 +108,8 @@ pub(crate) enum BuildError {
         margin: f64,
         /// The external wrench hardest to resist (unit length, user units).
         unresisted: Vec6,
+        /// The wrenches of the facet that close to the origin.
+        incident: Vec<u32>,
     },
     /// More vertices than [`Limits::max_vertices`].
     TooManyVertices(usize),

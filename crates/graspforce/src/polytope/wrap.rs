@@ -85,9 +85,14 @@ pub(crate) fn build_with_progress(
     // Internal direction u of a facet too near the origin: the hand wrench Φ^{-1} u is the
     // hardest to make, and the external wrench to resist is its opposite.
     let fix = |e: BuildError| match e {
-        BuildError::NearBoundary { margin, unresisted } => BuildError::NearBoundary {
+        BuildError::NearBoundary {
+            margin,
+            unresisted,
+            incident,
+        } => BuildError::NearBoundary {
             margin,
             unresisted: external(&unresisted),
+            incident,
         },
         other => other,
     };
@@ -248,6 +253,7 @@ impl<'a> Wrap<'a> {
             return Err(BuildError::NearBoundary {
                 margin: 1.0 / reach,
                 unresisted: u.map(|x| x / reach),
+                incident: self.scratch.clone(),
             });
         }
         let id = self.vertices.len() as u32;
