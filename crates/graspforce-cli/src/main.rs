@@ -104,7 +104,10 @@ impl Failure {
 fn phrase(e: &graspforce::Error) -> String {
     use graspforce::Error;
     match e {
-        Error::OverBudget { .. } | Error::BudgetReached { .. } | Error::TableTooLarge { .. } => {
+        Error::OverBudget { .. }
+        | Error::BudgetReached { .. }
+        | Error::PilotOverBudget { .. }
+        | Error::TableTooLarge { .. } => {
             format!("{e} (--max-memory)")
         }
         Error::TableFile { .. } => format!("{e}; `graspforce build GRASP -o TABLE` writes one"),

@@ -11,6 +11,24 @@ use crate::polytope::{self, BuildError, Limits, Progress, Tolerances};
 use crate::table::{ForceTable, Seed};
 use std::time::{Duration, Instant};
 
+mod screen;
+
+/// The largest violation of a constraint of eq. 12 at a vertex of a delicate grasp's table
+/// (relative, see `Polytope::worst_violation`).
+const STRICT: f64 = 1e-10;
+
+/// The weight `f_ref / f_i^U` of each primitive wrench of contact `i` for the whitening
+/// (eq. 9 scaled back to unit force bounds), `f_ref` the geometric mean of the bounds: the
+/// cone of the wrenches, and so force closure, does not depend on force bounds.
+pub(crate) fn whitening_weights(grasp: &Grasp, pw: &crate::grasp::PrimitiveWrenches) -> Vec<f64> {
+    let m = grasp.len().max(1) as f64;
+    let log_mean = grasp.contacts.iter().map(|c| c.max_force.ln()).sum::<f64>() / m;
+    pw.contact
+        .iter()
+        .map(|&c| (log_mean - grasp.contacts[c as usize].max_force.ln()).exp())
+        .collect()
+}
+
 /// Options of the offline phase.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BuildOptions {
@@ -59,10 +77,46 @@ impl ForceTable {
             options.max_bytes,
         )?;
         let wrenches = grasp.primitive_wrenches();
-        let polytope =
-            polytope::build_with_progress(&wrenches.wrench, &options.tolerances, &limits, progress)
-                .map_err(|e| build_error(e, grasp, options))?;
-        let maps = force_maps(grasp.len(), &wrenches, &polytope)?;
+        let screened = screen::screen(grasp, &wrenches)?;
+        let weight = whitening_weights(grasp, &wrenches);
+        let refuse = || screen::diagnose(grasp, &screened.features, &screened.snapped);
+        let mut polytope = polytope::build_with_progress(
+            &screened.wrenches,
+            &weight,
+            &options.tolerances,
+            &limits,
+            screened.delicate,
+            progress,
+        )
+        .map_err(|e| match e {
+            BuildError::Numerical(_) => refuse(),
+            BuildError::RankDeficient { .. } | BuildError::Unbounded { .. }
+                if !screened.snapped.is_empty() =>
+            {
+                // Not force-closure once the wrenches within round-off of each other (or
+                // of a cone's axis) coincide: within round-off of the boundary.
+                refuse()
+            }
+            e => build_error(e, grasp, &wrenches, options),
+        })?;
+        if !screened.snapped.is_empty() {
+            // The hull is that of the snapped wrenches; the whitened copies (for the force
+            // maps of eq. 11 and the checks) are of the primitive wrenches themselves.
+            let phi = *polytope.whitening();
+            polytope.internal = wrenches.wrench.iter().map(|w| mat_vec6(&phi, w)).collect();
+        }
+        // A delicate grasp's table is checked before it is returned: consistent, and every
+        // vertex feasible to 1e-10, so that sigma is within 1e-10 of the optimum (eq. 14).
+        if screened.delicate {
+            let worst = polytope.worst_violation(&screened.wrenches);
+            if polytope.validate(&wrenches.wrench).is_err() || worst.is_nan() || worst > STRICT {
+                return Err(refuse());
+            }
+        }
+        let maps = force_maps(grasp.len(), &wrenches, &polytope).map_err(|e| match e {
+            Error::Numerical(_) => refuse(),
+            e => e,
+        })?;
         let mut table = ForceTable::assemble(
             grasp.clone(),
             wrenches,
@@ -112,7 +166,12 @@ fn seeds(t: &ForceTable) -> Vec<Seed> {
 }
 
 /// The library error for a failed polytope build.
-fn build_error(e: BuildError, grasp: &Grasp, options: &BuildOptions) -> Error {
+fn build_error(
+    e: BuildError,
+    grasp: &Grasp,
+    pw: &crate::grasp::PrimitiveWrenches,
+    options: &BuildOptions,
+) -> Error {
     match e {
         BuildError::RankDeficient { direction } => Error::NotForceClosure {
             reason: "the primitive wrenches do not span the six dimensions of wrench space"
@@ -125,13 +184,29 @@ fn build_error(e: BuildError, grasp: &Grasp, options: &BuildOptions) -> Error {
                 .to_owned(),
             unresisted: Some(unresisted),
         },
-        BuildError::NearBoundary { margin, unresisted } => Error::NotForceClosure {
-            reason: format!(
-                "the origin lies within {margin:.1e} of the boundary of the convex hull of the \
-                 primitive wrenches (in whitened units), too close to balance wrenches reliably"
-            ),
-            unresisted: Some(unresisted),
-        },
+        BuildError::NearBoundary {
+            margin,
+            unresisted,
+            incident,
+        } => {
+            let mut contacts: Vec<usize> = incident
+                .iter()
+                .map(|&k| pw.contact[k as usize] as usize + 1)
+                .collect();
+            contacts.sort_unstable();
+            contacts.dedup();
+            let names: Vec<String> = contacts.iter().map(|c| c.to_string()).collect();
+            Error::NotForceClosure {
+                reason: format!(
+                    "the origin lies within {margin:.1e} of the boundary of the convex hull of \
+                     the primitive wrenches (in whitened units), at a facet of the wrenches of \
+                     contacts {}: within round-off of losing force closure, too close to \
+                     balance wrenches reliably; raise their friction or move them",
+                    names.join(", ")
+                ),
+                unresisted: Some(unresisted),
+            }
+        }
         BuildError::TooManyVertices(n) => Error::BudgetReached {
             vertices: n,
             budget: options.max_bytes,

@@ -216,6 +216,39 @@ pub enum Error {
         /// Which check failed, and by how much.
         problem: String,
     },
+
+    /// The grasp is too degenerate to build reliably in double precision (friction cones
+    /// so thin, or contacts so close, that the facets of conv{w_k} differ only within
+    /// round-off, or a grasp within round-off of the edge of force closure); nothing was
+    /// built.
+    #[error("{}: {reason}; nothing was built. {advice}", contacts_text(.contacts))]
+    Degenerate {
+        /// The contacts involved, 1-based, ascending.
+        contacts: Vec<usize>,
+        /// What makes them degenerate.
+        reason: String,
+        /// What would be valid.
+        advice: String,
+    },
+
+    /// Even the pilot build of [`crate::budget::estimate`], with few cone sides, outgrew the
+    /// memory budget; nothing was built.
+    #[error(
+        "even a pilot build with {pilot_sides}-sided cones has more than {pilot_vertices} \
+         vertices, the most that fit in the memory budget of {} for {contacts} contacts; \
+         nothing was built. Use fewer contacts, or raise the memory budget",
+        human_bytes(*budget)
+    )]
+    PilotOverBudget {
+        /// The vertex limit the pilot reached.
+        pilot_vertices: usize,
+        /// Cone sides of the pilot build.
+        pilot_sides: usize,
+        /// The memory budget, in bytes.
+        budget: usize,
+        /// Contacts `m`.
+        contacts: usize,
+    },
 }
 
 fn limit_text(limit: u64) -> String {
@@ -232,6 +265,18 @@ fn advice(what: &str) -> &'static str {
     match what {
         "table file" => " under the memory budget; raise the memory budget, or check the path",
         _ => "; a grasp file is a few hundred bytes per contact, so check the path",
+    }
+}
+
+/// `contact 3`, `contacts 2 and 5`, `contacts 1, 2 and 4`.
+fn contacts_text(contacts: &[usize]) -> String {
+    match contacts {
+        [] => "the grasp".to_owned(),
+        [c] => format!("contact {c}"),
+        [init @ .., last] => {
+            let init: Vec<String> = init.iter().map(|c| c.to_string()).collect();
+            format!("contacts {} and {last}", init.join(", "))
+        }
     }
 }
 

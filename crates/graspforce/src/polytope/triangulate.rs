@@ -37,7 +37,9 @@ pub(super) struct FacetTriangulation {
     pub bases: Vec<Cell>,
     pub boundary: Vec<BoundaryFace>,
     index: FxHashMap<[u32; 6], u32>,
-    others: Vec<(u32, Vec6)>,
+    /// The incident wrenches outside the current basis: index, coordinates `α` and the
+    /// tolerance below which each coordinate counts as zero.
+    others: Vec<(u32, Vec6, f64)>,
     ridge: Vec<u32>,
 }
 
@@ -47,27 +49,41 @@ impl FacetTriangulation {
     /// `zero_tol` decides when a coordinate `α` is zero; `pivot_tol` when a basis matrix
     /// is singular.
     ///
+    /// `norms` holds `|w_k|`. When `careful`, a basis found not lexicographically
+    /// feasible (which near-degenerate grasps can bring about) is an error.
+    ///
     /// `entry`, a basis of the facet already factored (the one that reached it), starts
     /// the split when it belongs to the triangulation.
+    #[allow(clippy::too_many_arguments)]
     pub(super) fn split(
         &mut self,
         points: &[u32],
         entry: Option<&Factored>,
         w: &[Vec6],
+        norms: &[f64],
         zero_tol: f64,
         pivot_tol: f64,
+        careful: bool,
     ) -> Result<(), String> {
         self.bases.clear();
         self.boundary.clear();
         self.index.clear();
         let usable = entry.filter(|e| {
             self.others.clear();
+            let rows = largest_row(&e.inverse);
             for &k in points {
                 if !e.members.contains(&k) {
-                    self.others.push((k, mat_vec6(&e.inverse, &w[k as usize])));
+                    let (a, tol) = coordinates(
+                        &e.inverse,
+                        rows,
+                        &w[k as usize],
+                        norms[k as usize],
+                        zero_tol,
+                    );
+                    self.others.push((k, a, tol));
                 }
             }
-            lex_feasible(&e.members, &self.others, zero_tol)
+            lex_feasible(&e.members, &self.others)
         });
         let start = match usable {
             Some(e) => *e,
@@ -86,25 +102,40 @@ impl FacetTriangulation {
             let current = self.bases[next].basis;
             let members = current.members;
             self.others.clear();
+            let rows = largest_row(&current.inverse);
             for &k in points {
                 if !members.contains(&k) {
-                    self.others
-                        .push((k, mat_vec6(&current.inverse, &w[k as usize])));
+                    let (a, tol) = coordinates(
+                        &current.inverse,
+                        rows,
+                        &w[k as usize],
+                        norms[k as usize],
+                        zero_tol,
+                    );
+                    self.others.push((k, a, tol));
                 }
             }
-            debug_assert!(
-                lex_feasible(&members, &self.others, zero_tol),
-                "basis {members:?} is not lexicographically feasible"
-            );
+            if careful {
+                if !lex_feasible(&members, &self.others) {
+                    return Err(format!(
+                        "basis {members:?} is not lexicographically feasible"
+                    ));
+                }
+            } else {
+                debug_assert!(
+                    lex_feasible(&members, &self.others),
+                    "basis {members:?} is not lexicographically feasible"
+                );
+            }
             let mut neighbour = [BOUNDARY; 6];
             for (slot, nb) in neighbour.iter_mut().enumerate() {
                 let mut entering: Option<usize> = None;
-                for (i, (k, a)) in self.others.iter().enumerate() {
-                    if a[slot] < -zero_tol {
+                for (i, (k, a, tol)) in self.others.iter().enumerate() {
+                    if a[slot] < -tol {
                         let better = match entering {
                             None => true,
                             Some(e) => {
-                                let (l, b) = &self.others[e];
+                                let (l, b, _) = &self.others[e];
                                 lex_less(*k, a, *l, b, &members, slot, zero_tol)
                             }
                         };
@@ -126,8 +157,8 @@ impl FacetTriangulation {
                         self.ridge.extend(
                             self.others
                                 .iter()
-                                .filter(|(_, a)| a[slot].abs() <= zero_tol)
-                                .map(|(k, _)| *k),
+                                .filter(|(_, a, tol)| a[slot].abs() <= *tol)
+                                .map(|(k, _, _)| *k),
                         );
                         self.ridge.sort_unstable();
                         self.boundary.push(BoundaryFace {
@@ -137,7 +168,7 @@ impl FacetTriangulation {
                         });
                     }
                     Some(e) => {
-                        let (k, alpha) = self.others[e];
+                        let (k, alpha, _) = self.others[e];
                         let mut m = members;
                         m[slot] = k;
                         m.sort_unstable();
@@ -200,6 +231,28 @@ fn greedy_basis(points: &[u32], w: &[Vec6], tol: f64) -> Option<[u32; 6]> {
     None
 }
 
+/// The coordinates `α = M_B^{-1} w` of an incident wrench in a basis (eq. 10 restricted
+/// to the facet), and the tolerance under which one counts as zero: `zero_tol` times a
+/// bound `max_i |row_i| |w|` on the size of the terms each sums (at least 1), so that the
+/// test is relative to the magnitudes involved — a wrench 1e6 times longer than the
+/// basis's members, from a contact with a larger force bound, has coordinates and
+/// rounding 1e6 times larger. `row` is the largest row norm of `inverse`, `wn` is `|w|`.
+#[inline]
+fn coordinates(
+    inverse: &crate::linalg::Mat6,
+    row: f64,
+    w: &Vec6,
+    wn: f64,
+    zero_tol: f64,
+) -> (Vec6, f64) {
+    (mat_vec6(inverse, w), zero_tol * (row * wn).max(1.0))
+}
+
+/// The largest norm of a row of `m`.
+fn largest_row(m: &crate::linalg::Mat6) -> f64 {
+    m.iter().map(|r| dot6(r, r)).fold(0.0, f64::max).sqrt()
+}
+
 /// Lexicographic ratio test between two entering candidates `k` and `l` for leaving slot
 /// `slot`: is `ρ_k <lex ρ_l`, where `ρ_k = (e_k − Σ_i α_ki e_{b_i}) / (−α_k,slot)` is the
 /// perturbation part of the step length, compared in increasing wrench index?
@@ -246,12 +299,12 @@ fn lex_less(
 
 /// Lexicographic feasibility of a basis for the incident wrenches outside it: for each,
 /// the first nonzero term of its perturbed slack `ε^k − Σ_i α_ki ε^{b_i}` is positive.
-fn lex_feasible(members: &[u32; 6], others: &[(u32, Vec6)], zero_tol: f64) -> bool {
-    others.iter().all(|(k, a)| {
+fn lex_feasible(members: &[u32; 6], others: &[(u32, Vec6, f64)]) -> bool {
+    others.iter().all(|(k, a, tol)| {
         let first = members
             .iter()
             .zip(a)
-            .filter(|&(_, x)| x.abs() > zero_tol)
+            .filter(|&(_, x)| x.abs() > *tol)
             .map(|(&m, &x)| (m, x))
             .min_by_key(|&(m, _)| m);
         match first {

@@ -20,34 +20,47 @@ use crate::csr::Csr;
 use crate::linalg::{Mat6, Vec6, invert6, mat_t_vec6, mat_vec6, norm6};
 use rustc_hash::FxHashMap;
 
-/// A wrench whose updated slack lies within this many incidence tolerances of zero, but
-/// outside one, makes the incidence set of a new vertex worth recomputing from the
-/// vertex itself: the rounding of a slack update can reach several tolerances on grasps
-/// with nearly frictionless contacts.
-const AMBIGUOUS: f64 = 100.0;
+/// The incidence tolerance relative to `|w_k||u|` (where it exceeds the absolute one):
+/// about 1e3 times the rounding of the inner product `w_k·u` in the slack `1 − w_k·u`.
+const RELATIVE: f64 = 1e-13;
 
-/// Builds the polar polytope of `wrenches` (user units).
+/// Builds the polar polytope of `wrenches` (user units); `weight[k] > 0` rescales wrench
+/// `k` for the whitening and its rank test only (see [`build_with_progress`]).
 pub(crate) fn build(
     wrenches: &[Vec6],
+    weight: &[f64],
     tol: &Tolerances,
     limits: &Limits,
 ) -> Result<Polytope, BuildError> {
-    build_with_progress(wrenches, tol, limits, &mut |_| {})
+    build_with_progress(wrenches, weight, tol, limits, false, &mut |_| {})
 }
 
 /// [`build`], reporting progress about every thousand vertices.
+///
+/// The whitening `Φ` and the rank test are computed on the wrenches `weight[k] w_k`
+/// (the contact's `1 / f_i^U`): positive scaling of the wrenches changes neither the rank
+/// nor the cone they span, so neither force closure (the origin inside conv{w_k}) nor the
+/// choice of `Φ` depends on force bounds of very different sizes. `careful` adds checks
+/// of the triangulation's invariants, for near-degenerate grasps.
 pub(crate) fn build_with_progress(
     wrenches: &[Vec6],
+    weight: &[f64],
     tol: &Tolerances,
     limits: &Limits,
+    careful: bool,
     progress: &mut dyn FnMut(Progress),
 ) -> Result<Polytope, BuildError> {
+    let scaled: Vec<Vec6> = wrenches
+        .iter()
+        .zip(weight.iter().chain(std::iter::repeat(&1.0)))
+        .map(|(w, &s)| w.map(|x| x * s))
+        .collect();
     if wrenches.len() < 7 {
         return Err(BuildError::RankDeficient {
-            direction: rank_deficient_direction(wrenches),
+            direction: rank_deficient_direction(&scaled),
         });
     }
-    let phi = whitening(wrenches).map_err(|direction| BuildError::RankDeficient { direction })?;
+    let phi = whitening(&scaled).map_err(|direction| BuildError::RankDeficient { direction })?;
     let phi_inv = invert6(&phi, 1e-14)
         .ok_or_else(|| BuildError::Numerical("the whitening transform is singular".into()))?;
     let internal: Vec<Vec6> = wrenches.iter().map(|w| mat_vec6(&phi, w)).collect();
@@ -72,9 +85,14 @@ pub(crate) fn build_with_progress(
     // Internal direction u of a facet too near the origin: the hand wrench Φ^{-1} u is the
     // hardest to make, and the external wrench to resist is its opposite.
     let fix = |e: BuildError| match e {
-        BuildError::NearBoundary { margin, unresisted } => BuildError::NearBoundary {
+        BuildError::NearBoundary {
+            margin,
+            unresisted,
+            incident,
+        } => BuildError::NearBoundary {
             margin,
             unresisted: external(&unresisted),
+            incident,
         },
         other => other,
     };
@@ -87,6 +105,7 @@ pub(crate) fn build_with_progress(
         Start::Recession(d) => return Err(unbounded(d)),
     };
     let mut wrap = Wrap::new(&internal, *tol, *limits);
+    wrap.careful = careful;
     let entry = Factored::direct(first, &internal, tol.pivot)
         .ok_or_else(|| BuildError::Numerical("the first vertex is singular".into()))?;
     wrap.first_facet(entry).map_err(fix)?;
@@ -145,7 +164,11 @@ struct Wrap<'a> {
     rate: Vec<f64>,
     /// K ones: the slacks `1 − w_k·u` are `tight(ones, w·u, 1)`.
     ones: Vec<f64>,
-    /// The last tight scan left out a wrench within [`AMBIGUOUS`] tolerances of tight.
+    /// `|u|` of the vertex being processed.
+    reach: f64,
+    /// Check the triangulation's invariants.
+    careful: bool,
+    /// The last tight scan left out a wrench within [`NEAR`](super::scan::NEAR) tolerances of tight.
     ambiguous: bool,
     scratch: Vec<u32>,
     /// The basis a ratio test pivots to.
@@ -182,6 +205,8 @@ impl<'a> Wrap<'a> {
             slack: vec![0.0; w.len()],
             rate: vec![0.0; w.len()],
             ones: vec![1.0; w.len()],
+            reach: 0.0,
+            careful: false,
             ambiguous: false,
             scratch: Vec::new(),
             next: Factored {
@@ -202,8 +227,8 @@ impl<'a> Wrap<'a> {
             *s = 1.0 - *s;
         }
         self.rate.fill(0.0);
-        let (_, worst) = self.tight_after(0.0, 0);
-        if worst < -1e3 * self.tol.incidence {
+        let (_, worst) = self.tight_after(0.0, 0, norm6(&u));
+        if worst < 0.0 {
             return Err(BuildError::Numerical(
                 "the first vertex is infeasible".into(),
             ));
@@ -228,6 +253,7 @@ impl<'a> Wrap<'a> {
             return Err(BuildError::NearBoundary {
                 margin: 1.0 / reach,
                 unresisted: u.map(|x| x / reach),
+                incident: self.scratch.clone(),
             });
         }
         let id = self.vertices.len() as u32;
@@ -282,6 +308,7 @@ impl<'a> Wrap<'a> {
                 self.weight[k as usize] = 0.0;
             }
             let u = self.vertices[f];
+            self.reach = norm6(&u);
             self.columns.dots(&u, &mut self.slack);
             for s in self.slack.iter_mut() {
                 *s = 1.0 - *s;
@@ -309,8 +336,10 @@ impl<'a> Wrap<'a> {
                     &points,
                     entry.as_ref(),
                     self.w,
+                    &self.norms,
                     self.tol.zero,
                     self.tol.pivot,
+                    self.careful,
                 )
                 .map_err(BuildError::Numerical)?;
                 for lb in &tri.bases {
@@ -465,12 +494,12 @@ impl<'a> Wrap<'a> {
         }
         // The neighbour's incidence set, and the wrench that enters its first basis: the
         // newly tight one with the largest rate (the best-conditioned pivot).
-        let (k, worst) = self.tight_after(t, stamp);
-        if worst < -1e3 * self.tol.incidence {
-            return Err(BuildError::Numerical(format!(
-                "a vertex violates a constraint by {:e}",
-                -worst
-            ))
+        // |u − t row| <= |u| + t |row|, a bound on the reach of the point reached.
+        let (k, worst) = self.tight_after(t, stamp, self.reach + t * rn);
+        if worst < 0.0 {
+            return Err(BuildError::Numerical(
+                "a vertex violates a constraint by more than a thousand tolerances".into(),
+            )
             .into());
         }
         let Some(k) = k else {
@@ -500,7 +529,7 @@ impl<'a> Wrap<'a> {
         // The slack update s_k − t r_k carries the rounding of a whole step, which
         // near-coincident wrenches (narrow cones) and ill-conditioned bases (grasps near
         // the edge of force closure) bring up to the tolerance. When a wrench left out
-        // came within AMBIGUOUS tolerances of it, or a member of the basis was left out
+        // came within NEAR tolerances of it, or a member of the basis was left out
         // (members are tight at their basis's vertex by construction), the incidence set
         // is taken from the vertex's own slacks instead.
         let mut u = self.next.vertex();
@@ -535,19 +564,30 @@ impl<'a> Wrap<'a> {
         self.columns.dots(u, &mut self.rate);
         self.scratch.clear();
         let ones = &self.ones[..];
-        self.columns
-            .tight(ones, &self.rate, 1.0, self.tol.incidence, &mut self.scratch);
+        let rel = RELATIVE * norm6(u);
+        self.columns.tight(
+            ones,
+            &self.rate,
+            1.0,
+            self.tol.incidence,
+            &self.norms,
+            rel,
+            &mut self.scratch,
+        );
     }
 
     /// After a step `t` (slacks `s_k − t r_k`): the incident wrenches into `self.scratch`,
     /// the newly tight wrench with the largest rate, and the most negative slack.
-    fn tight_after(&mut self, t: f64, stamp: u32) -> (Option<usize>, f64) {
+    /// `reach` is `|u|` at the point reached, for the tolerances relative to `|w_k||u|`.
+    fn tight_after(&mut self, t: f64, stamp: u32, reach: f64) -> (Option<usize>, f64) {
         self.scratch.clear();
         let (worst, near) = self.columns.tight(
             &self.slack,
             &self.rate,
             t,
             self.tol.incidence,
+            &self.norms,
+            RELATIVE * reach,
             &mut self.scratch,
         );
         let entering = self
@@ -556,12 +596,26 @@ impl<'a> Wrap<'a> {
             .map(|&k| k as usize)
             .filter(|&k| self.stamp[k] != stamp)
             .max_by(|&a, &b| self.rate[a].total_cmp(&self.rate[b]));
-        self.ambiguous = near <= AMBIGUOUS * self.tol.incidence;
+        self.ambiguous = near <= 0.0;
         (entering, worst)
     }
 
-    fn finish(self, phi: Mat6, internal: Vec<Vec6>) -> Polytope {
+    fn finish(mut self, phi: Mat6, internal: Vec<Vec6>) -> Polytope {
         let l = self.vertices.len();
+        // A ridge wrapped back to its own facet (a numerically degenerate grasp) is no
+        // edge of the polytope: it is counted with the ridges left unmatched.
+        let before = self.edges.len();
+        self.edges.retain(|&(a, b)| a != b);
+        self.inconsistent += before - self.edges.len();
+        if self.inconsistent > 0 {
+            // And an edge found from both sides (ridges whose incidence sets disagreed)
+            // once; a consistent build wraps each ridge once.
+            for e in &mut self.edges {
+                *e = (e.0.min(e.1), e.0.max(e.1));
+            }
+            self.edges.sort_unstable();
+            self.edges.dedup();
+        }
         let mut degree = vec![0u32; l + 1];
         for &(a, b) in &self.edges {
             degree[a as usize + 1] += 1;
