@@ -107,7 +107,10 @@ fn phrase(e: &graspforce::Error) -> String {
         Error::OverBudget { .. }
         | Error::BudgetReached { .. }
         | Error::PilotOverBudget { .. }
-        | Error::TableTooLarge { .. } => {
+        | Error::TableTooLarge { .. }
+        | Error::InputTooLarge {
+            what: "table file", ..
+        } => {
             format!("{e} (--max-memory)")
         }
         Error::TableFile { .. } => format!("{e}; `graspforce build GRASP -o TABLE` writes one"),
