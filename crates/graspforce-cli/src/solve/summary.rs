@@ -1,0 +1,245 @@
+//! The summary `solve` reports on standard error: how many instants, sigma's range, the
+//! vertex changes, and how well the answers balance the wrench and keep to their cones.
+
+use crate::note;
+use crate::output::Num;
+use graspforce::{ForceTable, MethodKind, Solution, Status, Vec6, WrenchSample};
+use std::collections::BTreeMap;
+use std::time::Duration;
+
+/// The Euclidean norm, without overflow for components near the largest `f64`; NaN when a
+/// component is.
+fn norm(v: &[f64]) -> f64 {
+    if v.iter().any(|x| x.is_nan()) {
+        return f64::NAN;
+    }
+    let m = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    if m == 0.0 || !m.is_finite() {
+        return m;
+    }
+    m * v.iter().map(|x| (x / m) * (x / m)).sum::<f64>().sqrt()
+}
+
+/// A number for a person: six decimals (`0.150000`), or six significant digits with an
+/// exponent when that would hide it (`1.399441e307`).
+struct Short(f64);
+
+impl std::fmt::Display for Short {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.0.abs() {
+            a if a == 0.0 || (1e-3..1e9).contains(&a) => write!(f, "{:.6}", self.0),
+            _ => write!(f, "{:.6e}", self.0),
+        }
+    }
+}
+
+/// A force counts as outside its linearized cone when it is farther out than this, relative
+/// to the larger of its contact's `max_force` and its own magnitude (round-off grows with
+/// both).
+const CONE_TOLERANCE: f64 = 1e-9;
+
+/// What `solve` reports on standard error when it is done. Fixed size: it does not grow
+/// with the stream.
+pub(super) struct Stats {
+    pub(super) count: usize,
+    pub(super) time: Duration,
+    sigma_min: f64,
+    sigma_max: f64,
+    changes: usize,
+    last_vertex: Option<u32>,
+    residual: f64,
+    violation: f64,
+    outside: usize,
+    over_bound: usize,
+    over_max_force: usize,
+    fallbacks: usize,
+    /// Answers with a status that is not an optimum: by status name.
+    unusual: BTreeMap<String, usize>,
+    /// One contact's force at a time, to measure each contact's cone violation.
+    scratch: Solution,
+}
+
+impl Stats {
+    pub(super) fn new(table: &ForceTable) -> Stats {
+        Stats {
+            count: 0,
+            time: Duration::ZERO,
+            sigma_min: f64::INFINITY,
+            sigma_max: f64::NEG_INFINITY,
+            changes: 0,
+            last_vertex: None,
+            residual: 0.0,
+            violation: 0.0,
+            outside: 0,
+            over_bound: 0,
+            over_max_force: 0,
+            fallbacks: 0,
+            unusual: BTreeMap::new(),
+            scratch: Solution::new(table),
+        }
+    }
+
+    /// The equilibrium residual of an answer, relative to the wrench, and its worst cone
+    /// violation, relative to the larger of `max_force` and the force; an error when they
+    /// cannot be computed in double precision (torques of huge forces overflow), as then
+    /// nothing shows the answer is right.
+    pub(super) fn measure(
+        &mut self,
+        table: &ForceTable,
+        s: &WrenchSample,
+        sol: &Solution,
+    ) -> Result<(f64, f64), String> {
+        // Both measures are relative, so an answer too large for the torques of its forces
+        // is measured scaled down by a power of two (exact), as the methods solve it.
+        let big = s
+            .w_ext
+            .iter()
+            .chain(sol.forces.iter().flat_map(|f| f.object.iter()))
+            .fold(0.0f64, |m, x| m.max(x.abs()));
+        if big > 1e150 && big.is_finite() {
+            let c = 2f64.powi(100 - big.log2().ceil() as i32);
+            let mut scaled = sol.clone();
+            for f in &mut scaled.forces {
+                f.local = f.local.map(|x| x * c);
+                f.object = f.object.map(|x| x * c);
+            }
+            let sample = WrenchSample {
+                t: s.t,
+                w_ext: s.w_ext.map(|x| x * c),
+            };
+            return self.measure_exact(table, &sample, &scaled, sol.sigma);
+        }
+        self.measure_exact(table, s, sol, sol.sigma)
+    }
+
+    fn measure_exact(
+        &mut self,
+        table: &ForceTable,
+        s: &WrenchSample,
+        sol: &Solution,
+        sigma: f64,
+    ) -> Result<(f64, f64), String> {
+        let r = sol.resultant(table);
+        let sum: Vec6 = std::array::from_fn(|a| r[a] + s.w_ext[a]);
+        let residual = norm(&sum) / norm(&s.w_ext).max(1e-300);
+
+        let contacts = &table.grasp().contacts;
+        let relative = |v_of_max: f64, i: usize, f: &[f64; 3]| {
+            let fmax = contacts[i].max_force;
+            v_of_max * fmax / fmax.max(norm(f))
+        };
+        // The violation relative to f_max bounds the relative one from above: only when it
+        // is over the tolerance need each contact be measured alone.
+        let (v, i) = sol.cone_violation(table);
+        let mut worst = relative(v, i, &sol.forces[i].local);
+        if v.is_nan() || v > CONE_TOLERANCE {
+            for j in 0..sol.forces.len() {
+                self.scratch.forces.fill(Default::default());
+                self.scratch.forces[j] = sol.forces[j];
+                let (vj, _) = self.scratch.cone_violation(table);
+                let rj = relative(vj, j, &sol.forces[j].local);
+                worst = if worst.is_nan() || rj.is_nan() {
+                    f64::NAN
+                } else {
+                    worst.max(rj)
+                };
+            }
+        }
+        if residual.is_finite() && worst.is_finite() {
+            Ok((residual, worst))
+        } else {
+            Err(format!(
+                "the answer (sigma = {}) cannot be checked in double precision: the torques of \
+                 its forces overflow; give the wrench in larger units",
+                Num(sigma)
+            ))
+        }
+    }
+
+    pub(super) fn add(
+        &mut self,
+        table: &ForceTable,
+        sol: &Solution,
+        residual: f64,
+        violation: f64,
+    ) {
+        self.count += 1;
+        self.sigma_min = self.sigma_min.min(sol.sigma);
+        self.sigma_max = self.sigma_max.max(sol.sigma);
+        if self.last_vertex.is_some_and(|v| v != sol.vertex) {
+            self.changes += 1;
+        }
+        self.last_vertex = Some(sol.vertex);
+        self.residual = self.residual.max(residual);
+        self.violation = self.violation.max(violation);
+        if violation > CONE_TOLERANCE {
+            self.outside += 1;
+        }
+        let contacts = &table.grasp().contacts;
+        if sol.sigma > 1.0 {
+            self.over_bound += 1;
+            if sol
+                .forces
+                .iter()
+                .zip(contacts)
+                .any(|(f, c)| f.local[0] > c.max_force)
+            {
+                self.over_max_force += 1;
+            }
+        }
+        match sol.status {
+            Status::Optimal | Status::ForceMap | Status::LinearProgram => {}
+            Status::Fallback => self.fallbacks += 1,
+            #[allow(unreachable_patterns)]
+            other => *self.unusual.entry(format!("{other:?}")).or_default() += 1,
+        }
+    }
+
+    pub(super) fn report(&self, method: MethodKind) {
+        if self.count == 0 {
+            note!("0 instants solved by {method}");
+            return;
+        }
+        note!(
+            "{} by {method} in {:.3} ms: sigma {} to {}, {} vertex changes",
+            count(self.count, "instant", "instants"),
+            self.time.as_secs_f64() * 1e3,
+            Short(self.sigma_min),
+            Short(self.sigma_max),
+            self.changes,
+        );
+        note!(
+            "equilibrium residual at most {:.1e} (relative); {} a force outside its \
+             linearized friction cone (worst {:.1e} of the larger of max_force and the force)",
+            self.residual,
+            count(self.outside, "instant puts", "instants put"),
+            self.violation
+        );
+        if self.over_bound > 0 {
+            note!(
+                "{} sigma > 1, more force than the bounds allow (the sum of \
+                 f_n / max_force over the contacts is above 1); at {} of them a normal force \
+                 exceeds its contact's max_force",
+                count(self.over_bound, "instant needs", "instants need"),
+                self.over_max_force
+            );
+        }
+        if self.fallbacks > 0 {
+            note!(
+                "{} the walk's step bound and answered by the exact fallback",
+                count(self.fallbacks, "instant hit", "instants hit")
+            );
+        }
+        for (status, n) in &self.unusual {
+            note!(
+                "{} with status {status}: not a certified optimum",
+                count(*n, "instant was answered", "instants were answered")
+            );
+        }
+    }
+}
+
+/// `n` with the singular or the plural words after it: "1 instant", "3 instants".
+pub(super) fn count(n: usize, one: &str, many: &str) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
+}
