@@ -1,0 +1,335 @@
+//! Reading a grasp file: at most [`MAX_GRASP_BYTES`] of it, TOML or JSON, its values kept as
+//! written until each 3-vector is checked to be exactly three numbers, so that a message
+//! can show what was there.
+
+use super::{ContactSpec, Grasp, GraspSpec};
+use crate::error::{Error, Result};
+use serde::Deserialize;
+use std::path::Path;
+
+impl Grasp {
+    /// Reads a grasp file: JSON when the name ends in `.json`, TOML otherwise. At most
+    /// [`MAX_GRASP_BYTES`] are read: a larger file (or a device such as `/dev/zero`) is
+    /// refused before it fills memory.
+    pub fn load(path: &Path) -> Result<Grasp> {
+        let text = read_bounded(path, MAX_GRASP_BYTES, "grasp file")?;
+        let origin = path.display().to_string();
+        let is_json = path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("json"));
+        if is_json {
+            Grasp::from_json_str(&text, &origin)
+        } else {
+            Grasp::from_toml_str(&text, &origin)
+        }
+    }
+
+    /// Parses and validates TOML text; `origin` names it in messages.
+    pub fn from_toml_str(text: &str, origin: &str) -> Result<Grasp> {
+        if text.trim().is_empty() {
+            return Err(empty(origin));
+        }
+        let raw: RawGraspSpec = toml::from_str(text).map_err(|e| Error::Parse {
+            origin: origin.to_owned(),
+            message: format!(
+                "not a valid grasp file (TOML): {}",
+                e.to_string().trim_end()
+            ),
+        })?;
+        Grasp::from_spec(&raw.into_spec(origin)?, origin)
+    }
+
+    /// Parses and validates JSON text with the same fields as the TOML form.
+    pub fn from_json_str(text: &str, origin: &str) -> Result<Grasp> {
+        if text.trim().is_empty() {
+            return Err(empty(origin));
+        }
+        let raw: RawGraspSpec = serde_json::from_str(text).map_err(|e| Error::Parse {
+            origin: origin.to_owned(),
+            message: format!("not a valid grasp file (JSON): {e}"),
+        })?;
+        Grasp::from_spec(&raw.into_spec(origin)?, origin)
+    }
+}
+
+/// The most bytes [`Grasp::load`] reads: 64 MiB, a thousand times the largest grasp the
+/// offline phase takes ([`crate::budget::MAX_WRENCHES`] wrenches need at most that many
+/// contacts, a few hundred bytes each).
+pub const MAX_GRASP_BYTES: u64 = 64 << 20;
+
+/// Reads at most `limit + 1` bytes of `path` (never more, whatever the file is: a device,
+/// a pipe), and refuses the file if there were more than `limit`.
+pub(crate) fn read_bounded_bytes(path: &Path, limit: u64, what: &'static str) -> Result<Vec<u8>> {
+    use std::io::Read;
+    let io = |source| Error::Io {
+        path: path.to_owned(),
+        action: match what {
+            "table file" => "cannot read the table file",
+            _ => "cannot read the grasp file",
+        },
+        source,
+    };
+    let file = std::fs::File::open(path).map_err(io)?;
+    // A regular file's size sizes the buffer; a device or a pipe starts small.
+    let hint = file.metadata().map(|m| m.len()).unwrap_or(0).min(limit) as usize;
+    let mut bytes = Vec::with_capacity(hint.saturating_add(1));
+    file.take(limit.saturating_add(1))
+        .read_to_end(&mut bytes)
+        .map_err(io)?;
+    if bytes.len() as u64 > limit {
+        return Err(Error::InputTooLarge {
+            origin: path.display().to_string(),
+            what,
+            limit,
+        });
+    }
+    Ok(bytes)
+}
+
+fn read_bounded(path: &Path, limit: u64, what: &'static str) -> Result<String> {
+    let bytes = read_bounded_bytes(path, limit, what)?;
+    String::from_utf8(bytes).map_err(|e| Error::Parse {
+        origin: path.display().to_string(),
+        message: format!(
+            "not a text file: invalid UTF-8 at byte {}; a grasp file is TOML or JSON text",
+            e.utf8_error().valid_up_to()
+        ),
+    })
+}
+
+/// A grasp file as parsed, before its 3-vectors are checked: the same fields as
+/// [`GraspSpec`], with each 3-vector kept as written so that a wrong length or a
+/// non-number is reported with its contact and field (serde's fixed-size arrays would
+/// silently drop extra TOML elements).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawGraspSpec {
+    friction_sides: usize,
+    contacts: Vec<RawContactSpec>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawContactSpec {
+    position: RawVec3,
+    normal: RawVec3,
+    friction: f64,
+    max_force: f64,
+    #[serde(default)]
+    tangent: Option<RawVec3>,
+}
+
+impl RawGraspSpec {
+    fn into_spec(self, origin: &str) -> Result<GraspSpec> {
+        let contacts = self
+            .contacts
+            .into_iter()
+            .enumerate()
+            .map(|(i, c)| {
+                let vec3 = |field: &'static str, v: &RawVec3| {
+                    v.numbers().ok_or_else(|| Error::Contact {
+                        origin: origin.to_owned(),
+                        contact: i + 1,
+                        field,
+                        problem: format!(
+                            "is {}; it must be an array of exactly three numbers, such as \
+                             [0.0, 0.0, 1.0]",
+                            v.describe()
+                        ),
+                    })
+                };
+                Ok(ContactSpec {
+                    position: vec3("position", &c.position)?,
+                    normal: vec3("normal", &c.normal)?,
+                    friction: c.friction,
+                    max_force: c.max_force,
+                    tangent: c.tangent.as_ref().map(|t| vec3("tangent", t)).transpose()?,
+                })
+            })
+            .collect::<Result<Vec<_>>>()?;
+        Ok(GraspSpec {
+            friction_sides: self.friction_sides,
+            contacts,
+        })
+    }
+}
+
+/// The elements of an array kept (the rest only counted), for messages.
+const KEPT: usize = 8;
+
+/// A value where a 3-vector belongs, as written.
+enum RawVec3 {
+    /// An array: its first [`KEPT`] elements and its length.
+    Array(Vec<RawScalar>, usize),
+    /// Anything else, described.
+    Other(String),
+}
+
+/// An array element, as written.
+enum RawScalar {
+    Number(f64, String),
+    Other(String),
+}
+
+impl RawVec3 {
+    fn numbers(&self) -> Option<[f64; 3]> {
+        match self {
+            RawVec3::Array(items, 3) => {
+                let mut out = [0.0; 3];
+                for (o, x) in out.iter_mut().zip(items) {
+                    match x {
+                        RawScalar::Number(v, _) => *o = *v,
+                        RawScalar::Other(_) => return None,
+                    }
+                }
+                Some(out)
+            }
+            _ => None,
+        }
+    }
+
+    fn describe(&self) -> String {
+        match self {
+            RawVec3::Other(d) => d.clone(),
+            RawVec3::Array(items, len) => {
+                let shown: Vec<&str> = items
+                    .iter()
+                    .map(|x| match x {
+                        RawScalar::Number(_, t) | RawScalar::Other(t) => t.as_str(),
+                    })
+                    .collect();
+                let more = if *len > items.len() { ", ..." } else { "" };
+                let others = items
+                    .iter()
+                    .filter(|x| matches!(x, RawScalar::Other(_)))
+                    .count();
+                let what = match (*len, others) {
+                    (3, _) => format!("{others} of them not numbers"),
+                    (n, 0) => format!("{n} numbers"),
+                    (n, _) => format!("{n} elements, not all numbers"),
+                };
+                format!("[{}{more}] ({what})", shown.join(", "))
+            }
+        }
+    }
+}
+
+/// Describes scalars as a message shows them; arrays and tables by their kind.
+struct Describe;
+
+impl<'de> serde::de::Visitor<'de> for Describe {
+    type Value = (Option<f64>, String);
+
+    fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("a value")
+    }
+    fn visit_bool<E>(self, v: bool) -> std::result::Result<Self::Value, E> {
+        Ok((None, v.to_string()))
+    }
+    fn visit_i64<E>(self, v: i64) -> std::result::Result<Self::Value, E> {
+        Ok((Some(v as f64), v.to_string()))
+    }
+    fn visit_u64<E>(self, v: u64) -> std::result::Result<Self::Value, E> {
+        Ok((Some(v as f64), v.to_string()))
+    }
+    fn visit_f64<E>(self, v: f64) -> std::result::Result<Self::Value, E> {
+        Ok((Some(v), format!("{v:?}")))
+    }
+    fn visit_str<E>(self, v: &str) -> std::result::Result<Self::Value, E> {
+        let shown: String = v.chars().take(40).collect();
+        Ok((None, format!("{shown:?}")))
+    }
+    fn visit_unit<E>(self) -> std::result::Result<Self::Value, E> {
+        Ok((None, "null".to_owned()))
+    }
+    fn visit_none<E>(self) -> std::result::Result<Self::Value, E> {
+        Ok((None, "null".to_owned()))
+    }
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(
+        self,
+        mut seq: A,
+    ) -> std::result::Result<Self::Value, A::Error> {
+        while seq.next_element::<serde::de::IgnoredAny>()?.is_some() {}
+        Ok((None, "an array".to_owned()))
+    }
+    fn visit_map<A: serde::de::MapAccess<'de>>(
+        self,
+        mut map: A,
+    ) -> std::result::Result<Self::Value, A::Error> {
+        while map
+            .next_entry::<serde::de::IgnoredAny, serde::de::IgnoredAny>()?
+            .is_some()
+        {}
+        Ok((None, "a table".to_owned()))
+    }
+}
+
+impl<'de> Deserialize<'de> for RawScalar {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        Ok(match d.deserialize_any(Describe)? {
+            (Some(v), text) => RawScalar::Number(v, text),
+            (None, text) => RawScalar::Other(text),
+        })
+    }
+}
+
+impl<'de> Deserialize<'de> for RawVec3 {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        struct Array;
+        impl<'de> serde::de::Visitor<'de> for Array {
+            type Value = RawVec3;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("an array of three numbers")
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                mut seq: A,
+            ) -> std::result::Result<RawVec3, A::Error> {
+                let mut items = Vec::new();
+                let mut len = 0;
+                while let Some(x) = seq.next_element::<RawScalar>()? {
+                    if items.len() < KEPT {
+                        items.push(x);
+                    }
+                    len += 1;
+                }
+                Ok(RawVec3::Array(items, len))
+            }
+            fn visit_bool<E>(self, v: bool) -> std::result::Result<RawVec3, E> {
+                Ok(RawVec3::Other(v.to_string()))
+            }
+            fn visit_i64<E>(self, v: i64) -> std::result::Result<RawVec3, E> {
+                Ok(RawVec3::Other(format!("the single number {v}")))
+            }
+            fn visit_u64<E>(self, v: u64) -> std::result::Result<RawVec3, E> {
+                Ok(RawVec3::Other(format!("the single number {v}")))
+            }
+            fn visit_f64<E>(self, v: f64) -> std::result::Result<RawVec3, E> {
+                Ok(RawVec3::Other(format!("the single number {v:?}")))
+            }
+            fn visit_str<E>(self, v: &str) -> std::result::Result<RawVec3, E> {
+                let shown: String = v.chars().take(40).collect();
+                Ok(RawVec3::Other(format!("the text {shown:?}")))
+            }
+            fn visit_unit<E>(self) -> std::result::Result<RawVec3, E> {
+                Ok(RawVec3::Other("null".to_owned()))
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                map: A,
+            ) -> std::result::Result<RawVec3, A::Error> {
+                Ok(RawVec3::Other(Describe.visit_map(map)?.1))
+            }
+        }
+        d.deserialize_any(Array)
+    }
+}
+
+fn empty(origin: &str) -> Error {
+    Error::Parse {
+        origin: origin.to_owned(),
+        message: "the file is empty; a grasp file sets `friction_sides` and has [[contacts]] \
+                  tables with `position`, `normal`, `friction` and `max_force`"
+            .to_owned(),
+    }
+}
