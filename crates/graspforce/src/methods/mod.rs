@@ -120,20 +120,7 @@ fn write_mapped(
     out: &mut Solution,
     method: MethodKind,
 ) -> Result<()> {
-    let total = write_mapped_once(t, l, w, sigma, steps, out);
-    finite_answer(total, w, method)
-}
-
-/// [`write_mapped`] without the check; returns the sum of every number written.
-#[inline]
-fn write_mapped_once(
-    t: &ForceTable,
-    l: usize,
-    w: &Vec6,
-    sigma: f64,
-    steps: u32,
-    out: &mut Solution,
-) -> f64 {
+    // Zero when every number written is finite, NaN otherwise.
     let mut total = sigma * 0.0;
     for ((f, d), c) in out
         .forces
@@ -158,7 +145,7 @@ fn write_mapped_once(
     out.basis = None;
     out.steps = steps;
     out.status = Status::ForceMap;
-    total
+    finite_answer(total, w, method)
 }
 
 /// `w` scaled by a power of two (exactly, unless subnormal) to a largest component in
