@@ -69,20 +69,7 @@ impl FacetTriangulation {
         self.boundary.clear();
         self.index.clear();
         let usable = entry.filter(|e| {
-            self.others.clear();
-            let rows = largest_row(&e.inverse);
-            for &k in points {
-                if !e.members.contains(&k) {
-                    let (a, tol) = coordinates(
-                        &e.inverse,
-                        rows,
-                        &w[k as usize],
-                        norms[k as usize],
-                        zero_tol,
-                    );
-                    self.others.push((k, a, tol));
-                }
-            }
+            coordinates_of_others(&mut self.others, e, points, w, norms, zero_tol);
             lex_feasible(&e.members, &self.others)
         });
         let start = match usable {
@@ -101,20 +88,7 @@ impl FacetTriangulation {
         while next < self.bases.len() {
             let current = self.bases[next].basis;
             let members = current.members;
-            self.others.clear();
-            let rows = largest_row(&current.inverse);
-            for &k in points {
-                if !members.contains(&k) {
-                    let (a, tol) = coordinates(
-                        &current.inverse,
-                        rows,
-                        &w[k as usize],
-                        norms[k as usize],
-                        zero_tol,
-                    );
-                    self.others.push((k, a, tol));
-                }
-            }
+            coordinates_of_others(&mut self.others, &current, points, w, norms, zero_tol);
             if careful {
                 if !lex_feasible(&members, &self.others) {
                     return Err(format!(
@@ -246,6 +220,32 @@ fn coordinates(
     zero_tol: f64,
 ) -> (Vec6, f64) {
     (mat_vec6(inverse, w), zero_tol * (row * wn).max(1.0))
+}
+
+/// Into `others`, each point of the facet that is not a member of `b` with its
+/// [`coordinates`] in `b` and their zero tolerance.
+fn coordinates_of_others(
+    others: &mut Vec<(u32, Vec6, f64)>,
+    b: &Factored,
+    points: &[u32],
+    w: &[Vec6],
+    norms: &[f64],
+    zero_tol: f64,
+) {
+    others.clear();
+    let rows = largest_row(&b.inverse);
+    for &k in points {
+        if !b.members.contains(&k) {
+            let (a, tol) = coordinates(
+                &b.inverse,
+                rows,
+                &w[k as usize],
+                norms[k as usize],
+                zero_tol,
+            );
+            others.push((k, a, tol));
+        }
+    }
 }
 
 /// The largest norm of a row of `m`.
