@@ -5,11 +5,11 @@
 
 mod common;
 
-use common::{bin, example, run, text};
+use common::{bin, example, run, solve_live, text};
 use graspforce::{ForceTable, Grasp, MethodKind, Solution};
 use std::io::{BufRead, BufReader, Read, Write};
 use std::path::{Path, PathBuf};
-use std::process::Stdio;
+use std::process::{Child, Stdio};
 use std::time::{Duration, Instant};
 
 fn scratch(name: &str) -> PathBuf {
@@ -253,29 +253,10 @@ fn a_reader_that_goes_away_ends_the_run_quietly() {
     stdout.read_line(&mut first).unwrap();
     assert!(first.starts_with("t,sigma"));
     drop(stdout); // `| head -1`
-    let status = child.wait().unwrap();
-    let mut err = String::new();
-    child
-        .stderr
-        .take()
-        .unwrap()
-        .read_to_string(&mut err)
-        .unwrap();
-    assert_eq!(status.code(), Some(0), "{err}");
-    no_panic(&err);
-    assert!(
-        !err.contains("Broken pipe") && !err.contains("error"),
-        "{err}"
-    );
+    ends_quietly(child);
 
     // The same for a live stream: the answer to the second row finds no reader.
-    let mut child = bin()
-        .args(["solve", s(&grasp), "--wrenches", "-"])
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let mut child = solve_live(&grasp);
     let mut stdin = child.stdin.take().unwrap();
     let mut stdout = BufReader::new(child.stdout.take().unwrap());
     writeln!(stdin, "{HEADER}0,0,0,-3,0,0,0").unwrap();
@@ -290,6 +271,12 @@ fn a_reader_that_goes_away_ends_the_run_quietly() {
     // It may already have gone: a write error here is the point.
     let _ = writeln!(stdin, "1,0,0,-3,0,0,0").and_then(|()| stdin.flush());
     drop(stdin);
+    ends_quietly(child);
+}
+
+/// Waits for `child`, which must end with 0 and with no word on standard error of a panic,
+/// a broken pipe or an error.
+fn ends_quietly(mut child: Child) {
     let status = child.wait().unwrap();
     let mut err = String::new();
     child

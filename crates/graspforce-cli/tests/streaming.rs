@@ -8,10 +8,9 @@
 
 mod common;
 
-use common::{bin, example};
+use common::{example, solve_live};
 use graspforce::{ForceTable, Grasp, MethodKind, Solution, trajectory};
 use std::io::{BufRead, BufReader, Write};
-use std::process::Stdio;
 use std::sync::mpsc;
 use std::time::Duration;
 
@@ -27,13 +26,7 @@ fn numbers(line: &str) -> Vec<f64> {
 #[test]
 fn each_row_is_answered_before_the_next_is_written() {
     let grasp_path = example("teapot_a.toml");
-    let mut child = bin()
-        .args(["solve", grasp_path.to_str().unwrap(), "--wrenches", "-"])
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("the binary runs");
+    let mut child = solve_live(&grasp_path);
     let mut stdin = child.stdin.take().unwrap();
     let rx = lines_of(child.stdout.take().unwrap());
 
@@ -127,18 +120,7 @@ fn lines_of(stream: impl std::io::Read + Send + 'static) -> mpsc::Receiver<Strin
 
 #[test]
 fn a_bad_row_in_a_live_stream_is_reported_at_once_and_the_stream_goes_on() {
-    let mut child = bin()
-        .args([
-            "solve",
-            example("teapot_b.toml").to_str().unwrap(),
-            "--wrenches",
-            "-",
-        ])
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("the binary runs");
+    let mut child = solve_live(&example("teapot_b.toml"));
     let mut stdin = child.stdin.take().unwrap();
     let rows = lines_of(child.stdout.take().unwrap());
     let errors = lines_of(child.stderr.take().unwrap());

@@ -1,8 +1,8 @@
 //! What the binary's tests share: running it, and the paths they read and write.
 #![allow(dead_code)]
 
-use std::path::PathBuf;
-use std::process::{Command, Output, Stdio};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Output, Stdio};
 
 /// The `graspforce` binary, ready for arguments.
 pub fn bin() -> Command {
@@ -15,6 +15,18 @@ pub fn run(args: &[&str]) -> Output {
         .args(args)
         .stdin(Stdio::null())
         .output()
+        .expect("the binary runs")
+}
+
+/// `graspforce solve GRASP --wrenches -` started as in a pipeline between a sensor and a
+/// controller: standard input, output and error all piped.
+pub fn solve_live(grasp: &Path) -> Child {
+    bin()
+        .args(["solve", grasp.to_str().unwrap(), "--wrenches", "-"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
         .expect("the binary runs")
 }
 
