@@ -69,7 +69,7 @@ fn check(name: &str, spec: &GraspSpec, wrenches: usize, seed: u64) -> Outcome {
     let mut undecided = 0;
     for w_ext in random_wrenches(&mut rng, wrenches, f, grasp_length(spec)) {
         solver.solve(&w_ext, &mut sol).unwrap();
-        let Some(want) = lp_sigma_rows(spec, &prim, &w_ext.map(|x| -x)) else {
+        let Some(want) = lp_sigma_unit_rows(spec, &prim, &w_ext.map(|x| -x)) else {
             undecided += 1;
             continue;
         };
@@ -95,31 +95,6 @@ fn check(name: &str, spec: &GraspSpec, wrenches: usize, seed: u64) -> Outcome {
         "{name}: the LP solver could not decide {undecided} of {wrenches} wrenches"
     );
     Outcome::Built
-}
-
-/// sigma by the dual LP (eq. 14) as [`lp_sigma`] solves it, with each constraint
-/// `w_k·u <= 1` divided by `|w_k|` (in the oracle's scaled units): force bounds 1e9 apart
-/// make the rows 1e9 apart in size, beyond what microlp takes. `None` when microlp fails.
-fn lp_sigma_rows(spec: &GraspSpec, wrenches: &[W6], w: &W6) -> Option<f64> {
-    use microlp::{ComparisonOp, OptimizationDirection, Problem};
-    let s = oracle_scale(spec);
-    let d: W6 = std::array::from_fn(|i| w[i] * s[i]);
-    let mut lp = Problem::new(OptimizationDirection::Maximize);
-    let u: Vec<_> = d
-        .iter()
-        .map(|&c| lp.add_var(c, (f64::NEG_INFINITY, f64::INFINITY)))
-        .collect();
-    for wk in wrenches {
-        let row: W6 = std::array::from_fn(|i| wk[i] * s[i]);
-        let len = row.iter().map(|x| x * x).sum::<f64>().sqrt();
-        lp.add_constraint(
-            u.iter().zip(&row).map(|(&v, &c)| (v, c / len)),
-            ComparisonOp::Le,
-            1.0 / len,
-        );
-    }
-    let sol = lp.solve_with(lp_options()).ok()?.into_solution().ok()?;
-    Some(sol.objective())
 }
 
 /// Whether `text` starts by naming contacts, `contact 3` or `contacts 2 and 5`, all of them

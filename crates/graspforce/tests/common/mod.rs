@@ -101,18 +101,7 @@ pub fn lp_options() -> SolveOptions {
 /// The dual LP (eq. 14), `max d·u` subject to `w_k·u <= 1` with `u` free, by microlp:
 /// its optimum and an optimal `u`.
 pub fn dual_lp<'a>(wrenches: impl IntoIterator<Item = &'a W6>, d: &W6) -> (f64, W6) {
-    let mut lp = Problem::new(OptimizationDirection::Maximize);
-    let u: Vec<_> = d
-        .iter()
-        .map(|&c| lp.add_var(c, (f64::NEG_INFINITY, f64::INFINITY)))
-        .collect();
-    for wk in wrenches {
-        lp.add_constraint(
-            u.iter().zip(wk).map(|(&v, &c)| (v, c)),
-            ComparisonOp::Le,
-            1.0,
-        );
-    }
+    let (lp, u) = dual_problem(wrenches, d, false);
     let sol = lp
         .solve_with(lp_options())
         .expect("the dual LP solves")
@@ -121,12 +110,54 @@ pub fn dual_lp<'a>(wrenches: impl IntoIterator<Item = &'a W6>, d: &W6) -> (f64, 
     (sol.objective(), std::array::from_fn(|i| sol[u[i]]))
 }
 
+/// The dual LP of [`dual_lp`] for microlp, each constraint `w_k·u <= 1` divided by `|w_k|`
+/// when `unit_rows` (the same LP, its rows of one size).
+fn dual_problem<'a>(
+    wrenches: impl IntoIterator<Item = &'a W6>,
+    d: &W6,
+    unit_rows: bool,
+) -> (Problem, Vec<microlp::Variable>) {
+    let mut lp = Problem::new(OptimizationDirection::Maximize);
+    let u: Vec<_> = d
+        .iter()
+        .map(|&c| lp.add_var(c, (f64::NEG_INFINITY, f64::INFINITY)))
+        .collect();
+    for wk in wrenches {
+        if unit_rows {
+            let len = wk.iter().map(|x| x * x).sum::<f64>().sqrt();
+            lp.add_constraint(
+                u.iter().zip(wk).map(|(&v, &c)| (v, c / len)),
+                ComparisonOp::Le,
+                1.0 / len,
+            );
+        } else {
+            lp.add_constraint(
+                u.iter().zip(wk).map(|(&v, &c)| (v, c)),
+                ComparisonOp::Le,
+                1.0,
+            );
+        }
+    }
+    (lp, u)
+}
+
 /// sigma by the dual LP (eq. 14), in the oracle's scaled coordinates `w' = S w` and
 /// `u' = S^{-1} u`, where `w·u = w'·u'`.
 pub fn lp_sigma(spec: &GraspSpec, wrenches: &[W6], w: &W6) -> f64 {
     let s = oracle_scale(spec);
     let scaled_wrenches: Vec<W6> = wrenches.iter().map(|wk| scaled(wk, &s)).collect();
     dual_lp(&scaled_wrenches, &scaled(w, &s)).0
+}
+
+/// sigma as [`lp_sigma`] solves it, with each constraint `w_k·u <= 1` divided by `|w_k|`
+/// (in the oracle's scaled units): force bounds 1e9 apart make the rows 1e9 apart in size,
+/// beyond what microlp takes. `None` when microlp fails.
+pub fn lp_sigma_unit_rows(spec: &GraspSpec, wrenches: &[W6], w: &W6) -> Option<f64> {
+    let s = oracle_scale(spec);
+    let scaled_wrenches: Vec<W6> = wrenches.iter().map(|wk| scaled(wk, &s)).collect();
+    let (lp, _) = dual_problem(&scaled_wrenches, &scaled(w, &s), true);
+    let sol = lp.solve_with(lp_options()).ok()?.into_solution().ok()?;
+    Some(sol.objective())
 }
 
 /// The force-closure margin by LPs: the largest least sigma among the twelve wrenches
