@@ -12,6 +12,7 @@ use crate::polytope::{NO_NEIGHBOUR, Polytope};
 use crate::solution::Solution;
 use crate::table::ForceTable;
 use microlp::{ComparisonOp, OptimizationDirection, Problem, SolveOptions};
+use std::borrow::Cow;
 use std::time::Duration;
 
 fn grasp(name: &str) -> Grasp {
@@ -150,6 +151,12 @@ fn forgeries() -> Vec<(&'static str, Forge)> {
     fn pick<T>(v: &[T], at: usize) -> usize {
         at % v.len()
     }
+    /// The element at `at` (modulo the length) of an array, owned so that it can be forged.
+    fn item<'a, T: Clone>(v: &'a mut Cow<'_, [T]>, at: usize) -> &'a mut T {
+        let v = v.to_mut();
+        let i = pick(v, at);
+        &mut v[i]
+    }
     fn step(x: &mut u32, rel: f64) {
         *x = if rel > 0.5e-6 {
             x.wrapping_add(1)
@@ -162,77 +169,49 @@ fn forgeries() -> Vec<(&'static str, Forge)> {
             step(&mut d.friction_sides, rel)
         }),
         ("contact position", |d, at, rel| {
-            let c = d.contacts.to_mut();
-            let i = pick(c, at);
-            nudge(&mut c[i].position[at % 3], rel)
+            nudge(&mut item(&mut d.contacts, at).position[at % 3], rel)
         }),
         ("contact normal", |d, at, rel| {
-            let c = d.contacts.to_mut();
-            let i = pick(c, at);
-            nudge(&mut c[i].normal[at % 3], rel)
+            nudge(&mut item(&mut d.contacts, at).normal[at % 3], rel)
         }),
         ("contact tangent", |d, at, rel| {
-            let c = d.contacts.to_mut();
-            let i = pick(c, at);
-            nudge(&mut c[i].tangent[at % 3], rel)
+            nudge(&mut item(&mut d.contacts, at).tangent[at % 3], rel)
         }),
         ("contact bitangent", |d, at, rel| {
-            let c = d.contacts.to_mut();
-            let i = pick(c, at);
-            nudge(&mut c[i].bitangent[at % 3], rel)
+            nudge(&mut item(&mut d.contacts, at).bitangent[at % 3], rel)
         }),
         ("contact friction", |d, at, rel| {
-            let c = d.contacts.to_mut();
-            let i = pick(c, at);
-            nudge(&mut c[i].friction, rel)
+            nudge(&mut item(&mut d.contacts, at).friction, rel)
         }),
         ("contact max_force", |d, at, rel| {
-            let c = d.contacts.to_mut();
-            let i = pick(c, at);
-            nudge(&mut c[i].max_force, rel)
+            nudge(&mut item(&mut d.contacts, at).max_force, rel)
         }),
         ("primitive wrench", |d, at, rel| {
-            let w = d.wrench.to_mut();
-            let i = pick(w, at);
-            nudge(&mut w[i][at % 6], rel)
+            nudge(&mut item(&mut d.wrench, at)[at % 6], rel)
         }),
         ("local edge", |d, at, rel| {
-            let w = d.local.to_mut();
-            let i = pick(w, at);
-            nudge(&mut w[i][at % 3], rel)
+            nudge(&mut item(&mut d.local, at)[at % 3], rel)
         }),
         ("object edge", |d, at, rel| {
-            let w = d.object.to_mut();
-            let i = pick(w, at);
-            nudge(&mut w[i][at % 3], rel)
+            nudge(&mut item(&mut d.object, at)[at % 3], rel)
         }),
         ("whitening", |d, at, rel| {
             nudge(&mut d.whitening[at % 6][at / 6 % 6], rel)
         }),
         ("whitened wrench", |d, at, rel| {
-            let w = d.internal.to_mut();
-            let i = pick(w, at);
-            nudge(&mut w[i][at % 6], rel)
+            nudge(&mut item(&mut d.internal, at)[at % 6], rel)
         }),
         ("vertex coordinate", |d, at, rel| {
-            let v = d.vertices.to_mut();
-            let i = pick(v, at);
-            nudge(&mut v[i][at % 6], rel)
+            nudge(&mut item(&mut d.vertices, at)[at % 6], rel)
         }),
         ("incidence", |d, at, rel| {
-            let v = d.incidence.1.to_mut();
-            let i = pick(v, at);
-            step(&mut v[i], rel)
+            step(item(&mut d.incidence.1, at), rel)
         }),
         ("incidence offsets", |d, at, rel| {
-            let v = d.incidence.0.to_mut();
-            let i = pick(v, at);
-            step(&mut v[i], rel)
+            step(item(&mut d.incidence.0, at), rel)
         }),
         ("adjacency", |d, at, rel| {
-            let v = d.adjacency.1.to_mut();
-            let i = pick(v, at);
-            step(&mut v[i], rel)
+            step(item(&mut d.adjacency.1, at), rel)
         }),
         ("adjacency dropped", |d, at, _| {
             // One neighbour fewer for one vertex, the rows after it moved up.
@@ -244,9 +223,7 @@ fn forgeries() -> Vec<(&'static str, Forge)> {
             }
         }),
         ("facet bases", |d, at, rel| {
-            let v = d.facet_bases.to_mut();
-            let i = pick(v, at);
-            step(&mut v[i][at % 2], rel)
+            step(&mut item(&mut d.facet_bases, at)[at % 2], rel)
         }),
         ("unmatched", |d, _, rel| {
             if rel > 0.5e-6 {
@@ -256,24 +233,16 @@ fn forgeries() -> Vec<(&'static str, Forge)> {
             }
         }),
         ("basis inverse", |d, at, rel| {
-            let b = d.bases.to_mut();
-            let i = pick(b, at);
-            nudge(&mut b[i].columns[at % 6][at / 6 % 6], rel)
+            nudge(&mut item(&mut d.bases, at).columns[at % 6][at / 6 % 6], rel)
         }),
         ("basis neighbour", |d, at, rel| {
-            let b = d.bases.to_mut();
-            let i = pick(b, at);
-            step(&mut b[i].neighbour[at % 6], rel)
+            step(&mut item(&mut d.bases, at).neighbour[at % 6], rel)
         }),
         ("basis member", |d, at, rel| {
-            let b = d.bases.to_mut();
-            let i = pick(b, at);
-            step(&mut b[i].members[at % 6], rel)
+            step(&mut item(&mut d.bases, at).members[at % 6], rel)
         }),
         ("basis facet", |d, at, rel| {
-            let b = d.bases.to_mut();
-            let i = pick(b, at);
-            step(&mut b[i].facet, rel)
+            step(&mut item(&mut d.bases, at).facet, rel)
         }),
         ("basis dropped", |d, at, _| {
             // A facet with several bases loses its last one; indices past it move down.
@@ -313,19 +282,13 @@ fn forgeries() -> Vec<(&'static str, Forge)> {
             }
         }),
         ("force map", |d, at, rel| {
-            let f = d.force_maps.to_mut();
-            let i = pick(f, at);
-            nudge(&mut f[i][at % 3][at / 3 % 6], rel)
+            nudge(&mut item(&mut d.force_maps, at)[at % 3][at / 3 % 6], rel)
         }),
         ("seed vertex", |d, at, rel| {
-            let s = d.seeds.to_mut();
-            let i = pick(s, at);
-            nudge(&mut s[i].vertex[at % 6], rel)
+            nudge(&mut item(&mut d.seeds, at).vertex[at % 6], rel)
         }),
         ("seed basis", |d, at, rel| {
-            let s = d.seeds.to_mut();
-            let i = pick(s, at);
-            step(&mut s[i].basis, rel)
+            step(&mut item(&mut d.seeds, at).basis, rel)
         }),
         ("offline time", |d, _, _| {
             d.offline_ns = d.offline_ns.wrapping_mul(3)
