@@ -11,20 +11,6 @@ use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use std::time::{Duration, Instant};
 
-const TWO: &str = r#"
-friction_sides = 6
-[[contacts]]
-position = [0.0, 0.0, -1.0]
-normal = [0.0, 0.0, 1.0]
-friction = 0.5
-max_force = 10.0
-[[contacts]]
-position = [0.0, 0.0, 1.0]
-normal = [0.0, 0.0, -1.0]
-friction = 0.5
-max_force = 10.0
-"#;
-
 /// A force-closure grasp of four contacts, as TOML, with `contact1` for the first one's
 /// `normal`/`tangent` lines.
 fn four(normal: &str, extra: &str) -> String {
@@ -75,8 +61,8 @@ fn toml_and_json_arrays_must_be_exactly_three_numbers() {
         ("\"up\"", "the text"),
     ];
     for (value, found) in cases {
-        let text = TWO.replacen(
-            "position = [0.0, 0.0, 1.0]",
+        let text = pair("[0, 0, -1]", "0.5", "10").replacen(
+            "position = [0, 0, 1]",
             &format!("position = {value}"),
             1,
         );
