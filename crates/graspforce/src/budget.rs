@@ -44,7 +44,7 @@ pub struct SizeEstimate {
 ///
 /// The table holds per vertex `u_l` and its blocked copy (2 × 48), the force maps
 /// `D_{i,l}` (`3 × 6` doubles, 144 per contact), incidence and adjacency rows (about 32
-/// each), the vertex's basis range (8), and about [`BASES_PER_VERTEX`] bases of 384. When
+/// each), the vertex's basis range (8), and about 1.4 bases of 384. When
 /// the polytope is assembled, the working bases (352 each, with their links) and the hash
 /// maps of facets, ridges and faces (about 270 per vertex with the vertices and
 /// incidence) are still alive beside the new bases. Measured peaks (`/usr/bin/time -v`)
