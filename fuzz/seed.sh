@@ -7,6 +7,7 @@ cd "$(dirname "$0")"
 mkdir -p corpus/grasp_file corpus/wrench_csv corpus/table_file
 cp ../examples/*.toml seeds/*.toml corpus/grasp_file/
 printf 't,fx,fy,fz,tx,ty,tz\n0,0,0,-1,0,0,0\n0.005,1e-33,-2.5,3,0.1,0,-1e3\n' > corpus/wrench_csv/two.csv
-cargo run --release -q --manifest-path ../Cargo.toml -- build seeds/pinch3.toml -o /tmp/pinch3.gft --quiet 2>/dev/null ||
-  cargo run --release -q --manifest-path ../Cargo.toml -- build seeds/pinch3.toml -o /tmp/pinch3.gft
-tail -c +25 /tmp/pinch3.gft > corpus/table_file/pinch3.payload
+table="$(mktemp)"
+cargo run --release -q --manifest-path ../Cargo.toml -- build seeds/pinch3.toml -o "$table" --quiet
+tail -c +25 "$table" > corpus/table_file/pinch3.payload
+rm -f "$table"
