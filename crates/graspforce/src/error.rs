@@ -249,6 +249,36 @@ pub enum Error {
         /// Contacts `m`.
         contacts: usize,
     },
+
+    /// The conic solver of the exact reference ([`crate::exact`]) stopped without reaching
+    /// its `Solved` status for one external wrench, so no exact sigma is reported.
+    #[error(
+        "exact reference: the conic solver stopped with status {status} after {iterations} \
+         iterations for the external wrench {w_ext:?}; {}",
+        exact_advice(status)
+    )]
+    ExactNotSolved {
+        /// The conic solver's status, by name (`PrimalInfeasible`, `MaxIterations`,
+        /// `AlmostSolved`, `NumericalError`, ...).
+        status: String,
+        /// Interior-point iterations taken.
+        iterations: u32,
+        /// The external wrench of the instant.
+        w_ext: [f64; 6],
+    },
+}
+
+fn exact_advice(status: &str) -> &'static str {
+    match status {
+        "PrimalInfeasible" | "AlmostPrimalInfeasible" => {
+            "no contact forces inside the exact friction cones balance it: the grasp is not \
+             force-closure for this wrench"
+        }
+        "AlmostSolved" => {
+            "it reached only reduced accuracy, short of the tolerances of the exact reference"
+        }
+        _ => "the problem is too badly conditioned for the conic solver; check the grasp's units",
+    }
 }
 
 fn limit_text(limit: u64) -> String {

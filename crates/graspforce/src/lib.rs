@@ -91,8 +91,10 @@
 //! pipeline ([`ForceTable::build`]: polytope, force maps `D_{i,l}` of eq. 11, seeds) →
 //! [`ForceTable`] (the data the online phase reads; saved and loaded by [`table_file`])
 //! → [`methods`] (the exact walk, and the methods it is compared with) → [`Solution`] and
-//! its [`Certificate`]. Beside them: [`Quality`] (the Ferrari–Canny epsilon) and
-//! [`trajectory`] (the paper's wrench stream, CSV streams).
+//! its [`Certificate`]. Beside them: [`Quality`] (the Ferrari–Canny epsilon),
+//! [`trajectory`] (the paper's wrench stream, CSV streams), and [`exact`] (the reference
+//! with the exact circular cones, a second-order cone program by Clarabel: the bound the
+//! linearization approaches).
 
 #![warn(missing_docs)]
 
@@ -102,6 +104,7 @@ mod certificate;
 mod cone;
 mod csr;
 mod error;
+pub mod exact;
 mod force_map;
 mod grasp;
 mod linalg;
@@ -117,6 +120,7 @@ mod vertex_blocks;
 pub use build::BuildOptions;
 pub use certificate::Certificate;
 pub use error::{Error, Result};
+pub use exact::{ExactSolution, ExactSolver};
 pub use grasp::{
     Contact, ContactSpec, Grasp, GraspSpec, MAX_GRASP_BYTES, PrimitiveWrenches, default_tangent,
 };
