@@ -216,8 +216,8 @@ impl ExactSolver {
             });
         }
         let scale = big * dw.iter().map(|x| (x / big).powi(2)).sum::<f64>().sqrt();
-        for r in 0..6 {
-            self.b[r] = -dw[r] / scale;
+        for (b, d) in self.b.iter_mut().zip(&dw) {
+            *b = -d / scale;
         }
         self.solver.update_b(&self.b).map_err(|e| Error::Solver {
             method: "exact",
