@@ -324,6 +324,39 @@ max_force = 10.0
     }
 
     #[test]
+    fn a_frictionless_support_carries_only_along_its_normal() {
+        // Resting on a frictionless support at the origin: a load along -z costs
+        // |w| / f^U; any tangential load cannot be carried, and the same solver recovers.
+        let support = Grasp::from_toml_str(
+            "friction_sides = 4\n[[contacts]]\nposition = [0.0, 0.0, 0.0]\n\
+             normal = [0.0, 0.0, 1.0]\nfriction = 0.0\nmax_force = 4.0\n",
+            "t",
+        )
+        .unwrap();
+        let mut solver = ExactSolver::new(&support).unwrap();
+        let s = solver.solve(&[0.0, 0.0, -2.0, 0.0, 0.0, 0.0]).unwrap();
+        assert!((s.sigma - 0.5).abs() < 1e-9, "{}", s.sigma);
+        let f = s.forces[0];
+        assert!(
+            (f.local[0] - 2.0).abs() < 1e-9 && f.local[1].abs() < 1e-9,
+            "{f:?}"
+        );
+        let e = solver.solve(&[0.1, 0.0, -2.0, 0.0, 0.0, 0.0]).unwrap_err();
+        assert!(
+            matches!(&e, Error::ExactNotSolved { status, .. } if status == "PrimalInfeasible"),
+            "{e}"
+        );
+        let s = solver.solve(&[0.0, 0.0, -4.0, 0.0, 0.0, 0.0]).unwrap();
+        assert!((s.sigma - 1.0).abs() < 1e-9, "{}", s.sigma);
+    }
+
+    #[test]
+    fn a_solver_can_move_to_another_thread() {
+        fn is_send<T: Send>() {}
+        is_send::<ExactSolver>();
+    }
+
+    #[test]
     fn zero_and_non_finite_wrenches() {
         let g = Grasp::from_toml_str(TWO, "t").unwrap();
         let mut solver = ExactSolver::new(&g).unwrap();
