@@ -87,16 +87,7 @@ fn check_exact(name: &str, spec: &GraspSpec, w_ext: &W6, sol: &ExactSolution) {
             over <= tol,
             "{name}: contact {i} outside its cone by {over:e} (w_ext {w_ext:?})"
         );
-        let normal = Vector3::from(c.normal).normalize();
-        let o = {
-            let zn = Vector3::z().cross(&normal);
-            if zn.norm() < 1e-9 {
-                Vector3::x()
-            } else {
-                zn.normalize()
-            }
-        };
-        let t = normal.cross(&o);
+        let (normal, o, t) = independent_frame(c);
         let fo = Vector3::from(f.object);
         let want = normal * f_n + o * f_o + t * f_t;
         assert!(

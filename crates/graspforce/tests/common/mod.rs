@@ -30,28 +30,36 @@ pub fn paper_b() -> Grasp {
     Grasp::load(&example("teapot_b.toml")).unwrap()
 }
 
+/// A contact's frame `(n, o, t)` by the default convention (or its own tangent),
+/// computed here with nalgebra, independently of the library.
+pub fn independent_frame(
+    c: &graspforce::ContactSpec,
+) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+    let normal = Vector3::from(c.normal).normalize();
+    let o = match c.tangent {
+        Some(t) => {
+            let t = Vector3::from(t);
+            (t - normal * normal.dot(&t)).normalize()
+        }
+        None => {
+            let zn = Vector3::z().cross(&normal);
+            if zn.norm() < 1e-9 {
+                Vector3::x()
+            } else {
+                zn.normalize()
+            }
+        }
+    };
+    (normal, o, normal.cross(&o))
+}
+
 /// Primitive wrenches computed here from the paper's formulas (eq. 5, 9) and the default
 /// frame convention, with nalgebra, independently of the library.
 pub fn independent_wrenches(spec: &GraspSpec) -> Vec<W6> {
     let n = spec.friction_sides;
     let mut out = Vec::new();
     for c in &spec.contacts {
-        let normal = Vector3::from(c.normal).normalize();
-        let o = match c.tangent {
-            Some(t) => {
-                let t = Vector3::from(t);
-                (t - normal * normal.dot(&t)).normalize()
-            }
-            None => {
-                let zn = Vector3::z().cross(&normal);
-                if zn.norm() < 1e-9 {
-                    Vector3::x()
-                } else {
-                    zn.normalize()
-                }
-            }
-        };
-        let t = normal.cross(&o);
+        let (normal, o, t) = independent_frame(c);
         let r = Vector3::from(c.position);
         for j in 1..=n {
             let theta = 2.0 * std::f64::consts::PI * j as f64 / n as f64;
