@@ -2,7 +2,9 @@
 //!
 //! The number of vertices `L` of the polar polytope grows about as `n^2.4` with the cone
 //! sides `n` for a fixed set of contacts (measured on the paper's grasps and on ten-contact
-//! grasps from 4 to 64 sides). A pilot build of the same contacts with few sides, which
+//! grasps from 4 to 64 sides), so about as `K^2.4` with the number of primitive wrenches
+//! `K` (which contact models make a sum of per-contact counts). A pilot build of the same
+//! contacts with few sides, which
 //! takes milliseconds, therefore predicts `L` to within a factor of about two, and the
 //! memory per vertex is known from the table's layout. A build whose estimate exceeds the
 //! memory budget is refused before it starts; a build that outgrows the budget anyway stops
@@ -13,7 +15,7 @@ use crate::error::{Error, Result};
 use crate::grasp::Grasp;
 use crate::polytope::{self, Limits, Tolerances};
 
-/// The most primitive wrenches `K = m n` the offline phase takes (ten contacts with 64
+/// The most primitive wrenches `K` the offline phase takes (ten contacts with 64
 /// sides are 640).
 pub const MAX_WRENCHES: usize = 4096;
 
@@ -43,14 +45,14 @@ pub struct SizeEstimate {
 /// and the moment the offline phase turns its working form into it.
 ///
 /// The table holds per vertex `u_l` and its blocked copy (2 × 48), the force maps
-/// `D_{i,l}` (`3 × 6` doubles, 144 per contact), incidence and adjacency rows (about 32
+/// `D_{i,l}` with their torsion row (`4 × 6` doubles, 192 per contact), incidence and adjacency rows (about 32
 /// each), the vertex's basis range (8), and about 1.4 bases of 384. When
 /// the polytope is assembled, the working bases (352 each, with their links) and the hash
 /// maps of facets, ridges and faces (about 270 per vertex with the vertices and
 /// incidence) are still alive beside the new bases. Measured peaks (`/usr/bin/time -v`)
 /// of builds from 88,000 to 507,000 vertices are 0.94 to 1.01 times this estimate.
 pub fn bytes_per_vertex(contacts: usize) -> usize {
-    let table = 2.0 * 48.0 + 144.0 * contacts as f64 + 2.0 * 32.0 + 8.0 + BASES_PER_VERTEX * 384.0;
+    let table = 2.0 * 48.0 + 192.0 * contacts as f64 + 2.0 * 32.0 + 8.0 + BASES_PER_VERTEX * 384.0;
     let assembly = 270.0 + BASES_PER_VERTEX * (352.0 + 384.0);
     table.max(assembly).ceil() as usize
 }
@@ -68,10 +70,11 @@ pub fn estimate(
     grasp: &Grasp,
     pilot: impl FnOnce(&Grasp) -> std::result::Result<usize, usize>,
 ) -> SizeEstimate {
-    let n = grasp.friction_sides;
     let m = grasp.len();
-    let k = m * n;
-    if n <= PILOT_SIDES {
+    let k = grasp.wrench_count();
+    let pilot_grasp = grasp.with_sides(PILOT_SIDES);
+    let k0 = pilot_grasp.wrench_count();
+    if k <= k0 {
         // No pilot: a crude bound from the data, K² vertices.
         let vertices = k * k;
         return SizeEstimate {
@@ -80,7 +83,6 @@ pub fn estimate(
             pilot: (0, 0),
         };
     }
-    let pilot_grasp = grasp.with_sides(PILOT_SIDES);
     let l0 = match pilot(&pilot_grasp) {
         Ok(l0) => l0,
         Err(0) => {
@@ -92,7 +94,7 @@ pub fn estimate(
         }
         Err(limit) => limit,
     };
-    let vertices = (l0 as f64 * (n as f64 / PILOT_SIDES as f64).powf(GROWTH)) as usize;
+    let vertices = (l0 as f64 * (k as f64 / k0 as f64).powf(GROWTH)) as usize;
     SizeEstimate {
         vertices,
         bytes: vertices.saturating_mul(bytes_per_vertex(m)),
@@ -100,16 +102,19 @@ pub fn estimate(
     }
 }
 
-/// The most cone sides whose estimated build fits in `max_bytes`, from a pilot.
-pub fn sides_within(estimate: &SizeEstimate, contacts: usize, max_bytes: usize) -> Option<usize> {
+/// The most cone sides (the same at every contact) whose estimated build of `grasp` fits
+/// in `max_bytes`, from a pilot.
+pub fn sides_within(estimate: &SizeEstimate, grasp: &Grasp, max_bytes: usize) -> Option<usize> {
     let (l0, n0) = estimate.pilot;
     if l0 == 0 {
         return None;
     }
-    let budget = vertex_budget(contacts, max_bytes) as f64;
-    let n = n0 as f64 * (budget / l0 as f64).powf(1.0 / GROWTH);
-    let n = n.floor() as usize;
-    (n >= 3).then_some(n)
+    let budget = vertex_budget(grasp.len(), max_bytes) as f64;
+    let k0 = grasp.with_sides(n0).wrench_count() as f64;
+    let k = k0 * (budget / l0 as f64).powf(1.0 / GROWTH);
+    (3..=MAX_WRENCHES)
+        .take_while(|&n| grasp.with_sides(n).wrench_count() as f64 <= k)
+        .last()
 }
 
 /// The vertex limit of a build of `grasp` within `max_bytes`, after refusing one whose
@@ -126,7 +131,7 @@ pub(crate) fn limits(
             .max_vertices
             .min(vertex_budget(grasp.len(), max_bytes)),
     };
-    let wrenches = grasp.len().saturating_mul(grasp.friction_sides);
+    let wrenches = grasp.wrench_count();
     if wrenches > MAX_WRENCHES {
         return Err(Error::TooManyWrenches {
             contacts: grasp.len(),
@@ -170,7 +175,7 @@ pub(crate) fn limits(
         pilot_vertices: e.pilot.0,
         pilot_sides: e.pilot.1,
         budget: max_bytes,
-        max_sides: sides_within(&e, grasp.len(), max_bytes).filter(|&n| n < grasp.friction_sides),
+        max_sides: sides_within(&e, grasp, max_bytes).filter(|&n| n < grasp.friction_sides),
     })
 }
 
@@ -191,7 +196,7 @@ mod tests {
         });
         assert_eq!(e.pilot, (1000, PILOT_SIDES));
         assert_eq!(e.vertices, (1000.0 * 8f64.powf(GROWTH)) as usize);
-        let n = sides_within(&e, 1, e.bytes).unwrap();
+        let n = sides_within(&e, &g, e.bytes).unwrap();
         assert!((47..=48).contains(&n), "{n}");
         assert_eq!(human_bytes(3 << 29), "1.5 GiB");
         // A pilot that did not build gives no estimate (not a made-up count).
@@ -205,8 +210,9 @@ mod tests {
     #[test]
     fn the_bound_per_vertex_follows_the_table_layout() {
         // Measured peaks of 1262 and 1216 bytes per vertex (four contacts, 64 and 100
-        // sides) and 2134 (ten contacts, 32 sides, with the process's own few MB).
-        assert!((1262..1400).contains(&bytes_per_vertex(4)));
-        assert!((2050..2300).contains(&bytes_per_vertex(10)));
+        // sides) and 2134 (ten contacts, 32 sides, with the process's own few MB) before
+        // the force maps gained their torsion row (48 bytes per contact more).
+        assert!((1262 + 4 * 48..1400 + 4 * 48).contains(&bytes_per_vertex(4)));
+        assert!((2050 + 480..2300 + 480).contains(&bytes_per_vertex(10)));
     }
 }

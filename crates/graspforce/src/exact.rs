@@ -245,6 +245,7 @@ impl ExactSolver {
                 ContactForce {
                     local,
                     object: c.to_object(&local),
+                    torsion: 0.0,
                 }
             })
             .collect();

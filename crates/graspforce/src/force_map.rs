@@ -1,6 +1,7 @@
 //! The force maps `D_{i,l}` of every vertex (Section III-B, eq. 11; Section IV-C, step 3):
 //! `f_i = D_{i,l} w` splits a wrench `w` among the contacts at vertex `l`, as the paper's
-//! method and the all-vertices method use them.
+//! method and the all-vertices method use them. A fourth row gives a soft contact's
+//! torsion about its normal the same way.
 
 use crate::error::{Error, Result};
 use crate::grasp::PrimitiveWrenches;
@@ -23,14 +24,15 @@ pub(crate) fn force_maps(
     p: &Polytope,
 ) -> Result<Vec<ForceMap>> {
     let m = contacts;
-    let mut out = vec![[[0.0; 6]; 3]; p.len() * m];
+    let mut out = vec![[[0.0; 6]; 4]; p.len() * m];
     let phi = Matrix6::from_fn(|r, c| p.whitening()[r][c]);
     for l in 0..p.len() {
         let inc = p.incident(l);
         let maps = &mut out[l * m..(l + 1) * m];
         let mut add = |k: usize, row: &Vec6| {
             let map = &mut maps[pw.contact[k] as usize];
-            for (mr, &sr) in map.iter_mut().zip(&pw.local[k]) {
+            let s = &pw.local[k];
+            for (mr, &sr) in map.iter_mut().zip([s[0], s[1], s[2], pw.torsion[k]].iter()) {
                 for (x, &y) in mr.iter_mut().zip(row) {
                     *x += sr * y;
                 }

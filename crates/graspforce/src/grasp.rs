@@ -1,41 +1,63 @@
 //! Contacts, grasps, tangent frames and primitive wrenches (paper Section II, eq. 1–9).
 //!
-//! This module knows nothing of polytopes: it turns a grasp description into the `K = m n`
-//! primitive wrenches `w_ij = G_i s_ij` that the offline phase works on.
+//! This module knows nothing of polytopes: it turns a grasp description into the `K`
+//! primitive wrenches `w_ij = G_i s_ij` that the offline phase works on, `K` the sum of the
+//! contacts' generator counts (`m n` when every contact is a point contact with `n` sides).
 
-use crate::cone;
 use crate::error::{Error, Result};
 use crate::linalg::{Vec6, cross3, dot3, norm3, normalize3, normalize3_safe, scale_to_unit_max};
 use serde::{Deserialize, Serialize};
 
 mod file;
+pub mod model;
 
 pub use file::MAX_GRASP_BYTES;
+pub use model::{ConeApproximation, ContactModel};
 pub(crate) use file::read_bounded_bytes;
 
 /// One contact as written in a grasp file (TOML or JSON).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ContactSpec {
+    /// The contact model (`point` when absent).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub model: ContactModel,
     /// Contact point `r_i` in the object frame.
     pub position: [f64; 3],
     /// Inward normal `n_i` (normalized on load; zero is an error).
     pub normal: [f64; 3],
-    /// Coulomb friction coefficient `mu_i >= 0`.
+    /// Coulomb friction coefficient `mu_i >= 0` (0, or absent from a file, for a
+    /// frictionless contact).
+    #[serde(default)]
     pub friction: f64,
     /// Force bound `f_i^U > 0`, the normal force that counts as one unit of sigma (eq. 3).
     pub max_force: f64,
     /// Optional first tangent `o_i`; projected onto the tangent plane and normalized.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tangent: Option<[f64; 3]>,
+    /// Soft contacts only: `mu_tau >= 0`, the largest torsion about the normal per unit
+    /// normal force (a length, in the position's units).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub torsional_friction: Option<f64>,
+    /// This contact's own number of cone sides, overriding the grasp's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub friction_sides: Option<usize>,
+}
+
+fn is_default<T: Default + PartialEq>(x: &T) -> bool {
+    *x == T::default()
 }
 
 /// A grasp file: the number of cone sides and the contacts.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GraspSpec {
-    /// `n >= 3`, the sides of each linearized friction cone (eq. 5).
+    /// `n >= 3`, the sides of each linearized friction cone (eq. 5), for every contact
+    /// without its own.
     pub friction_sides: usize,
+    /// Generators on the exact cones (`inscribed`, the default) or around them.
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub cone_approximation: ConeApproximation,
     /// The contacts, numbered from 1 in messages.
     pub contacts: Vec<ContactSpec>,
 }
@@ -55,6 +77,12 @@ pub struct Contact {
     pub friction: f64,
     /// `f_i^U`.
     pub max_force: f64,
+    /// The contact model.
+    pub model: ContactModel,
+    /// `mu_tau` of a soft contact (0 for the other models).
+    pub torsional_friction: f64,
+    /// This contact's own number of cone sides, if it has one.
+    pub friction_sides: Option<usize>,
 }
 
 impl Contact {
@@ -67,6 +95,17 @@ impl Contact {
             n[1] * f[0] + o[1] * f[1] + t[1] * f[2],
             n[2] * f[0] + o[2] * f[1] + t[2] * f[2],
         ]
+    }
+
+    /// The wrench of an object-frame force and a torsion `tau` about the normal applied at
+    /// this contact: `G_i f` (Section II) plus `[0; tau n]`.
+    #[inline]
+    pub fn wrench_with_torsion(&self, f_object: &[f64; 3], tau: f64) -> Vec6 {
+        let mut w = self.wrench_of(f_object);
+        for a in 0..3 {
+            w[3 + a] += tau * self.normal[a];
+        }
+        w
     }
 
     /// The wrench `G_i f` (Section II) of an object-frame force applied at this contact.
@@ -89,12 +128,15 @@ impl Contact {
 pub struct Grasp {
     /// The contacts, in file order.
     pub contacts: Vec<Contact>,
-    /// `n`, sides of each linearized cone.
+    /// `n`, sides of each linearized cone without its own.
     pub friction_sides: usize,
+    /// Generators on the exact cones or around them.
+    pub cone_approximation: ConeApproximation,
 }
 
-/// The `K = m n` primitive wrenches of a grasp, indexed `k = i n + (j - 1)` for contact `i`
-/// (0-based) and cone edge `j = 1..=n` (paper Section III-B).
+/// The `K` primitive wrenches of a grasp, contact by contact in file order, each contact's
+/// generators in the order of [`model::generators`] (for a point contact with `n` sides,
+/// `k = first_i + (j - 1)` for cone edge `j = 1..=n`, paper Section III-B).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PrimitiveWrenches {
     /// `w_k = G_i s_ij` (eq. 9), in the user's units.
@@ -105,6 +147,10 @@ pub struct PrimitiveWrenches {
     pub local: Vec<[f64; 3]>,
     /// `s_ij` in the object frame.
     pub object: Vec<[f64; 3]>,
+    /// The torsion about the normal of each generator (nonzero for soft contacts only).
+    pub torsion: Vec<f64>,
+    /// Where each contact's wrenches start, and `K` last (`m + 1` entries).
+    pub first: Vec<u32>,
 }
 
 impl PrimitiveWrenches {
@@ -116,6 +162,11 @@ impl PrimitiveWrenches {
     /// True when there are no wrenches.
     pub fn is_empty(&self) -> bool {
         self.wrench.is_empty()
+    }
+
+    /// The indices of contact `i`'s wrenches.
+    pub fn of_contact(&self, i: usize) -> std::ops::Range<usize> {
+        self.first[i] as usize..self.first[i + 1] as usize
     }
 }
 
@@ -133,7 +184,7 @@ pub fn default_tangent(normal: &[f64; 3]) -> [f64; 3] {
 
 impl Grasp {
     /// Validates a specification: finite numbers, nonzero normals, `mu >= 0`, `f^U > 0`,
-    /// `n >= 3`, tangents not parallel to their normals.
+    /// `n >= 3`, tangents not parallel to their normals, each model's own fields.
     pub fn from_spec(spec: &GraspSpec, origin: &str) -> Result<Grasp> {
         if spec.friction_sides < 3 {
             return Err(Error::Field {
@@ -161,6 +212,7 @@ impl Grasp {
         Ok(Grasp {
             contacts,
             friction_sides: spec.friction_sides,
+            cone_approximation: spec.cone_approximation,
         })
     }
 
@@ -168,26 +220,91 @@ impl Grasp {
     pub fn to_spec(&self) -> GraspSpec {
         GraspSpec {
             friction_sides: self.friction_sides,
-            contacts: self
-                .contacts
-                .iter()
-                .map(|c| ContactSpec {
-                    position: c.position,
-                    normal: c.normal,
-                    friction: c.friction,
-                    max_force: c.max_force,
-                    tangent: Some(c.tangent),
-                })
-                .collect(),
+            cone_approximation: self.cone_approximation,
+            contacts: self.contacts.iter().map(Contact::to_spec).collect(),
         }
     }
 
-    /// The same grasp with another number of cone sides.
+    /// The same grasp with `friction_sides` cone sides at every contact (each contact's own
+    /// number dropped).
     pub fn with_sides(&self, friction_sides: usize) -> Grasp {
-        Grasp {
-            contacts: self.contacts.clone(),
-            friction_sides,
+        let mut g = self.clone();
+        g.friction_sides = friction_sides;
+        for c in &mut g.contacts {
+            c.friction_sides = None;
         }
+        g
+    }
+
+    /// The same grasp with another cone approximation.
+    pub fn with_approximation(&self, cone_approximation: ConeApproximation) -> Grasp {
+        let mut g = self.clone();
+        g.cone_approximation = cone_approximation;
+        g
+    }
+
+    /// The cone sides of contact `i`: its own, or the grasp's.
+    pub fn sides_of(&self, i: usize) -> usize {
+        self.contacts[i].friction_sides.unwrap_or(self.friction_sides)
+    }
+
+    /// The factor on contact `i`'s friction (and torsional friction) that its generators
+    /// use: 1 when inscribed, [`model::circumscribed_factor`] when circumscribed.
+    pub fn scale_of(&self, i: usize) -> f64 {
+        let c = &self.contacts[i];
+        match self.cone_approximation {
+            ConeApproximation::Inscribed => 1.0,
+            ConeApproximation::Circumscribed => model::circumscribed_factor(
+                c.model,
+                c.friction,
+                c.torsional_friction,
+                self.sides_of(i),
+            ),
+        }
+    }
+
+    /// How far contact `i`'s local force `f` and torsion `tau` lie outside the set its
+    /// generators span, in force units (0 inside): for a point or frictionless contact the
+    /// linearized cone itself (eq. 5), and no torsion; for a soft contact its elliptic
+    /// limit surface (scaled as the generators are), which contains the generators' hull.
+    pub fn violation(&self, i: usize, f: &[f64; 3], tau: f64) -> f64 {
+        let c = &self.contacts[i];
+        let mu = c.friction * self.scale_of(i);
+        match c.model {
+            ContactModel::Soft if c.torsional_friction > 0.0 => model::limit_surface_violation(
+                mu,
+                c.torsional_friction * self.scale_of(i),
+                f,
+                tau,
+            ),
+            ContactModel::Frictionless => crate::cone::violation(0.0, 3, f).max(tau.abs()),
+            _ => crate::cone::violation(mu, self.sides_of(i), f).max(tau.abs()),
+        }
+    }
+
+    /// The number of generators (primitive wrenches) of contact `i`.
+    pub fn generators_of(&self, i: usize) -> usize {
+        let c = &self.contacts[i];
+        model::generator_count(c.model, c.friction, c.torsional_friction, self.sides_of(i))
+    }
+
+    /// `K`, the number of primitive wrenches, without forming them (saturating).
+    pub fn wrench_count(&self) -> usize {
+        (0..self.len()).fold(0usize, |k, i| k.saturating_add(self.generators_of(i)))
+    }
+
+    /// How many contacts have each model, in [`ContactModel::ALL`]'s order.
+    pub fn model_counts(&self) -> [usize; 3] {
+        let mut n = [0; 3];
+        for c in &self.contacts {
+            n[c.model as usize] += 1;
+        }
+        n
+    }
+
+    /// True when every contact is a point contact (the paper's grasps).
+    pub fn all_point(&self) -> bool {
+        self.contacts.iter().all(|c| c.model == ContactModel::Point)
     }
 
     /// `m`.
@@ -200,26 +317,39 @@ impl Grasp {
         self.contacts.is_empty()
     }
 
-    /// The primitive wrenches `w_ij = G_i s_ij` (eq. 9).
+    /// The primitive wrenches `w_ij = G_i s_ij` (eq. 9), with a soft contact's torsion:
+    /// `[R s; r × (R s) + tau n]`.
     pub fn primitive_wrenches(&self) -> PrimitiveWrenches {
-        let n = self.friction_sides;
-        let k = self.contacts.len() * n;
+        let k = self.wrench_count();
         let mut out = PrimitiveWrenches {
             wrench: Vec::with_capacity(k),
             contact: Vec::with_capacity(k),
             local: Vec::with_capacity(k),
             object: Vec::with_capacity(k),
+            torsion: Vec::with_capacity(k),
+            first: Vec::with_capacity(self.len() + 1),
         };
         for (i, c) in self.contacts.iter().enumerate() {
-            for j in 1..=n {
-                let s = cone::edge(c.friction, c.max_force, j, n);
-                let e = c.to_object(&s);
-                out.wrench.push(c.wrench_of(&e));
-                out.contact.push(i as u32);
-                out.local.push(s);
-                out.object.push(e);
-            }
+            out.first.push(out.wrench.len() as u32);
+            let (n, scale) = (self.sides_of(i), self.scale_of(i));
+            model::generators(
+                c.model,
+                c.friction,
+                c.torsional_friction,
+                c.max_force,
+                n,
+                scale,
+                &mut |(s, tau)| {
+                    let e = c.to_object(&s);
+                    out.wrench.push(c.wrench_with_torsion(&e, tau));
+                    out.contact.push(i as u32);
+                    out.local.push(s);
+                    out.object.push(e);
+                    out.torsion.push(tau);
+                },
+            );
         }
+        out.first.push(out.wrench.len() as u32);
         out
     }
 }
@@ -243,6 +373,7 @@ pub(crate) fn validate_contact(c: &ContactSpec, number: usize, origin: &str) -> 
     };
     finite3("position", &c.position)?;
     finite3("normal", &c.normal)?;
+    let torsional_friction = validate_model(c, &err)?;
     if !c.friction.is_finite() || c.friction < 0.0 {
         return Err(err(
             "friction",
@@ -304,9 +435,94 @@ pub(crate) fn validate_contact(c: &ContactSpec, number: usize, origin: &str) -> 
         bitangent,
         friction: c.friction,
         max_force: c.max_force,
+        model: c.model,
+        torsional_friction,
+        friction_sides: c.friction_sides,
     };
     check_wrenches_finite(&contact, &err)?;
     Ok(contact)
+}
+
+impl Contact {
+    /// The specification this contact would be written as (its frame explicit).
+    pub fn to_spec(&self) -> ContactSpec {
+        ContactSpec {
+            model: self.model,
+            position: self.position,
+            normal: self.normal,
+            friction: self.friction,
+            max_force: self.max_force,
+            tangent: Some(self.tangent),
+            torsional_friction: (self.model == ContactModel::Soft)
+                .then_some(self.torsional_friction),
+            friction_sides: self.friction_sides,
+        }
+    }
+}
+
+/// The fields each model has: `torsional_friction` for soft contacts alone (required, a
+/// finite number >= 0), no friction and no cone sides for a frictionless one, at least 3
+/// sides wherever a contact gives its own. Returns `mu_tau` (0 unless soft).
+fn validate_model(c: &ContactSpec, err: &dyn Fn(&'static str, String) -> Error) -> Result<f64> {
+    if let Some(n) = c.friction_sides {
+        if c.model == ContactModel::Frictionless {
+            return Err(err(
+                "friction_sides",
+                format!(
+                    "is {n}, but a frictionless contact has no friction cone (one force along                      its normal); remove it, or use model = \"point\" with friction"
+                ),
+            ));
+        }
+        if n < 3 {
+            return Err(err(
+                "friction_sides",
+                format!("is {n}; a linearized friction cone needs at least 3 sides"),
+            ));
+        }
+    }
+    match c.model {
+        ContactModel::Soft => {
+            let Some(mu_tau) = c.torsional_friction else {
+                return Err(err(
+                    "torsional_friction",
+                    "is missing; a soft contact needs `torsional_friction`, the largest \
+                     torsion about its normal per unit normal force (a length, such as 0.005 \
+                     for a 5 mm fingertip patch in metres)"
+                        .to_owned(),
+                ));
+            };
+            if !mu_tau.is_finite() || mu_tau < 0.0 {
+                return Err(err(
+                    "torsional_friction",
+                    format!("is {mu_tau}; it must be a finite number >= 0"),
+                ));
+            }
+            Ok(mu_tau)
+        }
+        model => {
+            if let Some(mu_tau) = c.torsional_friction {
+                return Err(err(
+                    "torsional_friction",
+                    format!(
+                        "is {mu_tau}, but only a soft contact resists torsion; set model = \
+                         \"soft\" on this contact, or remove the field (it is a {} contact)",
+                        model.name()
+                    ),
+                ));
+            }
+            if model == ContactModel::Frictionless && c.friction != 0.0 {
+                return Err(err(
+                    "friction",
+                    format!(
+                        "is {}, but a frictionless contact has none; remove it (or set it to \
+                         0), or use model = \"point\" for a contact with friction",
+                        c.friction
+                    ),
+                ));
+            }
+            Ok(0.0)
+        }
+    }
 }
 
 /// Refuses a contact whose primitive wrenches (eq. 9) would not be finite in `f64`: a cone
@@ -336,7 +552,7 @@ fn check_wrenches_finite(c: &Contact, err: &dyn Fn(&'static str, String) -> Erro
         ));
     }
     let r = c.position.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    let moment = r * edge;
+    let moment = r * edge + c.torsional_friction * c.max_force;
     if moment.is_nan() || moment > HEADROOM * f64::MAX {
         return Err(err(
             "position",
@@ -410,6 +626,7 @@ tangent = [0.0, 0.0, 3.0]
         let g = Grasp::from_toml_str(TWO, "t").unwrap();
         let json = serde_json::to_string(&GraspSpec {
             friction_sides: 4,
+            cone_approximation: ConeApproximation::Inscribed,
             contacts: toml::from_str::<GraspSpec>(TWO).unwrap().contacts,
         })
         .unwrap();

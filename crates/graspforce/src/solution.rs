@@ -1,11 +1,11 @@
 //! What every online method returns: the contact forces, sigma, the solution vertex, and
 //! how the answer was reached.
 
-use crate::cone;
 use crate::linalg::Vec6;
-use crate::table::ForceTable;
+use crate::table::{Edge, ForceTable};
 
-/// One contact's force in its local frame `(n, o, t)` (eq. 1) and in the object frame.
+/// One contact's force in its local frame `(n, o, t)` (eq. 1) and in the object frame,
+/// and its torsion about the normal.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 #[repr(C)]
 pub struct ContactForce {
@@ -13,15 +13,35 @@ pub struct ContactForce {
     pub local: [f64; 3],
     /// `[f_x, f_y, f_z]`.
     pub object: [f64; 3],
+    /// `tau_n`, the torsion about the normal `n` a soft contact transmits (0 for the other
+    /// models).
+    pub torsion: f64,
 }
 
 impl ContactForce {
-    /// Adds `l` times an edge force `[n, o, t, x, y, z]` (local, then object frame).
+    /// Adds `l` times a generator's contribution ([`Edge`]).
     #[inline(always)]
-    pub fn add_scaled(&mut self, l: f64, e: &[f64; 6]) {
-        for (x, y) in self.local.iter_mut().chain(self.object.iter_mut()).zip(e) {
+    pub fn add_scaled(&mut self, l: f64, e: &Edge) {
+        for (x, y) in self.local.iter_mut().chain(self.object.iter_mut()).zip(&e.force) {
             *x += l * y;
         }
+        self.torsion += l * e.torsion;
+    }
+
+    /// Every number of the force: local, object frame, torsion.
+    pub fn numbers(&self) -> impl Iterator<Item = &f64> {
+        self.local
+            .iter()
+            .chain(&self.object)
+            .chain(std::iter::once(&self.torsion))
+    }
+
+    /// Every number of the force, to change.
+    pub fn numbers_mut(&mut self) -> impl Iterator<Item = &mut f64> {
+        self.local
+            .iter_mut()
+            .chain(self.object.iter_mut())
+            .chain(std::iter::once(&mut self.torsion))
     }
 }
 
@@ -95,13 +115,16 @@ impl Solution {
         w
     }
 
-    /// The largest distance of a contact force outside its linearized friction cone,
+    /// The largest distance of a contact force outside the set its generators span (its
+    /// linearized friction cone, or a soft contact's limit surface: [`Grasp::violation`]),
     /// divided by that contact's `f_i^U`, and the contact (0-based).
+    ///
+    /// [`Grasp::violation`]: crate::Grasp::violation
     pub fn cone_violation(&self, table: &ForceTable) -> (f64, usize) {
-        let sides = table.grasp().friction_sides;
+        let g = table.grasp();
         let mut worst = (0.0, 0);
-        for (i, (f, c)) in self.forces.iter().zip(&table.grasp().contacts).enumerate() {
-            let v = cone::violation(c.friction, sides, &f.local) / c.max_force;
+        for (i, (f, c)) in self.forces.iter().zip(&g.contacts).enumerate() {
+            let v = g.violation(i, &f.local, f.torsion) / c.max_force;
             if v > worst.0 {
                 worst = (v, i);
             }

@@ -9,15 +9,18 @@ use crate::vertex_blocks::VertexBlocks;
 use serde::{Deserialize, Serialize};
 use std::time::Duration;
 
-/// `D_{i,l} ∈ R^{3×6}` (Section III-B, eq. 11): row-major, mapping `w` to the local force
-/// `[f_n, f_o, f_t]` of one contact.
-pub type ForceMap = [[f64; 6]; 3];
+/// `D_{i,l} ∈ R^{3×6}` (Section III-B, eq. 11) and a fourth row for the torsion:
+/// row-major, mapping `w` to the local force `[f_n, f_o, f_t]` of one contact and its
+/// torsion `tau_n` about the normal (a zero row unless the contact is soft).
+pub type ForceMap = [[f64; 6]; 4];
 
 /// What a primitive wrench contributes to its contact's force per unit `λ`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Edge {
     /// `s_ij` in the local frame `(n, o, t)`, then in the object frame `(x, y, z)`.
     pub force: [f64; 6],
+    /// The torsion about the contact's normal (0 unless the contact is soft).
+    pub torsion: f64,
     /// The contact (0-based).
     pub contact: u32,
 }
@@ -60,6 +63,7 @@ impl ForceTable {
                 let (l, o) = (wrenches.local[k], wrenches.object[k]);
                 Edge {
                     force: [l[0], l[1], l[2], o[0], o[1], o[2]],
+                    torsion: wrenches.torsion[k],
                     contact: wrenches.contact[k],
                 }
             })
@@ -170,7 +174,8 @@ impl ForceTable {
             + csr(&p.incidence)
             + csr(&p.adjacency)
             + p.facet_bases.capacity() * 8
-            + self.wrenches.len() * (48 + 4 + 24 + 24)
+            + self.wrenches.len() * (48 + 4 + 24 + 24 + 8)
+            + self.wrenches.first.capacity() * 4
     }
 
     /// `p(w) = max_l w·u_l` (eq. 17) and the vertex that attains it.

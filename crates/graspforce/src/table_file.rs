@@ -6,9 +6,13 @@
 //! the online methods follow, so that a table that loads can be solved with without a
 //! panic. Allocations are bounded by the file's size: the file is read whole (and refused
 //! past the memory budget), and decoding never reserves more than the data it has read.
+//!
+//! Version 2 adds the contact models (each contact's model, torsional friction and own
+//! cone sides, the grasp's cone approximation), each generator's torsion, and a torsion
+//! row in every force map. Version 1 files (point contacts only) still load.
 
 use crate::error::{Error, Result};
-use crate::grasp::Contact;
+use crate::grasp::{ConeApproximation, Contact, ContactModel};
 use crate::linalg::{Mat6, Vec6};
 use crate::polytope::Basis;
 use crate::table::{ForceMap, ForceTable, Seed};
@@ -22,18 +26,20 @@ mod verify;
 
 /// The first eight bytes of a table file.
 pub const MAGIC: [u8; 8] = *b"GRSPFTAB";
-/// The format version this library writes and reads.
-pub const VERSION: u32 = 1;
+/// The format version this library writes (it also reads version 1).
+pub const VERSION: u32 = 2;
 const HEADER: usize = 8 + 4 + 8 + 4;
 
 /// The payload: the table's own types, borrowed when saving and owned when loading.
 #[derive(Serialize, Deserialize)]
 struct TableData<'a> {
     friction_sides: u32,
+    cone_approximation: ConeApproximation,
     contacts: Cow<'a, [Contact]>,
     wrench: Cow<'a, [Vec6]>,
     local: Cow<'a, [[f64; 3]]>,
     object: Cow<'a, [[f64; 3]]>,
+    torsion: Cow<'a, [f64]>,
     whitening: Mat6,
     internal: Cow<'a, [Vec6]>,
     vertices: Cow<'a, [Vec6]>,
@@ -47,6 +53,85 @@ struct TableData<'a> {
     offline_ns: u64,
 }
 
+/// A version 1 contact: a point contact with friction.
+#[derive(Deserialize)]
+struct ContactV1 {
+    position: [f64; 3],
+    normal: [f64; 3],
+    tangent: [f64; 3],
+    bitangent: [f64; 3],
+    friction: f64,
+    max_force: f64,
+}
+
+/// The version 1 payload: point contacts, no torsion, force maps of three rows.
+#[derive(Deserialize)]
+struct TableDataV1 {
+    friction_sides: u32,
+    contacts: Vec<ContactV1>,
+    wrench: Vec<Vec6>,
+    local: Vec<[f64; 3]>,
+    object: Vec<[f64; 3]>,
+    whitening: Mat6,
+    internal: Vec<Vec6>,
+    vertices: Vec<Vec6>,
+    incidence: (Vec<u32>, Vec<u32>),
+    adjacency: (Vec<u32>, Vec<u32>),
+    facet_bases: Vec<[u32; 2]>,
+    unmatched: (u64, u64),
+    bases: Vec<Basis>,
+    force_maps: Vec<[[f64; 6]; 3]>,
+    seeds: Vec<Seed>,
+    offline_ns: u64,
+}
+
+impl TableDataV1 {
+    /// The same table in today's payload: every contact a point contact, every torsion 0.
+    fn upgrade(self) -> TableData<'static> {
+        let contacts: Vec<Contact> = self
+            .contacts
+            .into_iter()
+            .map(|c| Contact {
+                position: c.position,
+                normal: c.normal,
+                tangent: c.tangent,
+                bitangent: c.bitangent,
+                friction: c.friction,
+                max_force: c.max_force,
+                model: ContactModel::Point,
+                torsional_friction: 0.0,
+                friction_sides: None,
+            })
+            .collect();
+        let k = self.wrench.len();
+        TableData {
+            friction_sides: self.friction_sides,
+            cone_approximation: ConeApproximation::Inscribed,
+            contacts: Cow::Owned(contacts),
+            wrench: Cow::Owned(self.wrench),
+            local: Cow::Owned(self.local),
+            object: Cow::Owned(self.object),
+            torsion: Cow::Owned(vec![0.0; k]),
+            whitening: self.whitening,
+            internal: Cow::Owned(self.internal),
+            vertices: Cow::Owned(self.vertices),
+            incidence: (self.incidence.0.into(), self.incidence.1.into()),
+            adjacency: (self.adjacency.0.into(), self.adjacency.1.into()),
+            facet_bases: Cow::Owned(self.facet_bases),
+            unmatched: self.unmatched,
+            bases: Cow::Owned(self.bases),
+            force_maps: Cow::Owned(
+                self.force_maps
+                    .into_iter()
+                    .map(|d| [d[0], d[1], d[2], [0.0; 6]])
+                    .collect(),
+            ),
+            seeds: Cow::Owned(self.seeds),
+            offline_ns: self.offline_ns,
+        }
+    }
+}
+
 impl ForceTable {
     /// The table as the bytes of a table file.
     pub fn to_bytes(&self) -> Vec<u8> {
@@ -54,10 +139,12 @@ impl ForceTable {
         let w = self.wrenches();
         let data = TableData {
             friction_sides: self.grasp().friction_sides as u32,
+            cone_approximation: self.grasp().cone_approximation,
             contacts: Cow::Borrowed(&self.grasp().contacts),
             wrench: Cow::Borrowed(&w.wrench),
             local: Cow::Borrowed(&w.local),
             object: Cow::Borrowed(&w.object),
+            torsion: Cow::Borrowed(&w.torsion),
             whitening: p.whitening,
             internal: Cow::Borrowed(&p.internal),
             vertices: Cow::Borrowed(&p.vertices),
@@ -122,10 +209,10 @@ impl ForceTable {
         let fail = |problem: String| bad(origin, format!("{problem}; rebuild it from its grasp"));
         let word = |at: usize| u32::from_le_bytes(bytes[at..at + 4].try_into().expect("4 bytes"));
         let version = word(8);
-        if version != VERSION {
+        if version != VERSION && version != 1 {
             return Err(fail(format!(
-                "is a table file of format version {version}; this graspforce reads version \
-                 {VERSION}"
+                "is a table file of format version {version}; this graspforce reads versions \
+                 1 to {VERSION}"
             )));
         }
         let declared = u64::from_le_bytes(bytes[12..20].try_into().expect("8 bytes"));
@@ -142,8 +229,14 @@ impl ForceTable {
                 "is corrupted: its checksum does not match its contents".to_owned(),
             ));
         }
-        let data: TableData<'_> = postcard::from_bytes(payload)
-            .map_err(|e| fail(format!("has table data that does not decode ({e})")))?;
+        let undecodable = |e: postcard::Error| fail(format!("has table data that does not decode ({e})"));
+        let data: TableData<'_> = if version == 1 {
+            postcard::from_bytes::<TableDataV1>(payload)
+                .map_err(undecodable)?
+                .upgrade()
+        } else {
+            postcard::from_bytes(payload).map_err(undecodable)?
+        };
         verify::assemble(data).map_err(|p| fail(format!("has inconsistent table data: {p}")))
     }
 }

@@ -154,6 +154,7 @@ fn a_grasp_at_the_edge_of_force_closure_matches_qhull() {
                 0.6723122029730281,
             ),
         ],
+        ..Default::default()
     };
     let cost = lp_closure_cost(&spec, &independent_wrenches(&spec)).unwrap();
     assert!(cost > 1e3 && cost.is_finite(), "closure cost {cost}");

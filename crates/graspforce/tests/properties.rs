@@ -80,6 +80,7 @@ fn case() -> impl Strategy<Value = Case> {
                         friction: mu,
                         max_force: fmax,
                         tangent: None,
+                        ..Default::default()
                     }
                 })
                 .collect();
@@ -105,6 +106,7 @@ fn case() -> impl Strategy<Value = Case> {
             let spec = GraspSpec {
                 friction_sides: sides,
                 contacts,
+                ..Default::default()
             };
             let f: f64 = spec.contacts.iter().map(|c| c.max_force).sum();
             let l = grasp_length(&spec);

@@ -106,6 +106,7 @@ fn walk_is_exact_on_a_grasp_at_the_edge_of_force_closure() {
                 0.5,
             ),
         ],
+        ..Default::default()
     };
     let prim = independent_wrenches(&spec);
     let cost = lp_closure_cost(&spec, &prim).unwrap();
@@ -171,6 +172,7 @@ fn narrow_cones() -> GraspSpec {
                 0.5,
             ),
         ],
+        ..Default::default()
     }
 }
 

@@ -13,9 +13,10 @@
 //! refused with [`Error::Degenerate`], naming the contacts.
 
 use crate::error::Error;
-use crate::grasp::{Grasp, PrimitiveWrenches};
+use crate::grasp::model::torsion_levels;
+use crate::grasp::{ContactModel, Grasp, PrimitiveWrenches};
 use crate::linalg::{Vec6, norm6};
-use std::f64::consts::TAU;
+use std::f64::consts::{FRAC_PI_2, TAU};
 
 /// Relative differences up to this are treated as exact coincidence.
 pub(super) const SNAP: f64 = 1e-11;
@@ -68,15 +69,17 @@ fn thinness(friction: f64, sides: usize) -> f64 {
 /// The least friction that passes [`THIN`] with `sides` cone sides, rounded up to one
 /// significant digit.
 fn least_friction(sides: usize) -> f64 {
-    let mu = THIN / (1.0 - (TAU / sides as f64).cos());
-    let e = mu.log10().floor();
-    let p = 10f64.powf(e);
-    (mu / p).ceil() * p
+    round_up(THIN / (1.0 - (TAU / sides as f64).cos()))
+}
+
+/// `x` rounded up to one significant digit.
+fn round_up(x: f64) -> f64 {
+    let p = 10f64.powf(x.log10().floor());
+    (x / p).ceil() * p
 }
 
 /// Screens `grasp`, whose primitive wrenches are `pw`.
 pub(super) fn screen(grasp: &Grasp, pw: &PrimitiveWrenches) -> Result<Screen, Error> {
-    let n = grasp.friction_sides;
     let m = grasp.len();
     let length = grasp
         .contacts
@@ -88,23 +91,68 @@ pub(super) fn screen(grasp: &Grasp, pw: &PrimitiveWrenches) -> Result<Screen, Er
     let mut snapped = Vec::new();
     let mut features = Vec::new();
     let mut thin = Vec::new();
+    let mut thin_torsion = Vec::new();
     for (i, c) in grasp.contacts.iter().enumerate() {
-        if c.friction == 0.0 {
+        let n = grasp.sides_of(i);
+        let ks = pw.of_contact(i);
+        if c.model == ContactModel::Soft && c.torsional_friction > 0.0 {
+            // The torsion rings' profile (its sagitta between latitudes), relative to the
+            // grasp's moments.
+            let step = FRAC_PI_2 / (torsion_levels(n) + 1) as f64;
+            let relative = c.torsional_friction * inv_length;
+            let t = relative * (1.0 - step.cos());
+            if relative <= SNAP {
+                // Torsion within round-off of none: the point contact's generators.
+                for k in ks.clone() {
+                    wrenches[k] = c.wrench_of(&pw.object[k]);
+                }
+                snapped.push(i);
+            } else if t < THIN {
+                thin_torsion.push(i);
+            } else if t < DELICATE_THIN {
+                features.push(Feature::Thin(i));
+            }
+        }
+        if c.friction == 0.0 || c.model == ContactModel::Frictionless {
             continue;
         }
         let t = thinness(c.friction, n);
         if c.friction <= SNAP {
-            // The cone is its axis within round-off: the frictionless contact.
-            let axis = c.wrench_of(&c.normal.map(|x| x * c.max_force));
-            wrenches[i * n..(i + 1) * n].fill(axis);
-            snapped.push(i);
+            // The cone is its axis within round-off: the frictionless contact (a soft one
+            // keeps its torsion).
+            let axis = c.normal.map(|x| x * c.max_force);
+            for k in ks {
+                wrenches[k] = c.wrench_with_torsion(&axis, pw.torsion[k]);
+            }
+            if !snapped.contains(&i) {
+                snapped.push(i);
+            }
         } else if t < THIN {
             thin.push(i);
         } else if t < DELICATE_THIN {
             features.push(Feature::Thin(i));
         }
     }
+    if let Some(&i) = thin_torsion.first() {
+        let c = &grasp.contacts[i];
+        let n = grasp.sides_of(i);
+        let step = FRAC_PI_2 / (torsion_levels(n) + 1) as f64;
+        return Err(Error::Degenerate {
+            contacts: thin_torsion.iter().map(|i| i + 1).collect(),
+            reason: format!(
+                "torsional friction {:e} is so small beside the grasp's size ({length:e}) that \
+                 the torsion levels of the soft contact's generators differ only within \
+                 round-off",
+                c.torsional_friction
+            ),
+            advice: format!(
+                "Use model = \"point\" (no torsion), or torsional_friction at least {:e}",
+                round_up(THIN / (1.0 - step.cos()) * length.max(f64::MIN_POSITIVE))
+            ),
+        });
+    }
     if !thin.is_empty() {
+        let n = grasp.sides_of(thin[0]);
         let mut frictions: Vec<String> = thin
             .iter()
             .map(|&i| format!("{:e}", grasp.contacts[i].friction))
@@ -227,11 +275,16 @@ pub(super) fn diagnose(grasp: &Grasp, features: &[Feature], snapped: &[usize]) -
             Feature::Thin(i) => {
                 contacts.push(i + 1);
                 reasons.push(format!(
-                    "contact {} has a thin friction cone (friction {:e})",
+                    "contact {} has a thin friction cone or limit surface (friction {:e}, \
+                     torsional friction {:e})",
                     i + 1,
-                    grasp.contacts[i].friction
+                    grasp.contacts[i].friction,
+                    grasp.contacts[i].torsional_friction
                 ));
-                advise("use friction exactly 0 or at least 1e-3");
+                advise(
+                    "use friction exactly 0 or at least 1e-3, and torsional friction 0 or at \
+                     least 1e-3 of the grasp's size",
+                );
             }
             Feature::Close(a, b, d) => {
                 contacts.extend([a + 1, b + 1]);

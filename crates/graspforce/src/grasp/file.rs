@@ -2,7 +2,7 @@
 //! written until each 3-vector is checked to be exactly three numbers, so that a message
 //! can show what was there.
 
-use super::{ContactSpec, Grasp, GraspSpec};
+use super::{ConeApproximation, ContactModel, ContactSpec, Grasp, GraspSpec};
 use crate::error::{Error, Result};
 use serde::Deserialize;
 use std::path::Path;
@@ -105,18 +105,27 @@ fn read_bounded(path: &Path, limit: u64, what: &'static str) -> Result<String> {
 #[serde(deny_unknown_fields)]
 struct RawGraspSpec {
     friction_sides: usize,
+    #[serde(default)]
+    cone_approximation: ConeApproximation,
     contacts: Vec<RawContactSpec>,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawContactSpec {
+    #[serde(default)]
+    model: ContactModel,
     position: RawVec3,
     normal: RawVec3,
-    friction: f64,
+    #[serde(default)]
+    friction: Option<f64>,
     max_force: f64,
     #[serde(default)]
     tangent: Option<RawVec3>,
+    #[serde(default)]
+    torsional_friction: Option<f64>,
+    #[serde(default)]
+    friction_sides: Option<usize>,
 }
 
 impl RawGraspSpec {
@@ -138,17 +147,37 @@ impl RawGraspSpec {
                         ),
                     })
                 };
+                let friction = match (c.friction, c.model) {
+                    (Some(mu), _) => mu,
+                    (None, ContactModel::Frictionless) => 0.0,
+                    (None, model) => {
+                        return Err(Error::Contact {
+                            origin: origin.to_owned(),
+                            contact: i + 1,
+                            field: "friction",
+                            problem: format!(
+                                "is missing; a {} contact needs its friction coefficient \
+                                 (a number >= 0), or set model = \"frictionless\"",
+                                model.name()
+                            ),
+                        });
+                    }
+                };
                 Ok(ContactSpec {
+                    model: c.model,
                     position: vec3("position", &c.position)?,
                     normal: vec3("normal", &c.normal)?,
-                    friction: c.friction,
+                    friction,
                     max_force: c.max_force,
                     tangent: c.tangent.as_ref().map(|t| vec3("tangent", t)).transpose()?,
+                    torsional_friction: c.torsional_friction,
+                    friction_sides: c.friction_sides,
                 })
             })
             .collect::<Result<Vec<_>>>()?;
         Ok(GraspSpec {
             friction_sides: self.friction_sides,
+            cone_approximation: self.cone_approximation,
             contacts,
         })
     }

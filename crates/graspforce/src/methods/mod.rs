@@ -132,13 +132,9 @@ fn write_mapped(
         *f = ContactForce {
             local,
             object: c.to_object(&local),
+            torsion: dot6(&d[3], w),
         };
-        total += f
-            .local
-            .iter()
-            .chain(&f.object)
-            .map(|x| x * 0.0)
-            .sum::<f64>();
+        total += f.numbers().map(|x| x * 0.0).sum::<f64>();
     }
     out.sigma = sigma;
     out.vertex = l as u32;
@@ -196,7 +192,7 @@ fn rescaled(
     out.sigma *= factor;
     let mut total = out.sigma * 0.0;
     for f in out.forces.iter_mut() {
-        for x in f.local.iter_mut().chain(f.object.iter_mut()) {
+        for x in f.numbers_mut() {
             *x *= factor;
             total += *x * 0.0;
         }

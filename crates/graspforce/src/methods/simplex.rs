@@ -265,7 +265,7 @@ impl Method for Simplex<'_> {
         out.forces.fill(ContactForce::default());
         let mut sigma = 0.0;
         for (&l, e) in lambda.iter().zip(t.edges()) {
-            out.forces[e.contact as usize].add_scaled(l, &e.force);
+            out.forces[e.contact as usize].add_scaled(l, e);
             sigma += l;
         }
         out.sigma = sigma;
@@ -277,7 +277,7 @@ impl Method for Simplex<'_> {
         let total = out
             .forces
             .iter()
-            .flat_map(|f| f.local.iter().chain(&f.object))
+            .flat_map(|f| f.numbers())
             .fold(sigma * 0.0, |s, x| s + x * 0.0);
         finite_answer(total, &w, MethodKind::Simplex)
     }

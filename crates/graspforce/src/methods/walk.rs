@@ -133,7 +133,7 @@ impl Solver<'_> {
         let total = out
             .forces
             .iter()
-            .flat_map(|f| f.local.iter().chain(&f.object))
+            .flat_map(|f| f.numbers())
             .fold(out.sigma * 0.0, |s, x| s + x * 0.0);
         if !total.is_finite() {
             return Err(too_large());
@@ -172,7 +172,7 @@ fn lambda_limit(t: &ForceTable) -> f64 {
     let largest = t
         .edges()
         .iter()
-        .flat_map(|e| e.force.iter())
+        .flat_map(|e| e.force.iter().chain(std::iter::once(&e.torsion)))
         .fold(0.0f64, |m, x| m.max(x.abs()));
     f64::MAX / (8.0 * largest.max(1.0))
 }
@@ -271,8 +271,7 @@ fn cold_start(t: &ForceTable, w: &Vec6) -> u32 {
 
 /// Forces from basis coordinates: `f_i = Σ_{k ∈ B, contact i} λ_k s_k` (eq. 6).
 ///
-/// Basis members are sorted by wrench index and wrench indices are grouped by contact
-/// (`k = i n + j − 1`), so one pass over the contacts consumes the members in order and
+/// Basis members are sorted by wrench index and wrench indices are grouped by contact, so one pass over the contacts consumes the members in order and
 /// writes every contact once, with no zero-fill.
 #[inline]
 fn write_solution(
@@ -287,18 +286,12 @@ fn write_solution(
     let edges = t.edges();
     let mut j = 0;
     for (c, f) in out.forces.iter_mut().enumerate() {
-        let mut sum = [0.0; 6];
+        let mut sum = ContactForce::default();
         while j < 6 && basis.contacts[j] as usize == c {
-            let e = &edges[basis.members[j] as usize].force;
-            for (s, x) in sum.iter_mut().zip(e) {
-                *s += lambda[j] * x;
-            }
+            sum.add_scaled(lambda[j], &edges[basis.members[j] as usize]);
             j += 1;
         }
-        *f = ContactForce {
-            local: [sum[0], sum[1], sum[2]],
-            object: [sum[3], sum[4], sum[5]],
-        };
+        *f = sum;
     }
     debug_assert_eq!(j, 6, "basis members must be grouped by contact");
     out.sigma = lambda.iter().sum();

@@ -301,6 +301,7 @@ fn unchecked(d: TableData<'_>) -> ForceTable {
     let grasp = Grasp {
         contacts: d.contacts.into_owned(),
         friction_sides: d.friction_sides as usize,
+        cone_approximation: d.cone_approximation,
     };
     let wrenches = grasp.primitive_wrenches();
     let polytope = Polytope {

@@ -23,6 +23,9 @@ pub(super) fn assemble(d: TableData<'_>) -> std::result::Result<ForceTable, Stri
     if n < 3 || m == 0 {
         return Err(format!("{m} contacts with {n} cone sides"));
     }
+    if d.contacts.iter().any(|c| c.friction_sides.is_some_and(|s| s < 3)) {
+        return Err("a contact with fewer than 3 cone sides".to_owned());
+    }
     let valid_contact = |c: &Contact| {
         finite(
             c.position
@@ -30,21 +33,23 @@ pub(super) fn assemble(d: TableData<'_>) -> std::result::Result<ForceTable, Stri
                 .chain(&c.normal)
                 .chain(&c.tangent)
                 .chain(&c.bitangent)
-                .chain([c.friction, c.max_force].iter()),
+                .chain([c.friction, c.max_force, c.torsional_friction].iter()),
         ) && c.friction >= 0.0
+            && c.torsional_friction >= 0.0
             && c.max_force > 0.0
     };
     if !d.contacts.iter().all(valid_contact) {
         return Err("a contact with a number that is not finite or out of range".to_owned());
     }
     check_contacts(&d.contacts)?;
-    m.checked_mul(n)
-        .filter(|&k| k <= crate::budget::MAX_WRENCHES)
-        .ok_or("too many primitive wrenches")?;
     let grasp = Grasp {
         contacts: d.contacts.into_owned(),
         friction_sides: n,
+        cone_approximation: d.cone_approximation,
     };
+    if grasp.wrench_count() > crate::budget::MAX_WRENCHES {
+        return Err("too many primitive wrenches".to_owned());
+    }
     let wrenches = grasp.primitive_wrenches();
     let same = |a: &[f64], b: &[f64]| {
         a.len() == b.len()
@@ -54,7 +59,8 @@ pub(super) fn assemble(d: TableData<'_>) -> std::result::Result<ForceTable, Stri
     };
     if !(same(d.wrench.as_flattened(), wrenches.wrench.as_flattened())
         && same(d.local.as_flattened(), wrenches.local.as_flattened())
-        && same(d.object.as_flattened(), wrenches.object.as_flattened()))
+        && same(d.object.as_flattened(), wrenches.object.as_flattened())
+        && same(&d.torsion, &wrenches.torsion))
     {
         return Err("the primitive wrenches are not those of its contacts".to_owned());
     }
@@ -141,13 +147,7 @@ const EXACT: f64 = 1e-9;
 /// normals and tangents, `t = n × o`, primitive wrenches finite.
 fn check_contacts(contacts: &[Contact]) -> std::result::Result<(), String> {
     for (i, c) in contacts.iter().enumerate() {
-        let spec = crate::grasp::ContactSpec {
-            position: c.position,
-            normal: c.normal,
-            friction: c.friction,
-            max_force: c.max_force,
-            tangent: Some(c.tangent),
-        };
+        let spec = c.to_spec();
         let again = crate::grasp::validate_contact(&spec, i + 1, "the table")
             .map_err(|e| format!("contact {}: {e}", i + 1))?;
         let close =

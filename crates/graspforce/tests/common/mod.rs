@@ -271,12 +271,14 @@ pub fn random_grasp(rng: &mut StdRng, m: usize, sides: usize) -> GraspSpec {
                     friction: rng.random_range(0.2..1.0),
                     max_force: rng.random_range(1.0..20.0),
                     tangent: None,
+                    ..Default::default()
                 }
             })
             .collect();
         let spec = GraspSpec {
             friction_sides: sides,
             contacts,
+            ..Default::default()
         };
         if lp_force_closure(&spec, &independent_wrenches(&spec)) == Some(true) {
             return spec;
@@ -323,6 +325,7 @@ pub fn bounded_contact(
         friction,
         max_force,
         tangent: None,
+        ..Default::default()
     }
 }
 
@@ -342,6 +345,7 @@ pub fn symmetric_grasps() -> Vec<(&'static str, GraspSpec)> {
             contact([0.0, 0.0, 1.0], [0.0, 0.0, -1.0], 0.5),
             contact([0.0, 0.0, -1.0], [0.0, 0.0, 1.0], 0.5),
         ],
+        ..Default::default()
     };
     let box_pairs = GraspSpec {
         friction_sides: 6,
@@ -351,6 +355,7 @@ pub fn symmetric_grasps() -> Vec<(&'static str, GraspSpec)> {
             contact([0.0, 1.0, -0.5], [0.0, -1.0, 0.0], 0.5),
             contact([0.0, -1.0, -0.5], [0.0, 1.0, 0.0], 0.5),
         ],
+        ..Default::default()
     };
     let square = GraspSpec {
         friction_sides: 4,
@@ -360,6 +365,7 @@ pub fn symmetric_grasps() -> Vec<(&'static str, GraspSpec)> {
             contact([0.0, 1.0, 0.0], [0.0, -1.0, 0.0], 0.5),
             contact([0.0, -1.0, 0.0], [0.0, 1.0, 0.0], 0.5),
         ],
+        ..Default::default()
     };
     let s = 1.0 / 3f64.sqrt();
     let tetra = GraspSpec {
@@ -373,6 +379,7 @@ pub fn symmetric_grasps() -> Vec<(&'static str, GraspSpec)> {
         .iter()
         .map(|p| contact(p.map(|x| x * s), p.map(|x| -x * s), 0.4))
         .collect(),
+        ..Default::default()
     };
     vec![
         ("cube at six face centres", cube),
