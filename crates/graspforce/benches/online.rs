@@ -72,6 +72,25 @@ fn online(c: &mut Criterion) {
     }
 }
 
+/// The walk on the soft-fingertip teapot grasp (a) against the point-contact grasp (a) with
+/// a table of about the same size (12 sides: 1382 vertices and 2534 bases, against the soft
+/// grasp's 1122 and 2511), over the teapot trajectory.
+fn contact_models(c: &mut Criterion) {
+    let wrenches: Vec<Vec6> = trajectory::teapot().iter().map(|s| s.w_ext).collect();
+    let mut group = c.benchmark_group("contact_models/walk");
+    group.throughput(Throughput::Elements(wrenches.len() as u64));
+    for (label, g) in [
+        ("soft teapot_a, 6 sides", grasp("teapot_a_soft.toml")),
+        ("point teapot_a, 12 sides", grasp("teapot_a.toml").with_sides(12)),
+    ] {
+        let table = ForceTable::build(&g).expect("force-closure grasp");
+        let mut out = Solution::new(&table);
+        let mut walk = Solver::new(&table);
+        group.bench_function(label, |b| b.iter(|| pass(&mut walk, &wrenches, &mut out)));
+    }
+    group.finish();
+}
+
 fn offline(c: &mut Criterion) {
     let mut group = c.benchmark_group("offline");
     group.sample_size(20);
@@ -84,5 +103,5 @@ fn offline(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, online, offline);
+criterion_group!(benches, online, contact_models, offline);
 criterion_main!(benches);

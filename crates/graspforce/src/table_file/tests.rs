@@ -107,7 +107,7 @@ impl Oracle {
                 let mut total = *w_ext;
                 let mut size = w_ext.iter().map(|x| x.abs()).sum::<f64>();
                 for (f, c) in sol.forces.iter().zip(&self.grasp.contacts) {
-                    let wi = c.wrench_of(&f.object);
+                    let wi = c.wrench_with_torsion(&f.object, f.torsion);
                     for (a, b) in total.iter_mut().zip(wi) {
                         *a += b;
                         size += b.abs();
@@ -185,6 +185,30 @@ fn forgeries() -> Vec<(&'static str, Forge)> {
         }),
         ("contact max_force", |d, at, rel| {
             nudge(&mut item(&mut d.contacts, at).max_force, rel)
+        }),
+        ("contact torsional friction", |d, at, rel| {
+            nudge(&mut item(&mut d.contacts, at).torsional_friction, rel)
+        }),
+        ("contact model", |d, at, rel| {
+            let c = item(&mut d.contacts, at);
+            let all = crate::grasp::ContactModel::ALL;
+            let shift = if rel > 0.5e-6 { 1 } else { 2 };
+            c.model = all[(c.model as usize + shift) % all.len()];
+        }),
+        ("contact cone sides", |d, at, rel| {
+            let c = item(&mut d.contacts, at);
+            let n = c.friction_sides.unwrap_or(d.friction_sides as usize);
+            c.friction_sides = Some(if rel > 0.5e-6 { n + 1 } else { n - 1 });
+        }),
+        ("cone approximation", |d, _, _| {
+            use crate::grasp::ConeApproximation::*;
+            d.cone_approximation = match d.cone_approximation {
+                Inscribed => Circumscribed,
+                Circumscribed => Inscribed,
+            };
+        }),
+        ("generator torsion", |d, at, rel| {
+            nudge(item(&mut d.torsion, at), rel)
         }),
         ("primitive wrench", |d, at, rel| {
             nudge(&mut item(&mut d.wrench, at)[at % 6], rel)
@@ -282,7 +306,7 @@ fn forgeries() -> Vec<(&'static str, Forge)> {
             }
         }),
         ("force map", |d, at, rel| {
-            nudge(&mut item(&mut d.force_maps, at)[at % 3][at / 3 % 6], rel)
+            nudge(&mut item(&mut d.force_maps, at)[at % 4][at / 4 % 6], rel)
         }),
         ("seed vertex", |d, at, rel| {
             nudge(&mut item(&mut d.seeds, at).vertex[at % 6], rel)
@@ -395,6 +419,11 @@ fn every_forged_field_is_refused_or_changes_no_answer() {
         &[0, 7, 400, 1001, 12345],
         &[1e-2, 1e-6, 1e-10, 1e-14],
     );
+}
+
+#[test]
+fn every_forged_field_of_the_soft_grasp_is_refused_or_changes_no_answer() {
+    forge_and_check("teapot_a_soft.toml", &[1, 77, 2024], &[1e-3, 1e-9]);
 }
 
 #[test]

@@ -152,6 +152,13 @@ fn check_contacts(contacts: &[Contact]) -> std::result::Result<(), String> {
             .map_err(|e| format!("contact {}: {e}", i + 1))?;
         let close =
             |a: &[f64; 3], b: &[f64; 3]| a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-14);
+        if again.torsional_friction != c.torsional_friction {
+            return Err(format!(
+                "contact {}: a torsional friction on a {} contact",
+                i + 1,
+                c.model.name()
+            ));
+        }
         if !(close(&again.normal, &c.normal)
             && close(&again.tangent, &c.tangent)
             && close(&again.bitangent, &c.bitangent))
