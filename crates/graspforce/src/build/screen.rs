@@ -28,6 +28,15 @@ pub(super) const SNAP: f64 = 1e-11;
 /// about half the time and 1e-7 .. 1e-10 rarely (a failed build is refused too, after it).
 const THIN: f64 = 1e-7;
 
+/// The least thinness of a soft contact's torsion rings: `mu_tau / L` times the sagitta
+/// `1 − cos Δφ` of their latitude step `Δφ` (the gap between a ring and the chord of its
+/// neighbours, relative to the grasp's moments). Torsion rings are a small lift of a whole
+/// cone out of its subspace, harder on the hull than a thin cone: on the paper's grasps with
+/// soft fingertips, builds fail up to about 5e-6 with 4 to 8 sides and about 1.2e-5 with
+/// 12 (the net in [`diagnose`] refuses those too, after the attempt). Fingertips have
+/// `mu_tau / L` near 1e-2.
+const THIN_TORSION: f64 = 1.5e-5;
+
 /// The least relative distance between wrenches of two contacts, unless they coincide:
 /// copies moved by 1e-5 of the grasp's size build, by 1e-6 .. 1e-9 rarely.
 const APART: f64 = 3e-6;
@@ -107,7 +116,7 @@ pub(super) fn screen(grasp: &Grasp, pw: &PrimitiveWrenches) -> Result<Screen, Er
                     wrenches[k] = c.wrench_of(&pw.object[k]);
                 }
                 snapped.push(i);
-            } else if t < THIN {
+            } else if t < THIN_TORSION {
                 thin_torsion.push(i);
             } else if t < DELICATE_THIN {
                 features.push(Feature::Thin(i));
@@ -147,7 +156,7 @@ pub(super) fn screen(grasp: &Grasp, pw: &PrimitiveWrenches) -> Result<Screen, Er
             ),
             advice: format!(
                 "Use model = \"point\" (no torsion), or torsional_friction at least {:e}",
-                round_up(THIN / (1.0 - step.cos()) * length.max(f64::MIN_POSITIVE))
+                round_up(THIN_TORSION / (1.0 - step.cos()) * length.max(f64::MIN_POSITIVE))
             ),
         });
     }
@@ -311,11 +320,14 @@ pub(super) fn diagnose(grasp: &Grasp, features: &[Feature], snapped: &[usize]) -
     for &i in snapped {
         contacts.push(i + 1);
         reasons.push(format!(
-            "contact {} coincides with another within round-off, or its friction is within \
-             round-off of 0",
+            "contact {} coincides with another within round-off, or its friction or torsional \
+             friction is within round-off of 0",
             i + 1
         ));
-        advise("make such a contact an exact copy, or set its friction exactly 0");
+        advise(
+            "make such a contact an exact copy, or set its friction (or torsional friction) \
+             exactly 0",
+        );
     }
     if contacts.is_empty() {
         contacts.extend(1..=grasp.len());
