@@ -1,6 +1,7 @@
 //! The table loader: any bytes are refused, or load into a table that solves without a
 //! panic. Inputs that keep the header valid reach the decoder: the fuzzer also gets a
-//! version of each input with a correct header and checksum in front.
+//! version of each input with a correct header and checksum in front, once as the current
+//! format version and once as version 1 (point contacts only, still read).
 #![no_main]
 
 use graspforce::table_file::{MAGIC, VERSION};
@@ -21,10 +22,12 @@ fn exercise(bytes: &[u8]) {
 
 fuzz_target!(|data: &[u8]| {
     exercise(data);
-    let mut framed = MAGIC.to_vec();
-    framed.extend_from_slice(&VERSION.to_le_bytes());
-    framed.extend_from_slice(&(data.len() as u64).to_le_bytes());
-    framed.extend_from_slice(&crc32fast::hash(data).to_le_bytes());
-    framed.extend_from_slice(data);
-    exercise(&framed);
+    for version in [VERSION, 1] {
+        let mut framed = MAGIC.to_vec();
+        framed.extend_from_slice(&version.to_le_bytes());
+        framed.extend_from_slice(&(data.len() as u64).to_le_bytes());
+        framed.extend_from_slice(&crc32fast::hash(data).to_le_bytes());
+        framed.extend_from_slice(data);
+        exercise(&framed);
+    }
 });

@@ -94,7 +94,10 @@ fn missing_unknown_and_mistyped_keys() {
         "missing.toml",
         &GOOD.replacen("friction = 0.5\n", "", 1),
         1,
-        &["contact 1: `friction` is missing", "model = \"frictionless\""],
+        &[
+            "contact 1: `friction` is missing",
+            "model = \"frictionless\"",
+        ],
     );
     grasp(
         "nosides.toml",

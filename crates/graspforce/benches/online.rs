@@ -81,7 +81,10 @@ fn contact_models(c: &mut Criterion) {
     group.throughput(Throughput::Elements(wrenches.len() as u64));
     for (label, g) in [
         ("soft teapot_a, 6 sides", grasp("teapot_a_soft.toml")),
-        ("point teapot_a, 12 sides", grasp("teapot_a.toml").with_sides(12)),
+        (
+            "point teapot_a, 12 sides",
+            grasp("teapot_a.toml").with_sides(12),
+        ),
     ] {
         let table = ForceTable::build(&g).expect("force-closure grasp");
         let mut out = Solution::new(&table);

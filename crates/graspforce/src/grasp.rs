@@ -12,8 +12,8 @@ mod file;
 pub mod model;
 
 pub use file::MAX_GRASP_BYTES;
-pub use model::{ConeApproximation, ContactModel};
 pub(crate) use file::read_bounded_bytes;
+pub use model::{ConeApproximation, ContactModel};
 
 /// One contact as written in a grasp file (TOML or JSON).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -245,7 +245,9 @@ impl Grasp {
 
     /// The cone sides of contact `i`: its own, or the grasp's.
     pub fn sides_of(&self, i: usize) -> usize {
-        self.contacts[i].friction_sides.unwrap_or(self.friction_sides)
+        self.contacts[i]
+            .friction_sides
+            .unwrap_or(self.friction_sides)
     }
 
     /// The factor on contact `i`'s friction (and torsional friction) that its generators
@@ -271,12 +273,9 @@ impl Grasp {
         let c = &self.contacts[i];
         let mu = c.friction * self.scale_of(i);
         match c.model {
-            ContactModel::Soft if c.torsional_friction > 0.0 => model::limit_surface_violation(
-                mu,
-                c.torsional_friction * self.scale_of(i),
-                f,
-                tau,
-            ),
+            ContactModel::Soft if c.torsional_friction > 0.0 => {
+                model::limit_surface_violation(mu, c.torsional_friction * self.scale_of(i), f, tau)
+            }
             ContactModel::Frictionless => crate::cone::violation(0.0, 3, f).max(tau.abs()),
             _ => crate::cone::violation(mu, self.sides_of(i), f).max(tau.abs()),
         }

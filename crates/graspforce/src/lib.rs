@@ -83,10 +83,19 @@
 //! glitched sensor sample) is an error value, and the solver keeps its warm start; so is
 //! a wrench whose answer is too large for `f64` ([`Error::ResultNotFinite`]).
 //!
+//! ## Contact models
+//!
+//! Each contact is a point contact with friction (the paper's model, the default), a
+//! frictionless one, or a soft finger that also resists torsion about its normal under an
+//! elliptic limit surface ([`ContactModel`]); each has its own cone sides if it likes, and
+//! the generators sit on the exact cones or around them ([`ConeApproximation`]). A soft
+//! contact's torsion is [`ContactForce::torsion`]. The generators, their counts and the
+//! circumscribed scaling are in [`model`].
+//!
 //! ## Layout
 //!
-//! One way through, each module using only those before it: [`Grasp`] (contacts, tangent
-//! frames, primitive wrenches, eq. 1–9) → [`polytope`] (the offline search; knows
+//! One way through, each module using only those before it: [`Grasp`] (contacts, contact
+//! models, tangent frames, primitive wrenches, eq. 1–9) → [`polytope`] (the offline search; knows
 //! wrenches, not contacts) → [`budget`] (how large a table will be) → the offline
 //! pipeline ([`ForceTable::build`]: polytope, force maps `D_{i,l}` of eq. 11, seeds) →
 //! [`ForceTable`] (the data the online phase reads; saved and loaded by [`table_file`])
@@ -121,8 +130,10 @@ pub use build::BuildOptions;
 pub use certificate::Certificate;
 pub use error::{Error, Result};
 pub use exact::{ExactSolution, ExactSolver};
+pub use grasp::model;
 pub use grasp::{
-    Contact, ContactSpec, Grasp, GraspSpec, MAX_GRASP_BYTES, PrimitiveWrenches, default_tangent,
+    ConeApproximation, Contact, ContactModel, ContactSpec, Grasp, GraspSpec, MAX_GRASP_BYTES,
+    PrimitiveWrenches, default_tangent,
 };
 pub use linalg::{Mat6, Vec6};
 pub use methods::{AllVertices, Method, MethodKind, PaperWalk, Simplex, Solver};

@@ -22,7 +22,12 @@ impl ContactForce {
     /// Adds `l` times a generator's contribution ([`Edge`]).
     #[inline(always)]
     pub fn add_scaled(&mut self, l: f64, e: &Edge) {
-        for (x, y) in self.local.iter_mut().chain(self.object.iter_mut()).zip(&e.force) {
+        for (x, y) in self
+            .local
+            .iter_mut()
+            .chain(self.object.iter_mut())
+            .zip(&e.force)
+        {
             *x += l * y;
         }
         self.torsion += l * e.torsion;

@@ -229,7 +229,8 @@ impl ForceTable {
                 "is corrupted: its checksum does not match its contents".to_owned(),
             ));
         }
-        let undecodable = |e: postcard::Error| fail(format!("has table data that does not decode ({e})"));
+        let undecodable =
+            |e: postcard::Error| fail(format!("has table data that does not decode ({e})"));
         let data: TableData<'_> = if version == 1 {
             postcard::from_bytes::<TableDataV1>(payload)
                 .map_err(undecodable)?

@@ -300,7 +300,10 @@ mod tests {
                     }
                 }
             }
-            assert!((nearest - 1.0).abs() < 1e-9, "n = {n}: nearest face {nearest}");
+            assert!(
+                (nearest - 1.0).abs() < 1e-9,
+                "n = {n}: nearest face {nearest}"
+            );
             if n > 8 {
                 break; // the cubic search is slow beyond this
             }
@@ -311,7 +314,10 @@ mod tests {
 
     #[test]
     fn violation_measures_distance_outside() {
-        assert_eq!(limit_surface_violation(0.5, 0.01, &[1.0, 0.3, 0.0], 0.005), 0.0);
+        assert_eq!(
+            limit_surface_violation(0.5, 0.01, &[1.0, 0.3, 0.0], 0.005),
+            0.0
+        );
         assert!(limit_surface_violation(0.5, 0.01, &[1.0, 0.0, 0.0], 0.02) > 0.1);
         assert!(limit_surface_violation(0.5, 0.01, &[-1.0, 0.0, 0.0], 0.0) >= 1.0);
     }

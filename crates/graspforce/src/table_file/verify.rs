@@ -23,7 +23,10 @@ pub(super) fn assemble(d: TableData<'_>) -> std::result::Result<ForceTable, Stri
     if n < 3 || m == 0 {
         return Err(format!("{m} contacts with {n} cone sides"));
     }
-    if d.contacts.iter().any(|c| c.friction_sides.is_some_and(|s| s < 3)) {
+    if d.contacts
+        .iter()
+        .any(|c| c.friction_sides.is_some_and(|s| s < 3))
+    {
         return Err("a contact with fewer than 3 cone sides".to_owned());
     }
     let valid_contact = |c: &Contact| {
