@@ -13,7 +13,8 @@ use crate::table::ForceTable;
 /// The evidence that an answer is optimal, with its residuals.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Certificate {
-    /// The wrenches that carry force (indices `k = i n + j − 1`).
+    /// The wrenches that carry force (indices into [`crate::PrimitiveWrenches`], whose
+    /// `contact` names each one's contact).
     pub support: [u32; 6],
     /// Their coefficients `λ_k`.
     pub lambda: [f64; 6],

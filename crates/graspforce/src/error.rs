@@ -72,7 +72,7 @@ pub enum Error {
         contacts: usize,
         /// Cone sides `n`.
         friction_sides: usize,
-        /// `K = m n`.
+        /// `K`, the sum of the contacts' generator counts.
         wrenches: usize,
         /// The most the offline phase takes.
         max: usize,

@@ -2,7 +2,7 @@
 
 mod common;
 
-use graspforce::{ForceTable, Solution, Solver, trajectory};
+use graspforce::{ForceTable, Grasp, Solution, Solver, trajectory};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
@@ -46,7 +46,8 @@ static GLOBAL: Counting = Counting;
 
 #[test]
 fn walk_solve_allocates_nothing() {
-    for grasp in [common::paper_a(), common::paper_b()] {
+    let soft = Grasp::load(&common::example("teapot_a_soft.toml")).unwrap();
+    for grasp in [common::paper_a(), common::paper_b(), soft] {
         let table = ForceTable::build(&grasp).unwrap();
         let traj = trajectory::teapot();
         let mut solver = Solver::new(&table);
