@@ -38,7 +38,9 @@ struct Cli {
 enum Command {
     /// Build the offline table of a grasp and summarize it.
     Info(info::Args),
-    /// Solve a wrench stream: sigma, solution vertex and contact forces per instant (CSV).
+    /// Solve a wrench stream: sigma, solution vertex and contact forces per instant (CSV:
+    /// `t,sigma,vertex`, then `fi_n,fi_o,fi_t,fi_x,fi_y,fi_z` per contact i, and `fi_tau`, the
+    /// torsion about the normal, after those of a soft contact).
     Solve(solve::Args),
     /// Build the offline table of a grasp and write it to a file for `solve --table`.
     Build(build::Args),

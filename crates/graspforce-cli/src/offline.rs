@@ -1,8 +1,9 @@
-//! Building the offline table from the command line: the memory budget, and a progress
-//! bar for builds that take more than a second.
+//! Building the offline table from the command line: the memory budget, a progress bar
+//! for builds that take more than a second, and what a refusal says about the contacts.
 
+use crate::Failure;
 use graspforce::polytope::Progress;
-use graspforce::{BuildOptions, ForceTable, Grasp};
+use graspforce::{BuildOptions, Contact, Error, ForceTable, Grasp};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
 use std::time::{Duration, Instant};
@@ -58,6 +59,46 @@ impl BuildArgs {
             b.finish_and_clear();
         }
         table
+    }
+}
+
+/// True for a soft contact (`model = "soft"`), whose force carries a torsion about its
+/// normal (0 when its `torsional_friction` is).
+pub fn is_soft(c: &Contact) -> bool {
+    c.model.name() == "soft"
+}
+
+/// Contacts by their 1-based numbers, as a person reads them: `contact 3`, `contacts 1, 2
+/// and 4`.
+pub fn contact_list(numbers: &[usize]) -> String {
+    let numbers: Vec<String> = numbers.iter().map(|i| i.to_string()).collect();
+    match numbers.as_slice() {
+        [] => "no contacts".to_owned(),
+        [one] => format!("contact {one}"),
+        [rest @ .., last] => format!("contacts {} and {last}", rest.join(", ")),
+    }
+}
+
+/// A failed build of the grasp in `path`, in the command line's words; a grasp that is not
+/// force-closure and has frictionless contacts is told which of them push along their
+/// normals only.
+pub fn refused(path: &std::path::Path, grasp: &Grasp, e: Error) -> Failure {
+    let frictionless: Vec<usize> = (grasp.contacts.iter().enumerate())
+        .filter(|(_, c)| c.model.name() == "frictionless")
+        .map(|(i, _)| i + 1)
+        .collect();
+    let hint = match (&e, frictionless.len()) {
+        (Error::NotForceClosure { .. }, n @ 1..) => format!(
+            "; {} {} frictionless (each pushes along its normal only), a contact with friction \
+             (model = \"point\" or \"soft\") resists more",
+            contact_list(&frictionless),
+            if n == 1 { "is" } else { "are" }
+        ),
+        _ => String::new(),
+    };
+    match Failure::about(path, e) {
+        Failure::Bad(m) => Failure::Bad(m + &hint),
+        other => other,
     }
 }
 

@@ -5,16 +5,21 @@
 //! controller`) gets each row as soon as it is solved. An instant that cannot be read or
 //! solved is reported on standard error and left out; the others are written, and the
 //! command exits with 1 at the end.
+//!
+//! With `--exact`, each instant is also solved with the exact cones and limit surfaces by
+//! the conic reference ([`graspforce::ExactSolver`]): its `sigma_exact` is written beside
+//! the linearized sigma, and an instant it cannot solve is reported and left out as any
+//! other.
 
 mod rows;
 mod summary;
 
-use crate::offline::BuildArgs;
+use crate::offline::{BuildArgs, refused};
 use crate::output::{self, Num, Output, is_dash};
 use crate::{Failure, WrenchSource, note};
 use graspforce::trajectory::{self, Reader};
-use graspforce::{Error, ForceTable, Grasp, MethodKind, Solution, WrenchSample};
-use rows::{certificate_line, csv_row, finite, header};
+use graspforce::{Error, ExactSolver, ForceTable, Grasp, MethodKind, Solution, WrenchSample};
+use rows::{Columns, certificate_line, finite};
 use std::fs::File;
 use std::io::{BufReader, Stdin};
 use std::path::{Path, PathBuf};
@@ -42,6 +47,14 @@ pub struct Args {
     /// without one, to standard output (the CSV then needs --out).
     #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-")]
     certificate: Option<PathBuf>,
+    /// Also solve each instant with the exact circular friction cones (and a soft contact's
+    /// exact elliptic limit surface) by a conic solver, and write that optimum as the column
+    /// `sigma_exact` after `sigma`. With the default inscribed cones sigma is at least
+    /// sigma_exact; with `cone_approximation = "circumscribed"` at most. Each instant
+    /// costs an interior-point solve (far slower than the walk, and not counted in its
+    /// time); an instant it cannot solve is reported and left out.
+    #[arg(long)]
+    exact: bool,
     #[command(flatten)]
     build: BuildArgs,
 }
@@ -91,9 +104,17 @@ pub fn run(args: &Args) -> Result<(), Failure> {
             let grasp = Grasp::load(path)?;
             args.build
                 .build(&grasp)
-                .map_err(|e| Failure::about(path, e))?
+                .map_err(|e| refused(path, &grasp, e))?
         }
         (None, None) => unreachable!("clap requires a grasp or a table"),
+    };
+    let mut exact = match args.exact {
+        true => {
+            let origin = args.table.as_ref().or(args.grasp.as_ref());
+            let origin = origin.expect("clap requires a grasp or a table");
+            Some(ExactSolver::new(table.grasp()).map_err(|e| Failure::about(origin, e))?)
+        }
+        false => None,
     };
     // Rows are flushed one by one when someone may be waiting for them: on standard output
     // when the input is live (standard input, a pipe, a device) or standard output is a pipe
@@ -102,14 +123,15 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     let per_row = samples.live() || !stdout_is_a_file();
     let mut csv = Sink::open(csv_path, "the CSV", per_row)?;
     let mut certificates = Sink::open(args.certificate.as_deref(), "the certificates", per_row)?;
-    let mut line = header(table.contacts());
+    let columns = Columns::of(table.grasp(), args.exact);
+    let mut line = columns.header();
     line.push('\n');
     csv.write(&line)?;
     csv.flush_live()?;
 
     let mut solver = args.method.solver(&table);
     let mut sol = Solution::new(&table);
-    let mut stats = Stats::new(&table);
+    let mut stats = Stats::new(&table, args.exact);
     let mut failed = 0usize;
     let mut stopped = false;
     while let Some(item) = samples.next() {
@@ -128,15 +150,18 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         let start = Instant::now();
         let solved = solver.solve(&s.w_ext, &mut sol);
         stats.time += start.elapsed();
-        let checked = solved
-            .map_err(|e| e.to_string())
-            .and_then(|()| finite(&sol))
-            .and_then(|()| stats.measure(&table, &s, &sol))
-            .and_then(|m| match certificates.is_some() {
-                true => Ok((m, certificate_line(&table, &s, &sol)?)),
-                false => Ok((m, String::new())),
-            });
-        let ((residual, violation), certificate) = match checked {
+        let checked = (|| -> Result<_, String> {
+            solved.map_err(|e| e.to_string())?;
+            let sigma_exact = exact_sigma(exact.as_mut(), &s)?;
+            finite(&sol, sigma_exact)?;
+            let measured = stats.measure(&table, &s, &sol)?;
+            let certificate = match certificates.is_some() {
+                true => certificate_line(&table, &s, &sol)?,
+                false => String::new(),
+            };
+            Ok((sigma_exact, measured, certificate))
+        })();
+        let (sigma_exact, measured, certificate) = match checked {
             Ok(c) => c,
             Err(why) => {
                 note!("error: {}: {why}", samples.at(Some(s.t)));
@@ -144,9 +169,9 @@ pub fn run(args: &Args) -> Result<(), Failure> {
                 continue;
             }
         };
-        stats.add(&table, &sol, residual, violation);
+        stats.add(&table, &sol, sigma_exact, measured);
         line.clear();
-        csv_row(&mut line, s.t, &sol);
+        columns.row(&mut line, s.t, &sol, sigma_exact);
         csv.write(&line)?;
         csv.flush_live()?;
         certificates.write(&certificate)?;
@@ -182,6 +207,17 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     match summary.is_empty() {
         true => Ok(()),
         false => Err(Failure::Bad(summary.join("; "))),
+    }
+}
+
+/// `sigma_exact` of one instant, when asked for: the conic reference's optimum.
+fn exact_sigma(solver: Option<&mut ExactSolver>, s: &WrenchSample) -> Result<Option<f64>, String> {
+    match solver {
+        None => Ok(None),
+        Some(solver) => match solver.solve(&s.w_ext) {
+            Ok(x) => Ok(Some(x.sigma)),
+            Err(e) => Err(e.to_string()),
+        },
     }
 }
 

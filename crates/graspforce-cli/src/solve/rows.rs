@@ -1,51 +1,92 @@
 //! What `solve` writes for one instant: the CSV header and rows, and the certificate's JSON
 //! line.
 
+use crate::offline::is_soft;
 use crate::output::Num;
-use graspforce::{Certificate, ForceTable, Solution, WrenchSample};
+use graspforce::{Certificate, ForceTable, Grasp, Solution, WrenchSample};
 use serde_json::json;
 use std::fmt::Write as _;
 
 /// A row is written only when every number of it is finite.
-pub(super) fn finite(sol: &Solution) -> Result<(), String> {
-    let forces = sol
-        .forces
-        .iter()
-        .flat_map(|f| f.local.iter().chain(&f.object));
-    if sol.sigma.is_finite() && forces.clone().all(|x| x.is_finite()) {
+pub(super) fn finite(sol: &Solution, sigma_exact: Option<f64>) -> Result<(), String> {
+    let forces = || sol.forces.iter().flat_map(|f| f.numbers());
+    let sigmas = [sol.sigma, sigma_exact.unwrap_or(0.0)];
+    if sigmas.iter().all(|x| x.is_finite()) && forces().all(|x| x.is_finite()) {
         return Ok(());
     }
-    let worst = forces.fold(0.0f64, |m, x| if x.is_finite() { m } else { *x });
+    let worst = forces().fold(0.0f64, |m, x| if x.is_finite() { m } else { *x });
+    let exact = match sigma_exact {
+        Some(s) => format!(", sigma_exact = {}", Num(s)),
+        None => String::new(),
+    };
     Err(format!(
-        "the answer is not finite (sigma = {}, a force component {}): the wrench is too large \
-         for double precision; give it in larger units",
+        "the answer is not finite (sigma = {}{exact}, a force component {}): the wrench is \
+         too large for double precision; give it in larger units",
         Num(sol.sigma),
         Num(worst)
     ))
 }
 
-pub(super) fn header(m: usize) -> String {
-    let mut h = String::from("t,sigma,vertex");
-    for i in 1..=m {
-        for c in ["n", "o", "t", "x", "y", "z"] {
-            let _ = write!(h, ",f{i}_{c}");
-        }
-    }
-    h
+/// The columns of the CSV: `t,sigma`, then `sigma_exact` with `--exact`, `vertex`, and per
+/// contact `i` its local force `fi_n,fi_o,fi_t` (eq. 1), its object-frame force
+/// `fi_x,fi_y,fi_z` and, for a soft contact alone, its torsion `fi_tau` about the normal.
+pub(super) struct Columns {
+    /// Per contact: whether it has a `fi_tau` column.
+    torsion: Vec<bool>,
+    /// Whether there is a `sigma_exact` column.
+    exact: bool,
 }
 
-/// One CSV row, with its line end, every number in its shortest exact form.
-pub(super) fn csv_row(r: &mut String, t: f64, sol: &Solution) {
-    let _ = write!(r, "{},{},{}", Num(t), Num(sol.sigma), sol.vertex);
-    for f in &sol.forces {
-        for &x in f.local.iter().chain(&f.object) {
-            let _ = write!(r, ",{}", Num(x));
+impl Columns {
+    pub(super) fn of(grasp: &Grasp, exact: bool) -> Columns {
+        Columns {
+            torsion: grasp.contacts.iter().map(is_soft).collect(),
+            exact,
         }
     }
-    r.push('\n');
+
+    /// The header line, without its line end.
+    pub(super) fn header(&self) -> String {
+        let mut h = String::from("t,sigma");
+        if self.exact {
+            h.push_str(",sigma_exact");
+        }
+        h.push_str(",vertex");
+        for (i, &torsion) in self.torsion.iter().enumerate() {
+            let i = i + 1;
+            for c in ["n", "o", "t", "x", "y", "z"] {
+                let _ = write!(h, ",f{i}_{c}");
+            }
+            if torsion {
+                let _ = write!(h, ",f{i}_tau");
+            }
+        }
+        h
+    }
+
+    /// One CSV row, with its line end, every number in its shortest exact form;
+    /// `sigma_exact` is written when the columns have it.
+    pub(super) fn row(&self, r: &mut String, t: f64, sol: &Solution, sigma_exact: Option<f64>) {
+        let _ = write!(r, "{},{}", Num(t), Num(sol.sigma));
+        if self.exact {
+            let _ = write!(r, ",{}", Num(sigma_exact.unwrap_or(f64::NAN)));
+        }
+        let _ = write!(r, ",{}", sol.vertex);
+        for (f, &torsion) in sol.forces.iter().zip(&self.torsion) {
+            for &x in f.local.iter().chain(&f.object) {
+                let _ = write!(r, ",{}", Num(x));
+            }
+            if torsion {
+                let _ = write!(r, ",{}", Num(f.torsion));
+            }
+        }
+        r.push('\n');
+    }
 }
 
-/// One JSON line: the instant, its answer, and the evidence that it is optimal.
+/// One JSON line: the instant, its answer, and the evidence that it is optimal. Each
+/// support member names its contact and its generator's place among that contact's
+/// (`edge`, from 1: the cone edge `j` of eq. 5 for a point contact).
 pub(super) fn certificate_line(
     table: &ForceTable,
     s: &WrenchSample,
@@ -57,16 +98,17 @@ pub(super) fn certificate_line(
             sol.status
         )
     })?;
-    let n = table.grasp().friction_sides;
+    let wrenches = table.wrenches();
     let support: Vec<_> = c
         .support
         .iter()
         .zip(&c.lambda)
         .map(|(&k, &l)| {
+            let i = wrenches.contact[k as usize] as usize;
             json!({
                 "wrench": k,
-                "contact": k as usize / n + 1,
-                "edge": k as usize % n + 1,
+                "contact": i + 1,
+                "edge": k as usize - wrenches.of_contact(i).start + 1,
                 "lambda": l,
             })
         })

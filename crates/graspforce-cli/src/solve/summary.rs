@@ -2,6 +2,7 @@
 //! vertex changes, and how well the answers balance the wrench and keep to their cones.
 
 use crate::note;
+use crate::offline::is_soft;
 use crate::output::Num;
 use graspforce::{ForceTable, MethodKind, Solution, Status, Vec6, WrenchSample};
 use std::collections::BTreeMap;
@@ -55,12 +56,26 @@ pub(super) struct Stats {
     fallbacks: usize,
     /// Answers with a status that is not an optimum: by status name.
     unusual: BTreeMap<String, usize>,
-    /// One contact's force at a time, to measure each contact's cone violation.
-    scratch: Solution,
+    /// The grasp has soft contacts (their sets are limit surfaces, not cones).
+    soft: bool,
+    /// `sigma_exact` (with `--exact`): its range, and that of the linearization's gap
+    /// `(sigma − sigma_exact) / sigma_exact`.
+    exact: Option<ExactStats>,
+}
+
+/// What `--exact` adds to the summary.
+struct ExactStats {
+    min: f64,
+    max: f64,
+    gap_min: f64,
+    gap_max: f64,
+    /// Named in the summary: `inscribed` (sigma above sigma_exact) or `circumscribed`.
+    approximation: &'static str,
 }
 
 impl Stats {
-    pub(super) fn new(table: &ForceTable) -> Stats {
+    pub(super) fn new(table: &ForceTable, exact: bool) -> Stats {
+        let grasp = table.grasp();
         Stats {
             count: 0,
             time: Duration::ZERO,
@@ -75,7 +90,14 @@ impl Stats {
             over_max_force: 0,
             fallbacks: 0,
             unusual: BTreeMap::new(),
-            scratch: Solution::new(table),
+            soft: grasp.contacts.iter().any(is_soft),
+            exact: exact.then(|| ExactStats {
+                min: f64::INFINITY,
+                max: f64::NEG_INFINITY,
+                gap_min: f64::INFINITY,
+                gap_max: f64::NEG_INFINITY,
+                approximation: grasp.cone_approximation.name(),
+            }),
         }
     }
 
@@ -94,14 +116,13 @@ impl Stats {
         let big = s
             .w_ext
             .iter()
-            .chain(sol.forces.iter().flat_map(|f| f.object.iter()))
+            .chain(sol.forces.iter().flat_map(|f| f.numbers()))
             .fold(0.0f64, |m, x| m.max(x.abs()));
         if big > 1e150 && big.is_finite() {
             let c = 2f64.powi(100 - big.log2().ceil() as i32);
             let mut scaled = sol.clone();
-            for f in &mut scaled.forces {
-                f.local = f.local.map(|x| x * c);
-                f.object = f.object.map(|x| x * c);
+            for x in scaled.forces.iter_mut().flat_map(|f| f.numbers_mut()) {
+                *x *= c;
             }
             let sample = WrenchSample {
                 t: s.t,
@@ -119,31 +140,28 @@ impl Stats {
         sol: &Solution,
         sigma: f64,
     ) -> Result<(f64, f64), String> {
-        let r = sol.resultant(table);
-        let sum: Vec6 = std::array::from_fn(|a| r[a] + s.w_ext[a]);
+        let grasp = table.grasp();
+        // The resultant `Σ_i G_i f_i` (eq. 4), with a soft contact's torsion `tau_i n_i`.
+        let mut sum: Vec6 = s.w_ext;
+        for (f, c) in sol.forces.iter().zip(&grasp.contacts) {
+            let w = c.wrench_with_torsion(&f.object, f.torsion);
+            for (a, b) in sum.iter_mut().zip(w) {
+                *a += b;
+            }
+        }
         let residual = norm(&sum) / norm(&s.w_ext).max(1e-300);
 
-        let contacts = &table.grasp().contacts;
-        let relative = |v_of_max: f64, i: usize, f: &[f64; 3]| {
-            let fmax = contacts[i].max_force;
-            v_of_max * fmax / fmax.max(norm(f))
-        };
-        // The violation relative to f_max bounds the relative one from above: only when it
-        // is over the tolerance need each contact be measured alone.
-        let (v, i) = sol.cone_violation(table);
-        let mut worst = relative(v, i, &sol.forces[i].local);
-        if v.is_nan() || v > CONE_TOLERANCE {
-            for j in 0..sol.forces.len() {
-                self.scratch.forces.fill(Default::default());
-                self.scratch.forces[j] = sol.forces[j];
-                let (vj, _) = self.scratch.cone_violation(table);
-                let rj = relative(vj, j, &sol.forces[j].local);
-                worst = if worst.is_nan() || rj.is_nan() {
-                    f64::NAN
-                } else {
-                    worst.max(rj)
-                };
-            }
+        // Each contact's distance outside the set its generators span (its linearized cone,
+        // or a soft contact's limit surface), relative to the larger of its max_force and
+        // its force; NaN when any is.
+        let mut worst = 0.0f64;
+        for (i, (f, c)) in sol.forces.iter().zip(&grasp.contacts).enumerate() {
+            let v = grasp.violation(i, &f.local, f.torsion) / c.max_force.max(norm(&f.local));
+            worst = if worst.is_nan() || v.is_nan() {
+                f64::NAN
+            } else {
+                worst.max(v)
+            };
         }
         if residual.is_finite() && worst.is_finite() {
             Ok((residual, worst))
@@ -160,10 +178,23 @@ impl Stats {
         &mut self,
         table: &ForceTable,
         sol: &Solution,
-        residual: f64,
-        violation: f64,
+        sigma_exact: Option<f64>,
+        (residual, violation): (f64, f64),
     ) {
         self.count += 1;
+        if let (Some(e), Some(x)) = (&mut self.exact, sigma_exact) {
+            e.min = e.min.min(x);
+            e.max = e.max.max(x);
+            // Both zero (the zero wrench) is no gap.
+            let d = sol.sigma - x;
+            let gap = if d == 0.0 {
+                0.0
+            } else {
+                d / x.abs().max(f64::MIN_POSITIVE)
+            };
+            e.gap_min = e.gap_min.min(gap);
+            e.gap_max = e.gap_max.max(gap);
+        }
         self.sigma_min = self.sigma_min.min(sol.sigma);
         self.sigma_max = self.sigma_max.max(sol.sigma);
         if self.last_vertex.is_some_and(|v| v != sol.vertex) {
@@ -210,11 +241,27 @@ impl Stats {
         );
         note!(
             "equilibrium residual at most {:.1e} (relative); {} a force outside its \
-             linearized friction cone (worst {:.1e} of the larger of max_force and the force)",
+             linearized friction cone{} (worst {:.1e} of the larger of max_force and the force)",
             self.residual,
             count(self.outside, "instant puts", "instants put"),
+            if self.soft {
+                " or a soft contact's limit surface"
+            } else {
+                ""
+            },
             self.violation
         );
+        if let Some(e) = &self.exact {
+            note!(
+                "sigma_exact (exact cones and limit surfaces) {} to {}; sigma ({}) minus \
+                 sigma_exact, relative to sigma_exact, {} to {}",
+                Short(e.min),
+                Short(e.max),
+                e.approximation,
+                Short(e.gap_min),
+                Short(e.gap_max),
+            );
+        }
         if self.over_bound > 0 {
             note!(
                 "{} sigma > 1, more force than the bounds allow (the sum of \
