@@ -1,7 +1,7 @@
 //! `graspforce info`: the offline table of a grasp, summarized.
 
 use crate::Failure;
-use crate::offline::BuildArgs;
+use crate::offline::{BuildArgs, contact_list, refused};
 use crate::output::{self, Num};
 use graspforce::{Error, ForceTable, Grasp, Quality};
 
@@ -22,7 +22,7 @@ pub struct Args {
 
 pub fn run(args: &Args) -> Result<(), Failure> {
     let grasp = Grasp::load(&args.grasp)?;
-    let k = grasp.len() * grasp.friction_sides;
+    let contacts = Contacts::of(&grasp);
     let table = match args.build.build(&grasp) {
         Ok(t) => t,
         Err(e @ Error::NotForceClosure { .. }) => {
@@ -31,25 +31,26 @@ pub fn run(args: &Args) -> Result<(), Failure> {
                     Error::NotForceClosure { unresisted, .. } => *unresisted,
                     _ => None,
                 };
-                let v = json!({
+                let mut v = json!({
                     "contacts": grasp.len(),
                     "friction_sides": grasp.friction_sides,
-                    "primitive_wrenches": k,
+                    "primitive_wrenches": grasp.wrench_count(),
                     "force_closure": false,
                     "unresisted_wrench": unresisted,
                     "vertices": Value::Null,
                 });
+                contacts.add_json(&mut v);
                 // The grasp's verdict is the exit code, whether or not anyone read the JSON.
                 match output::print(&json_text(&v)) {
                     Ok(()) | Err(Failure::ReaderGone) => {}
                     Err(other) => return Err(other),
                 }
             }
-            return Err(Failure::about(&args.grasp, e));
+            return Err(refused(&args.grasp, &grasp, e));
         }
-        Err(e) => return Err(Failure::about(&args.grasp, e)),
+        Err(e) => return Err(refused(&args.grasp, &grasp, e)),
     };
-    let summary = Summary::of(&table);
+    let summary = Summary::of(&table, contacts);
     if args.json {
         output::print(&json_text(&summary.json()))
     } else {
@@ -64,7 +65,120 @@ fn json_text(v: &Value) -> String {
     s
 }
 
+/// What `info` says of the contacts, from the grasp alone: their models, the generators
+/// that linearize each, and the cone sides of those with their own.
+struct Contacts {
+    /// Each model by name, in the order point, frictionless, soft, with its contacts
+    /// (1-based).
+    models: Vec<(&'static str, Vec<usize>)>,
+    /// The generators (primitive wrenches) of each contact.
+    generators: Vec<usize>,
+    /// The generator sets in words, each with the contacts that have it.
+    sets: Vec<String>,
+    /// The contacts with their own `friction_sides` (1-based) and their number.
+    own_sides: Vec<(usize, usize)>,
+    /// `inscribed` or `circumscribed`.
+    approximation: &'static str,
+}
+
+/// The models `info` lists, in its order (the names a grasp file uses).
+const MODELS: [&str; 3] = ["point", "frictionless", "soft"];
+
+impl Contacts {
+    fn of(grasp: &Grasp) -> Contacts {
+        let mut models: Vec<(&'static str, Vec<usize>)> =
+            MODELS.iter().map(|&m| (m, Vec::new())).collect();
+        for (i, c) in grasp.contacts.iter().enumerate() {
+            let name = c.model.name();
+            match models.iter_mut().find(|(m, _)| *m == name) {
+                Some((_, list)) => list.push(i + 1),
+                None => models.push((name, vec![i + 1])),
+            }
+        }
+        // The generator set of each contact in words; contacts with the same one together,
+        // in the order they first appear.
+        let mut sets: Vec<(String, Vec<usize>)> = Vec::new();
+        for i in 0..grasp.len() {
+            let set = generator_set(grasp, i);
+            match sets.iter_mut().find(|(s, _)| *s == set) {
+                Some((_, list)) => list.push(i + 1),
+                None => sets.push((set, vec![i + 1])),
+            }
+        }
+        let sets = sets
+            .into_iter()
+            .map(|(set, list)| {
+                let per = if list.len() > 1 { " per contact" } else { "" };
+                format!("{set}{per} ({})", contact_list(&list))
+            })
+            .collect();
+        Contacts {
+            models,
+            generators: (0..grasp.len()).map(|i| grasp.generators_of(i)).collect(),
+            sets,
+            own_sides: (grasp.contacts.iter().enumerate())
+                .filter_map(|(i, c)| c.friction_sides.map(|n| (i + 1, n)))
+                .collect(),
+            approximation: grasp.cone_approximation.name(),
+        }
+    }
+
+    /// Adds `models`, `generators` and `cone_approximation` to `info --json`'s object.
+    fn add_json(&self, v: &mut Value) {
+        let models: serde_json::Map<String, Value> = (self.models.iter())
+            .map(|(m, list)| (m.to_string(), json!(list)))
+            .collect();
+        v["models"] = Value::Object(models);
+        v["generators"] = json!(self.generators);
+        v["cone_approximation"] = json!(self.approximation);
+    }
+
+    /// The `contact models` line: `2 point, 1 frictionless, 1 soft`.
+    fn models_text(&self) -> String {
+        let present: Vec<String> = (self.models.iter())
+            .filter(|(_, list)| !list.is_empty())
+            .map(|(m, list)| format!("{} {m}", list.len()))
+            .collect();
+        present.join(", ")
+    }
+
+    /// The `friction cone sides` line: the grasp's, and those of contacts with their own.
+    fn sides_text(&self, sides: usize) -> String {
+        if self.own_sides.is_empty() {
+            return sides.to_string();
+        }
+        let own: Vec<String> = (self.own_sides.iter())
+            .map(|(i, n)| format!("{n} at contact {i}"))
+            .collect();
+        format!("{sides} (their own friction_sides: {})", own.join(", "))
+    }
+}
+
+/// The generators of contact `i` in words, with their count (see the library's
+/// `grasp::model`): a point contact's `n` cone edges (eq. 5); a frictionless contact's one
+/// push along the normal; a soft contact's two pure torsions (the poles of its limit
+/// surface) and rings of `n` at several torsion levels.
+fn generator_set(grasp: &Grasp, i: usize) -> String {
+    let c = &grasp.contacts[i];
+    let (n, k) = (grasp.sides_of(i), grasp.generators_of(i));
+    match c.model.name() {
+        "frictionless" => "frictionless: 1 push along the normal".to_owned(),
+        "soft" if c.torsional_friction == 0.0 => {
+            format!("soft without torsional friction: {k} cone edges, as a point contact")
+        }
+        "soft" if c.friction == 0.0 => {
+            format!("soft without friction: {k} poles (pure torsion about the normal)")
+        }
+        "soft" => format!(
+            "soft: 2 poles + {} rings of {n} = {k} generators",
+            k.saturating_sub(2) / n.max(1)
+        ),
+        model => format!("{model}: {k} cone edges"),
+    }
+}
+
 struct Summary {
+    of_contacts: Contacts,
     contacts: usize,
     sides: usize,
     wrenches: usize,
@@ -79,13 +193,14 @@ struct Summary {
 }
 
 impl Summary {
-    fn of(t: &ForceTable) -> Summary {
+    fn of(t: &ForceTable, of_contacts: Contacts) -> Summary {
         let p = t.polytope();
         let mut histogram = BTreeMap::new();
         for l in 0..p.len() {
             *histogram.entry(t.neighbours(l).len()).or_insert(0) += 1;
         }
         Summary {
+            of_contacts,
             contacts: t.contacts(),
             sides: t.grasp().friction_sides,
             wrenches: t.wrenches().len(),
@@ -110,7 +225,7 @@ impl Summary {
             .iter()
             .map(|(k, v)| (k.to_string(), json!(v)))
             .collect();
-        json!({
+        let mut v = json!({
             "contacts": self.contacts,
             "friction_sides": self.sides,
             "primitive_wrenches": self.wrenches,
@@ -126,7 +241,9 @@ impl Summary {
             "epsilon": self.quality.epsilon,
             "epsilon_torque_scale": self.quality.torque_scale,
             "hardest_external_wrench": self.quality.hardest_external_wrench,
-        })
+        });
+        self.of_contacts.add_json(&mut v);
+        v
     }
 
     /// The readable summary: one `name  value` line each; raw numbers (epsilon, the
@@ -137,10 +254,28 @@ impl Summary {
             .iter()
             .map(|(k, v)| format!("{v} with {k}"))
             .collect();
-        let rows = [
+        let of = &self.of_contacts;
+        let mut rows = vec![
             ("grasp", path.display().to_string()),
             ("contacts", self.contacts.to_string()),
-            ("friction cone sides", self.sides.to_string()),
+            ("contact models", of.models_text()),
+            ("friction cone sides", of.sides_text(self.sides)),
+        ];
+        if of.approximation != "inscribed" {
+            rows.push((
+                "cone approximation",
+                format!(
+                    "{}: generators scaled out until they enclose the exact cones and limit \
+                     surfaces (sigma is a lower bound on the exact one, forces may leave the \
+                     exact cones)",
+                    of.approximation
+                ),
+            ));
+        }
+        for (j, set) in of.sets.iter().enumerate() {
+            rows.push((if j == 0 { "generators" } else { "" }, set.clone()));
+        }
+        rows.extend([
             ("primitive wrenches", self.wrenches.to_string()),
             ("force closure", "yes".to_owned()),
             (
@@ -182,7 +317,7 @@ impl Summary {
                     graspforce::budget::human_bytes(self.bytes)
                 ),
             ),
-        ];
+        ]);
         let width = rows.iter().map(|(k, _)| k.len()).max().unwrap_or(0);
         let mut out = String::new();
         for (k, v) in rows {
