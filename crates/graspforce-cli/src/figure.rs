@@ -1,6 +1,7 @@
 //! The figures `graspforce plot` draws, with plotters: contact forces over time, and the
 //! grasp in three orthographic views.
 
+use crate::offline::is_soft;
 use crate::output::Num;
 use graspforce::{ContactForce, Grasp};
 use image::ImageEncoder;
@@ -217,8 +218,8 @@ fn norm(v: &[f64; 3]) -> f64 {
 }
 
 /// Contact forces over time: normal forces, tangential magnitudes against their friction
-/// limits, and sigma with the instants where the solution vertex changes. `series` is in
-/// order of time.
+/// limits, the torsions of soft contacts against theirs (when the grasp has any), and sigma
+/// with the instants where the solution vertex changes. `series` is in order of time.
 pub fn forces<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
     title: &str,
@@ -241,13 +242,33 @@ pub fn forces<DB: DrawingBackend>(
     finite("a tangential force", tang.iter().copied())?;
     finite("a friction limit mu f_n", limit.iter().copied())?;
     finite("sigma", series.iter().map(|s| (s.t, s.sigma)))?;
+    let soft: Vec<usize> = (0..m).filter(|&i| is_soft(&grasp.contacts[i])).collect();
+    let torsion = |i: usize| series.iter().map(move |s| (s.t, s.forces[i].torsion.abs()));
+    let torsion_limit = |i: usize| {
+        let mu_tau = grasp.contacts[i].torsional_friction;
+        series
+            .iter()
+            .map(move |s| (s.t, mu_tau * s.forces[i].local[0]))
+    };
+    for &i in &soft {
+        finite("a torsion", torsion(i))?;
+        finite("a torsion limit mu_tau f_n", torsion_limit(i))?;
+    }
     let peak = |v: &[(f64, f64)]| v.iter().fold(0.0f64, |a, &(_, x)| a.max(x));
 
     root.fill(&WHITE).map_err(err)?;
     let root = root.titled(title, ("sans-serif", 22)).map_err(err)?;
     let (h, _) = (root.dim_in_pixel().1, 0);
-    let (top, rest) = root.split_vertically(h * 38 / 100);
-    let (middle, bottom) = rest.split_vertically(h * 34 / 100);
+    let (top, middle, twist, bottom) = if soft.is_empty() {
+        let (top, rest) = root.split_vertically(h * 38 / 100);
+        let (middle, bottom) = rest.split_vertically(h * 34 / 100);
+        (top, middle, None, bottom)
+    } else {
+        let (top, rest) = root.split_vertically(h * 29 / 100);
+        let (middle, rest) = rest.split_vertically(h * 25 / 100);
+        let (twist, bottom) = rest.split_vertically(h * 25 / 100);
+        (top, middle, Some(twist), bottom)
+    };
     let time = Axis::span(
         series.first().map_or(0.0, |s| s.t),
         series.last().map_or(1.0, |s| s.t),
@@ -328,6 +349,41 @@ pub fn forces<DB: DrawingBackend>(
             .map_err(err)?;
     }
 
+    // Torsions of the soft contacts against their limit mu_tau f_n.
+    if let Some(area) = &twist {
+        let highest = soft
+            .iter()
+            .flat_map(|&i| torsion(i).chain(torsion_limit(i)))
+            .fold(0.0f64, |a, (_, x)| a.max(x));
+        let y = Axis::up_to(highest, 1.08);
+        let mut chart = panel(
+            area,
+            "torsion about the normal of each soft contact (solid) and its limit mu_tau f_n \
+             (dashed)",
+            30,
+            (&time, &y),
+            &y.desc(&format!("|tau_n| [{} {}]", units.force, units.length)),
+            &time_label,
+        )?;
+        for &i in &soft {
+            let col = colour(i);
+            chart
+                .draw_series(DashedLineSeries::new(
+                    torsion_limit(i).map(|(t, v)| (time.at(t), y.at(v))),
+                    6,
+                    4,
+                    col.mix(0.7).stroke_width(1),
+                ))
+                .map_err(err)?;
+            chart
+                .draw_series(LineSeries::new(
+                    torsion(i).map(|(t, v)| (time.at(t), y.at(v))),
+                    col.stroke_width(2),
+                ))
+                .map_err(err)?;
+        }
+    }
+
     // Sigma, and the solution vertex changes.
     let y = Axis::up_to(series.iter().map(|s| s.sigma).fold(0.0, f64::max), 1.1);
     let changes: Vec<f64> = series
@@ -391,7 +447,9 @@ fn panel<'a, DB: DrawingBackend>(
 }
 
 /// The grasp in three orthographic views: contact points, inward normals, the edges of
-/// the linearized cones, and the contact forces of one instant when given (finite).
+/// the linearized cones (each contact's own sides, none for a frictionless contact), and
+/// the contact forces of one instant when given (finite). A contact that is not a point
+/// contact is labelled with its model.
 pub fn views<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
     title: &str,
@@ -421,7 +479,12 @@ pub fn views<DB: DrawingBackend>(
         ("top view (x right, y up)", 0, 1),
         ("side view (y right, z up)", 1, 2),
     ];
-    let n = grasp.friction_sides;
+    let labels: Vec<String> = (grasp.contacts.iter().enumerate())
+        .map(|(i, c)| match c.model.name() {
+            "point" => format!("{}", i + 1),
+            model => format!("{} {model}", i + 1),
+        })
+        .collect();
     for (panel, (name, a, b)) in panels.iter().zip(views) {
         let name_of = |i: usize| ["x", "y", "z"][i];
         let mut chart = ChartBuilder::on(panel)
@@ -441,13 +504,19 @@ pub fn views<DB: DrawingBackend>(
         for (i, c) in grasp.contacts.iter().enumerate() {
             let col = colour(i);
             let p = (axis.at(c.position[a]), axis.at(c.position[b]));
-            // Cone edges: n + mu (cos o + sin t), scaled to the arrow length.
+            // Cone edges: n + mu (cos o + sin t) (eq. 5, with the contact's own sides and,
+            // circumscribed, its scaled friction), scaled to the arrow length. A frictionless
+            // contact has none: its one generator is the normal.
+            let n = match c.model.name() {
+                "frictionless" => 0,
+                _ => grasp.sides_of(i),
+            };
+            let mu = c.friction * grasp.scale_of(i);
             for j in 1..=n {
                 let ang = std::f64::consts::TAU * j as f64 / n as f64;
                 let e: Vec<f64> = (0..3)
                     .map(|k| {
-                        c.normal[k]
-                            + c.friction * (ang.cos() * c.tangent[k] + ang.sin() * c.bitangent[k])
+                        c.normal[k] + mu * (ang.cos() * c.tangent[k] + ang.sin() * c.bitangent[k])
                     })
                     .collect();
                 let len = (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]).sqrt();
@@ -478,7 +547,7 @@ pub fn views<DB: DrawingBackend>(
                 .draw_series(std::iter::once(
                     EmptyElement::at(p)
                         + Circle::new((0, 0), 4, col.filled())
-                        + Text::new(format!("{}", i + 1), (6, -16), ("sans-serif", 15)),
+                        + Text::new(labels[i].clone(), (6, -16), ("sans-serif", 15)),
                 ))
                 .map_err(err)?;
         }

@@ -1,7 +1,7 @@
 //! `graspforce plot`: contact forces over time, or the grasp itself, as SVG or PNG.
 
 use crate::figure::{self, Format, Instant, Units};
-use crate::offline::BuildArgs;
+use crate::offline::{BuildArgs, is_soft, refused};
 use crate::output::{self, Num, Output};
 use crate::{Failure, WrenchSource, note};
 use graspforce::{Grasp, MethodKind, Solution, WrenchSample};
@@ -130,7 +130,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
             let table = args
                 .build
                 .build(&grasp)
-                .map_err(|e| Failure::about(&args.grasp, e))?;
+                .map_err(|e| refused(&args.grasp, &grasp, e))?;
             let mut solver = args.method.solver(&table);
             let mut sol = Solution::new(&table);
             let mut out = Vec::with_capacity(samples.len());
@@ -142,7 +142,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
                     && sol
                         .forces
                         .iter()
-                        .all(|f| f.local.iter().chain(&f.object).all(|x| x.is_finite()));
+                        .all(|f| f.numbers().all(|x| x.is_finite()));
                 if !finite {
                     return Err(Failure::Bad(format!(
                         "at t = {}: the forces overflow (sigma = {}); the wrench is too large \
@@ -178,9 +178,20 @@ pub fn run(args: &Args) -> Result<(), Failure> {
                     .iter()
                     .map(|f| f.object[0].hypot(f.object[1]).hypot(f.object[2]))
                     .fold(0.0, f64::max);
+                // A torsion is no arrow: the soft contacts' are named.
+                let torsions: Vec<String> = (grasp.contacts.iter().zip(&i.forces))
+                    .enumerate()
+                    .filter(|(_, (c, _))| is_soft(c))
+                    .map(|(k, (_, f))| {
+                        let (t, force, length) =
+                            (figure::short(f.torsion), &units.force, &units.length);
+                        format!("; torsion {t} {force} {length} at contact {}", k + 1)
+                    })
+                    .collect();
+                let torsions = torsions.concat();
                 format!(
                     "{name}: cone edges (thin), inward normals (arrows), forces at t = {} {} \
-                     (thick arrows, longest {} {}; {}, {what})",
+                     (thick arrows, longest {} {}{torsions}; {}, {what})",
                     Num(i.t),
                     units.time,
                     figure::short(peak),
@@ -202,9 +213,14 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         "the grasp in three views".to_owned()
     } else {
         let title = format!("{name}: contact forces by {} over {what}", args.method);
+        // A fourth panel, the soft contacts' torsions, makes the figure taller.
+        let height = match grasp.contacts.iter().any(is_soft) {
+            true => 1150,
+            false => 900,
+        };
         write(
             args,
-            (1200, 900),
+            (1200, height),
             |a| figure::forces(a, &title, &grasp, &series, &units),
             |a| figure::forces(a, &title, &grasp, &series, &units),
         )?;
