@@ -63,9 +63,10 @@ pub enum Error {
 
     /// The grasp has more primitive wrenches than the offline phase takes; nothing was built.
     #[error(
-        "{contacts} contacts with {friction_sides}-sided cones make {wrenches} primitive \
-         wrenches, more than the {max} the offline phase takes; nothing was built. Use fewer \
-         friction cone sides (`friction_sides`) or fewer contacts"
+        "{contacts} contacts with {friction_sides}-sided cones (or their own) make {wrenches} \
+         primitive wrenches, more than the {max} the offline phase takes; nothing was built. \
+         Use fewer friction cone sides (`friction_sides`), fewer contacts, or point contacts \
+         for soft ones (a soft contact has (2L + 1) n + 2 generators)"
     )]
     TooManyWrenches {
         /// Contacts `m`.

@@ -108,11 +108,12 @@ impl Solution {
         }
     }
 
-    /// The resultant wrench `Σ_i G_i f_i` (eq. 4) of the forces, in the object frame.
+    /// The resultant wrench `Σ_i G_i f_i` (eq. 4) of the forces and the soft contacts'
+    /// torsions `tau_i n_i`, in the object frame.
     pub fn resultant(&self, table: &ForceTable) -> Vec6 {
         let mut w = [0.0; 6];
         for (f, c) in self.forces.iter().zip(&table.grasp().contacts) {
-            let wi = c.wrench_of(&f.object);
+            let wi = c.wrench_with_torsion(&f.object, f.torsion);
             for (a, b) in w.iter_mut().zip(wi) {
                 *a += b;
             }

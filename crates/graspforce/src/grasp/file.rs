@@ -114,7 +114,7 @@ struct RawGraspSpec {
 #[serde(deny_unknown_fields)]
 struct RawContactSpec {
     #[serde(default)]
-    model: ContactModel,
+    model: Option<RawScalar>,
     position: RawVec3,
     normal: RawVec3,
     #[serde(default)]
@@ -147,7 +147,21 @@ impl RawGraspSpec {
                         ),
                     })
                 };
-                let friction = match (c.friction, c.model) {
+                let model = match &c.model {
+                    None => ContactModel::Point,
+                    Some(m) => parse_model(m).ok_or_else(|| Error::Contact {
+                        origin: origin.to_owned(),
+                        contact: i + 1,
+                        field: "model",
+                        problem: format!(
+                            "is {}; it must be one of \"point\" (the default: a point contact \
+                             with friction), \"frictionless\" or \"soft\" (friction and \
+                             torsion about the normal)",
+                            m.text()
+                        ),
+                    })?,
+                };
+                let friction = match (c.friction, model) {
                     (Some(mu), _) => mu,
                     (None, ContactModel::Frictionless) => 0.0,
                     (None, model) => {
@@ -164,7 +178,7 @@ impl RawGraspSpec {
                     }
                 };
                 Ok(ContactSpec {
-                    model: c.model,
+                    model,
                     position: vec3("position", &c.position)?,
                     normal: vec3("normal", &c.normal)?,
                     friction,
@@ -183,6 +197,16 @@ impl RawGraspSpec {
     }
 }
 
+/// A contact model by its name in a grasp file.
+fn parse_model(m: &RawScalar) -> Option<ContactModel> {
+    let RawScalar::Other(text) = m else {
+        return None;
+    };
+    ContactModel::ALL
+        .into_iter()
+        .find(|model| *text == format!("{:?}", model.name()))
+}
+
 /// The elements of an array kept (the rest only counted), for messages.
 const KEPT: usize = 8;
 
@@ -198,6 +222,15 @@ enum RawVec3 {
 enum RawScalar {
     Number(f64, String),
     Other(String),
+}
+
+impl RawScalar {
+    /// The value as written, for messages.
+    fn text(&self) -> &str {
+        match self {
+            RawScalar::Number(_, t) | RawScalar::Other(t) => t,
+        }
+    }
 }
 
 impl RawVec3 {
