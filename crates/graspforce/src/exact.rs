@@ -1,49 +1,89 @@
-//! The exact reference: the force distribution problem with the exact circular friction
-//! cones, as a second-order cone program solved by Clarabel.
+//! The exact reference: the force distribution problem with every contact's exact set — the
+//! circular friction cone of a point contact, the normal ray of a frictionless one, the
+//! elliptic limit surface of a soft one — as a second-order cone program solved by
+//! Clarabel.
 //!
-//! With contact `i` pressing with the local force `f_i = [f_in, f_io, f_it]` (paper eq. 1)
-//! in its frame `{n_i, o_i, t_i}`, the grasp balances the external wrench when
-//! `Σ_i G_i f_i = −w_ext` (eq. 4), and Coulomb friction asks for `f_i` inside the circular
-//! cone `sqrt(f_io² + f_it²) <= mu_i f_in` (eq. 2), which implies `f_in >= 0`. The least
-//! `sigma = Σ_i f_in / f_i^U` (eq. 3) under these constraints is `sigma_exact`:
+//! Contact `i` presses with the local force `f_i = [f_in, f_io, f_it]` (paper eq. 1) in its
+//! frame `{n_i, o_i, t_i}`, and a soft contact also twists with a torsion `tau_i` about
+//! `n_i`. The grasp balances the external wrench when
+//! `Σ_i (G_i f_i + [0; tau_i n_i]) = −w_ext` (eq. 4, with the torsion's moment). Each
+//! contact's forces lie in its exact set:
+//!
+//! - a point contact with friction `mu_i > 0`: the circular cone `f_io² + f_it² <= mu_i²
+//!   f_in²`, `f_in >= 0` (eq. 2), no torsion;
+//! - a frictionless contact (or a point contact with `mu_i = 0`): `f_in >= 0`, no
+//!   tangential force, no torsion;
+//! - a soft contact: the elliptic limit surface `(f_io² + f_it²)/mu_i² + (tau_i/mu_tau,i)²
+//!   <= f_in²` (Howe and Cutkosky), `f_in >= 0`. With `mu_tau,i = 0` it is a point contact;
+//!   with `mu_i = 0` it transmits `|tau_i| <= mu_tau,i f_in` and no tangential force.
+//!
+//! The least `sigma = Σ_i f_in / f_i^U` (eq. 3) under these constraints is `sigma_exact`:
 //!
 //! ```text
-//! minimize    Σ_i f_in / f_i^U
-//! subject to  Σ_i G_i R_i f_i = −w_ext          (R_i = [n_i o_i t_i], eq. 4)
-//!             ||(f_io, f_it)|| <= mu_i f_in      (eq. 2; mu_i > 0)
-//!             f_io = f_it = 0,  f_in >= 0        (mu_i = 0: a frictionless contact)
+//! minimize    Σ_i f_in / f_i^U                                  (eq. 3)
+//! subject to  Σ_i (G_i f_i + [0; tau_i n_i]) = −w_ext            (eq. 4)
+//!             ||(f_io, f_it) / mu_i|| <= f_in                    (point, eq. 2: SOC(3))
+//!             ||(f_io / mu_i, f_it / mu_i, tau_i / mu_tau,i)|| <= f_in
+//!                                                                (soft: SOC(4))
+//!             |tau_i / mu_tau,i| <= f_in,  f_io = f_it = 0       (soft, mu_i = 0)
+//!             f_in >= 0,  f_io = f_it = tau_i = 0                (frictionless)
 //! ```
 //!
-//! The linearized problem of the rest of the crate replaces each cone by the pyramid of
-//! eq. 5–9, whose edges lie on the cone, so its sigma is an upper bound on `sigma_exact`.
-//! This module is a reference for that bound, not an online method: each solve runs an
-//! interior-point method (tens of iterations, some allocation).
+//! The exact sets are those of the contact models alone: the number of cone sides
+//! (`friction_sides`) and the cone approximation of the linearized problem play no part.
+//! The linearized problem of the rest of the crate replaces each set by the hull of its
+//! generators (the primitive wrenches of [`Grasp::primitive_wrenches`]): inscribed generators lie on the exact set, so that
+//! sigma is an upper bound on `sigma_exact`; circumscribed ones surround it, so that sigma
+//! is a lower bound. This module is a reference for those bounds, not an online method:
+//! each solve runs an interior-point method (tens of iterations, some allocation).
+//! [`LinearizedSolver`] solves the linearized problem itself in the same way, an LP on the
+//! grasp's primitive wrenches, for grasps whose table would be too large to build.
 //!
-//! **Scaling.** The solver works on `x_i = f_i / (f_i^U s)`, where `s = |D w_ext|` and
+//! **Scaling.** The solver works on `x_in = f_in / (f_i^U s)`, `y_io = f_io / (mu_i f_i^U
+//! s)`, `y_it = f_it / (mu_i f_i^U s)` and `y_iτ = tau_i / (mu_tau,i f_i^U s)`, so that each
+//! set is a standard cone (`||(y_io, y_it[, y_iτ])|| <= x_in`), where `s = |D w_ext|` and
 //! `D = diag(1/F, 1/F, 1/F, 1/(F L), 1/(F L), 1/(F L))` with `F = max_i f_i^U` and `L =
-//! max_i |r_i|`: the equilibrium rows `D G_i R_i f_i^U` are of order one, the right-hand
-//! side `−D w_ext / s` is a unit vector, and the objective `Σ_i x_in = sigma / s`, so the
-//! solver's absolute and relative tolerances (1e-10) are relative to the wrench.
+//! max_i |r_i|`: the equilibrium rows are of order one, the right-hand side `−D w_ext / s`
+//! is a unit vector, and the objective `Σ_i x_in = sigma / s`, so the solver's tolerances
+//! ([`EXACT_TOLERANCE`] on the gap, [`EXACT_FEASIBILITY`] on the equilibrium and the cones)
+//! are relative to the wrench.
 
 use crate::error::{Error, Result};
 use crate::grasp::Grasp;
 use crate::linalg::Vec6;
 use crate::solution::ContactForce;
-use clarabel::algebra::CscMatrix;
-use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
+use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus};
 
-/// The tolerances of the exact reference: the duality gap (absolute and relative) and the
-/// primal and dual feasibility, in the scaled units of the module docs.
+mod linearized;
+mod program;
+
+/// The contact models whose exact sets this module solves with, and the cone
+/// approximations whose bounds it brackets (the types of [`crate::Contact::model`] and
+/// [`Grasp::cone_approximation`]), named here for callers that set them.
+pub use crate::grasp::{ConeApproximation, ContactModel};
+pub use linearized::LinearizedSolver;
+use program::Program;
+
+/// The tolerances of the exact reference on the duality gap (absolute and relative), in the
+/// scaled units of the module docs: sigma to about 1e-10 of the wrench's scale.
 pub const EXACT_TOLERANCE: f64 = 1e-10;
 
-/// The answer of the exact reference for one external wrench.
+/// The tolerance of the exact reference on primal and dual feasibility (the equilibrium
+/// and the cones), in the scaled units of the module docs. Looser than
+/// [`EXACT_TOLERANCE`]: on programs whose cones are all tight at the optimum (a soft pinch),
+/// the interior-point method's regularization leaves the equilibrium residual at a few
+/// times 1e-10, and a tolerance of 1e-10 would refuse those answers.
+pub const EXACT_FEASIBILITY: f64 = 1e-9;
+
+/// The answer of a reference solver for one external wrench.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ExactSolution {
-    /// `sigma_exact = Σ_i f_in / f_i^U` (eq. 3) of the forces below: the optimum with the
-    /// exact circular cones (eq. 2).
+    /// `sigma = Σ_i f_in / f_i^U` (eq. 3) of the forces below: for [`ExactSolver`] the
+    /// optimum with the exact cones and limit surfaces (`sigma_exact`), for
+    /// [`LinearizedSolver`] the optimum with the grasp's generators.
     pub sigma: f64,
     /// The contact forces, one per contact, in the local frame `(n, o, t)` (eq. 1) and in
-    /// the object frame.
+    /// the object frame, with the torsion about the normal (0 but for soft contacts).
     pub forces: Vec<ContactForce>,
     /// The conic solver's status by name; always `Solved` in an answer (any other status is
     /// [`Error::ExactNotSolved`]).
@@ -57,6 +97,7 @@ pub struct ExactSolution {
 /// for each external wrench by [`ExactSolver::solve`].
 pub struct ExactSolver {
     grasp: Grasp,
+    program: Program,
     /// The row scaling `D` of the equilibrium rows.
     row_scale: Vec6,
     solver: DefaultSolver<f64>,
@@ -80,107 +121,125 @@ fn settings() -> DefaultSettings<f64> {
         verbose: false,
         tol_gap_abs: EXACT_TOLERANCE,
         tol_gap_rel: EXACT_TOLERANCE,
-        tol_feas: EXACT_TOLERANCE,
+        tol_feas: EXACT_FEASIBILITY,
         max_iter: 400,
         presolve_enable: false,
         ..DefaultSettings::default()
     }
 }
 
-impl ExactSolver {
-    /// Sets up the cone program of a grasp (module docs). The variables are
-    /// `x = [x_1n, x_1o, x_1t, x_2n, ...]`; the rows are, in Clarabel's form `A x + s = b`,
-    /// `s` in the cone: the six equilibrium rows and `x_io = x_it = 0` of frictionless
-    /// contacts (zero cone), `x_in >= 0` of frictionless contacts (nonnegative cone), and
-    /// `(mu_i x_in, x_io, x_it)` of each contact with friction (second-order cone).
-    pub fn new(grasp: &Grasp) -> Result<ExactSolver> {
-        let m = grasp.len();
-        let n = 3 * m;
-        let force = grasp
-            .contacts
-            .iter()
-            .map(|c| c.max_force)
-            .fold(0.0, f64::max);
-        let length = grasp
-            .contacts
-            .iter()
-            .map(|c| crate::linalg::norm3(&c.position))
-            .fold(0.0, f64::max);
-        let length = if length > 0.0 { length } else { 1.0 };
-        let row_scale: Vec6 = std::array::from_fn(|r| {
-            if r < 3 {
-                1.0 / force
-            } else {
-                1.0 / (force * length)
-            }
+/// `D` of the module docs: forces divided by the largest force bound `F`, moments by `F`
+/// and the largest contact distance `L` (1 when every contact is at the origin).
+fn row_scale(grasp: &Grasp) -> Vec6 {
+    let force = grasp
+        .contacts
+        .iter()
+        .map(|c| c.max_force)
+        .fold(0.0, f64::max);
+    let length = grasp
+        .contacts
+        .iter()
+        .map(|c| crate::linalg::norm3(&c.position))
+        .fold(0.0, f64::max);
+    let length = if length > 0.0 { length } else { 1.0 };
+    std::array::from_fn(|r| {
+        if r < 3 {
+            1.0 / force
+        } else {
+            1.0 / (force * length)
+        }
+    })
+}
+
+/// `D w_ext` divided by its norm `s`, and `s` (computed without overflow: scaled by its
+/// largest entry first); `None` for a wrench that `D` makes zero.
+fn scaled_wrench(row_scale: &Vec6, w_ext: &Vec6) -> Option<(Vec6, f64)> {
+    let dw: Vec6 = std::array::from_fn(|r| row_scale[r] * w_ext[r]);
+    let big = dw.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    if big == 0.0 {
+        return None;
+    }
+    let scale = big * dw.iter().map(|x| (x / big).powi(2)).sum::<f64>().sqrt();
+    Some((dw.map(|d| d / scale), scale))
+}
+
+/// Sets the equilibrium rows of `b` to `−D w_ext / s` and solves; the solver's answer when
+/// it reached `Solved`.
+fn solve_scaled<'s>(
+    solver: &'s mut DefaultSolver<f64>,
+    b: &mut Vec<f64>,
+    unit: &Vec6,
+    w_ext: &Vec6,
+    method: &'static str,
+) -> Result<&'s clarabel::solver::DefaultSolution<f64>> {
+    for (b, d) in b.iter_mut().zip(unit) {
+        *b = -d;
+    }
+    solver.update_b(b).map_err(|e| Error::Solver {
+        method,
+        message: format!("cannot update the cone program: {e}"),
+    })?;
+    solver.solve();
+    let sol = &solver.solution;
+    if sol.status != SolverStatus::Solved {
+        return Err(Error::ExactNotSolved {
+            status: sol.status.to_string(),
+            iterations: sol.iterations,
+            w_ext: *w_ext,
         });
+    }
+    Ok(sol)
+}
 
-        let frictionless: Vec<usize> = (0..m)
-            .filter(|&i| grasp.contacts[i].friction == 0.0)
-            .collect();
-        let frictional: Vec<usize> = (0..m)
-            .filter(|&i| grasp.contacts[i].friction != 0.0)
-            .collect();
+/// An answer with every number finite, or [`Error::ResultNotFinite`].
+fn finite(solution: ExactSolution, w_ext: &Vec6, method: &'static str) -> Result<ExactSolution> {
+    let ok = solution.sigma.is_finite()
+        && solution
+            .forces
+            .iter()
+            .all(|f| f.numbers().all(|x| x.is_finite()));
+    if ok {
+        Ok(solution)
+    } else {
+        Err(Error::ResultNotFinite {
+            method,
+            w_ext: *w_ext,
+        })
+    }
+}
 
-        let (mut rows, mut cols, mut vals) = (Vec::new(), Vec::new(), Vec::new());
-        let mut push = |r: usize, c: usize, v: f64| {
-            if v != 0.0 {
-                rows.push(r);
-                cols.push(c);
-                vals.push(v);
-            }
-        };
-        // Equilibrium: column (i, a) is D G_i R_i f_i^U e_a.
-        for (i, c) in grasp.contacts.iter().enumerate() {
-            for a in 0..3 {
-                let mut e = [0.0; 3];
-                e[a] = c.max_force;
-                let w = c.wrench_of(&c.to_object(&e));
-                for r in 0..6 {
-                    push(r, 3 * i + a, row_scale[r] * w[r]);
-                }
-            }
-        }
-        let mut row = 6;
-        for &i in &frictionless {
-            push(row, 3 * i + 1, -1.0);
-            push(row + 1, 3 * i + 2, -1.0);
-            row += 2;
-        }
-        let zero_rows = row;
-        for &i in &frictionless {
-            push(row, 3 * i, -1.0);
-            row += 1;
-        }
-        for &i in &frictional {
-            push(row, 3 * i, -grasp.contacts[i].friction);
-            push(row + 1, 3 * i + 1, -1.0);
-            push(row + 2, 3 * i + 2, -1.0);
-            row += 3;
-        }
-        let rows_total = row;
-        let a = CscMatrix::new_from_triplets(rows_total, n, rows, cols, vals);
-        let p = CscMatrix::zeros((n, n));
-        let q: Vec<f64> = (0..n).map(|k| if k % 3 == 0 { 1.0 } else { 0.0 }).collect();
-        let mut cones = vec![SupportedConeT::ZeroConeT(zero_rows)];
-        if !frictionless.is_empty() {
-            cones.push(SupportedConeT::NonnegativeConeT(frictionless.len()));
-        }
-        cones.extend(
-            frictional
-                .iter()
-                .map(|_| SupportedConeT::SecondOrderConeT(3)),
-        );
+/// The answer to the zero wrench: no force, sigma 0.
+fn zero_answer(m: usize) -> ExactSolution {
+    ExactSolution {
+        sigma: 0.0,
+        forces: vec![ContactForce::default(); m],
+        status: SolverStatus::Solved.to_string(),
+        iterations: 0,
+    }
+}
+
+impl ExactSolver {
+    /// Sets up the cone program of a grasp (module docs): per contact, its variables in the
+    /// order `x_n, y_o, y_t, y_tau` (those its exact set has); in Clarabel's form `A x + s =
+    /// b`, `s` in the cone, the six equilibrium rows (zero cone), the linear rows of
+    /// frictionless contacts and of soft contacts without friction (nonnegative cone), and
+    /// one second-order cone per point contact with friction (`SOC(3)`) and per soft
+    /// contact with friction and torsion (`SOC(4)`).
+    pub fn new(grasp: &Grasp) -> Result<ExactSolver> {
+        let row_scale = row_scale(grasp);
+        let program = Program::new(grasp, &row_scale);
+        let p = clarabel::algebra::CscMatrix::zeros((program.q.len(), program.q.len()));
         // Set up with a unit wrench along fz; every solve overwrites it.
-        let mut b = vec![0.0; rows_total];
+        let mut b = vec![0.0; program.rows];
         b[2] = 1.0;
-        let solver =
-            DefaultSolver::new(&p, &q, &a, &b, &cones, settings()).map_err(|e| Error::Solver {
+        let solver = DefaultSolver::new(&p, &program.q, &program.a, &b, &program.cones, settings())
+            .map_err(|e| Error::Solver {
                 method: "exact",
                 message: format!("cannot set up the cone program: {e}"),
             })?;
         Ok(ExactSolver {
             grasp: grasp.clone(),
+            program,
             row_scale,
             solver,
             b,
@@ -192,46 +251,22 @@ impl ExactSolver {
         &self.grasp
     }
 
-    /// `sigma_exact` and the optimal forces for the external wrench `w_ext`
-    /// `[fx, fy, fz, tx, ty, tz]` (module docs).
+    /// `sigma_exact` and the optimal forces (with each soft contact's torsion) for the
+    /// external wrench `w_ext` `[fx, fy, fz, tx, ty, tz]` (module docs).
     ///
     /// Errors: [`Error::NonFiniteWrench`] for a NaN or infinite component;
     /// [`Error::ExactNotSolved`] when the conic solver ends in any status but `Solved`
-    /// (`PrimalInfeasible` when no forces in the exact cones balance the wrench);
+    /// (`PrimalInfeasible` when no forces in the exact sets balance the wrench);
     /// [`Error::ResultNotFinite`] when the answer overflows `f64`.
     pub fn solve(&mut self, w_ext: &Vec6) -> Result<ExactSolution> {
         if w_ext.iter().any(|x| !x.is_finite()) {
             return Err(Error::NonFiniteWrench(*w_ext));
         }
-        let m = self.grasp.len();
-        // s = |D w_ext|, computed without overflow: scaled by its largest entry first.
-        let dw: Vec6 = std::array::from_fn(|r| self.row_scale[r] * w_ext[r]);
-        let big = dw.iter().fold(0.0f64, |a, x| a.max(x.abs()));
-        if big == 0.0 {
-            return Ok(ExactSolution {
-                sigma: 0.0,
-                forces: vec![ContactForce::default(); m],
-                status: SolverStatus::Solved.to_string(),
-                iterations: 0,
-            });
-        }
-        let scale = big * dw.iter().map(|x| (x / big).powi(2)).sum::<f64>().sqrt();
-        for (b, d) in self.b.iter_mut().zip(&dw) {
-            *b = -d / scale;
-        }
-        self.solver.update_b(&self.b).map_err(|e| Error::Solver {
-            method: "exact",
-            message: format!("cannot update the cone program: {e}"),
-        })?;
-        self.solver.solve();
-        let sol = &self.solver.solution;
-        if sol.status != SolverStatus::Solved {
-            return Err(Error::ExactNotSolved {
-                status: sol.status.to_string(),
-                iterations: sol.iterations,
-                w_ext: *w_ext,
-            });
-        }
+        let Some((unit, scale)) = scaled_wrench(&self.row_scale, w_ext) else {
+            return Ok(zero_answer(self.grasp.len()));
+        };
+        let sol = solve_scaled(&mut self.solver, &mut self.b, &unit, w_ext, "exact")?;
+        let (sets, first) = (&self.program.sets, &self.program.first);
         let mut sigma = 0.0;
         let forces: Vec<ContactForce> = self
             .grasp
@@ -239,32 +274,23 @@ impl ExactSolver {
             .iter()
             .enumerate()
             .map(|(i, c)| {
-                let k = scale * c.max_force;
-                let local = [k * sol.x[3 * i], k * sol.x[3 * i + 1], k * sol.x[3 * i + 2]];
+                let x = &sol.x[first[i]..first[i + 1]];
+                let (local, torsion) = sets[i].force(x, scale * c.max_force);
                 sigma += local[0] / c.max_force;
                 ContactForce {
                     local,
                     object: c.to_object(&local),
-                    torsion: 0.0,
+                    torsion,
                 }
             })
             .collect();
-        let finite = sigma.is_finite()
-            && forces
-                .iter()
-                .all(|f| f.local.iter().chain(&f.object).all(|x| x.is_finite()));
-        if !finite {
-            return Err(Error::ResultNotFinite {
-                method: "exact",
-                w_ext: *w_ext,
-            });
-        }
-        Ok(ExactSolution {
+        let answer = ExactSolution {
             sigma,
             forces,
             status: sol.status.to_string(),
             iterations: sol.iterations,
-        })
+        };
+        finite(answer, w_ext, "exact")
     }
 }
 
@@ -349,6 +375,117 @@ max_force = 10.0
         );
         let s = solver.solve(&[0.0, 0.0, -4.0, 0.0, 0.0, 0.0]).unwrap();
         assert!((s.sigma - 1.0).abs() < 1e-9, "{}", s.sigma);
+    }
+
+    /// The two-finger soft pinch of the examples: fingertips at x = ±20 pressing along ∓x,
+    /// mu = 0.8, mu_tau = 2, f^U = 15.
+    fn pinch(mu_tau: f64) -> Grasp {
+        let finger = |x: f64| {
+            format!(
+                "[[contacts]]\nmodel = \"soft\"\nposition = [{x}, 0.0, 0.0]\n\
+                 normal = [{}, 0.0, 0.0]\nfriction = 0.8\ntorsional_friction = {mu_tau:?}\n\
+                 max_force = 15.0\n",
+                -x.signum()
+            )
+        };
+        let text = format!("friction_sides = 8\n{}{}", finger(20.0), finger(-20.0));
+        Grasp::from_toml_str(&text, "pinch").unwrap()
+    }
+
+    #[test]
+    fn a_pinch_resists_a_twist_about_its_axis_by_torsion_alone() {
+        // A torque T about the line through both fingertips: only the torsions act on it,
+        // tau_1 (-x) + tau_2 (+x) = T with |tau_i| <= mu_tau f_n,i, and the normal forces
+        // must cancel, so f_n = T / (2 mu_tau) at each and sigma = T / (mu_tau f^U).
+        let mut solver = ExactSolver::new(&pinch(2.0)).unwrap();
+        let s = solver.solve(&[0.0, 0.0, 0.0, -3.0, 0.0, 0.0]).unwrap();
+        assert!((s.sigma - 0.1).abs() < 1e-9, "{}", s.sigma);
+        for f in &s.forces {
+            assert!((f.local[0] - 0.75).abs() < 1e-8, "{f:?}");
+            assert!(f.local[1].abs() < 1e-8 && f.local[2].abs() < 1e-8, "{f:?}");
+            assert!((f.torsion.abs() - 1.5).abs() < 1e-8, "{f:?}");
+        }
+        // Twice the torsional friction, half the cost.
+        let s = ExactSolver::new(&pinch(4.0))
+            .unwrap()
+            .solve(&[0.0, 0.0, 0.0, -3.0, 0.0, 0.0])
+            .unwrap();
+        assert!((s.sigma - 0.05).abs() < 1e-9, "{}", s.sigma);
+        // Without torsional friction they are point contacts, which cannot.
+        let e = solve(&pinch(0.0), &[0.0, 0.0, 0.0, -3.0, 0.0, 0.0]).unwrap_err();
+        assert!(
+            matches!(&e, Error::ExactNotSolved { status, .. } if status.contains("Infeasible")),
+            "{e}"
+        );
+    }
+
+    /// One soft contact at the origin pressing along z: mu = 0.5, mu_tau = 0.1, f^U = 1.
+    fn soft_pad(mu: f64) -> Grasp {
+        Grasp::from_toml_str(
+            &format!(
+                "friction_sides = 4\n[[contacts]]\nmodel = \"soft\"\n\
+                 position = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 1.0]\nfriction = {mu:?}\n\
+                 torsional_friction = 0.1\nmax_force = 1.0\n"
+            ),
+            "pad",
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn a_soft_contact_carries_what_its_limit_surface_holds() {
+        // One contact: the equilibrium fixes its force and torsion, f = (0.3, 0, f_n) and
+        // tau = 0.08, on the limit surface (0.3/0.5)² + (0.08/0.1)² = 1 when f_n = 1.
+        let mut solver = ExactSolver::new(&soft_pad(0.5)).unwrap();
+        let w = |f_n: f64| [-0.3, 0.0, -f_n, 0.0, 0.0, -0.08];
+        let s = solver.solve(&w(1.01)).unwrap();
+        assert!((s.sigma - 1.01).abs() < 1e-9, "{}", s.sigma);
+        let f = s.forces[0];
+        assert!((f.torsion - 0.08).abs() < 1e-9, "{f:?}");
+        assert!(
+            (f.local[1] - 0.3).abs() < 1e-9 && f.local[2].abs() < 1e-9,
+            "{f:?}"
+        );
+        assert!((f.object[0] - 0.3).abs() < 1e-9, "{f:?}");
+        assert!(solver.solve(&w(0.99)).is_err());
+        // Without friction: torsion up to mu_tau f_n, and no tangential force at all.
+        let mut solver = ExactSolver::new(&soft_pad(0.0)).unwrap();
+        let s = solver.solve(&[0.0, 0.0, -1.0, 0.0, 0.0, 0.099]).unwrap();
+        assert!(
+            (s.forces[0].torsion + 0.099).abs() < 1e-9,
+            "{:?}",
+            s.forces[0]
+        );
+        assert!(solver.solve(&[0.0, 0.0, -1.0, 0.0, 0.0, 0.101]).is_err());
+        assert!(solver.solve(&[0.01, 0.0, -1.0, 0.0, 0.0, 0.0]).is_err());
+    }
+
+    #[test]
+    fn the_linearized_lp_pays_for_the_pyramid() {
+        // The 4-sided pyramid of TWO has its edges along o and t: a diagonal load d (x + y)
+        // needs |f_o| + |f_t| = d <= mu f_n at each finger, sigma = 2 (2 d) / 10, more than
+        // the circular cone's 0.2; along x both cost 0.2.
+        let g = Grasp::from_toml_str(TWO, "t").unwrap();
+        let mut lp = LinearizedSolver::new(&g).unwrap();
+        let s = lp.solve(&[1.0, 0.0, 0.0, 0.0, 0.0, 0.0]).unwrap();
+        assert!((s.sigma - 0.2).abs() < 1e-9, "{}", s.sigma);
+        let d = std::f64::consts::FRAC_1_SQRT_2;
+        let s = lp.solve(&[d, d, 0.0, 0.0, 0.0, 0.0]).unwrap();
+        assert!((s.sigma - 0.4 * d).abs() < 1e-9, "{}", s.sigma);
+        let total: f64 = s.forces.iter().map(|f| f.object[0] + f.object[1]).sum();
+        assert!((total + 2.0 * d).abs() < 1e-9, "{:?}", s.forces);
+        // A wrench no generator set can make is an error that says so.
+        let one = Grasp::from_toml_str(
+            "friction_sides = 4\n[[contacts]]\nposition = [0.0, 0.0, 0.0]\n\
+             normal = [0.0, 0.0, 1.0]\nfriction = 0.5\nmax_force = 1.0\n",
+            "t",
+        )
+        .unwrap();
+        let e = LinearizedSolver::new(&one)
+            .unwrap()
+            .solve(&[0.0, 0.0, 1.0, 0.0, 0.0, 0.0])
+            .unwrap_err();
+        assert!(e.to_string().contains("not force-closure"), "{e}");
     }
 
     #[test]
