@@ -9,7 +9,7 @@
 mod common;
 
 use common::*;
-use graspforce::exact::{ConeApproximation, ContactModel};
+use graspforce::exact::{ConeApproximation, ContactModel, LinearizedSolver};
 use graspforce::{
     ContactSpec, ExactSolution, ExactSolver, ForceTable, Grasp, GraspSpec, Solution, Solver,
     trajectory,
@@ -289,9 +289,20 @@ fn one_solver_answers_like_a_fresh_one() {
     }
 }
 
-/// sigma of the walk on the table of `grasp` (whatever its cone approximation).
+/// sigma of the walk on the table of `grasp` (whatever its cone approximation), checked
+/// against the LP on the same generators that answers for tables too large to build
+/// (`LinearizedSolver`, an interior-point method: to 1e-8 relative).
 fn walk_sigmas(grasp: &Grasp, wrenches: &[W6]) -> Vec<f64> {
-    inscribed_sigmas(grasp, wrenches)
+    let walk = inscribed_sigmas(grasp, wrenches);
+    let mut lp = LinearizedSolver::new(grasp).unwrap();
+    for (w, s) in wrenches.iter().zip(&walk) {
+        let l = lp.solve(w).unwrap().sigma;
+        assert!(
+            rel(l, *s) <= 1e-8,
+            "the linearized LP's {l} is not the walk's {s} (w_ext {w:?})"
+        );
+    }
+    walk
 }
 
 /// The bracket with both tables on every wrench: the walk on the circumscribed table <=
