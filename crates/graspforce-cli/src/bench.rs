@@ -1,5 +1,6 @@
 //! `graspforce bench`: Table I of the paper, measured here — every online method per
-//! instant, the cold start, and the offline phase.
+//! instant, the cold start, and the offline phase; with `--gap`, the linearization gap
+//! instead ([`gap`]).
 
 use crate::output;
 use crate::timing::{self, Budget, Replay, Timing, Workload};
@@ -16,19 +17,29 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::Duration;
 
+mod gap;
+
 #[derive(clap::Args)]
 pub struct Args {
     /// The grasp file (TOML, or JSON with the same fields).
     grasp: PathBuf,
     #[command(flatten)]
-    source: WrenchSource,
+    source: Source,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
-    /// Repeat for each of these cone sizes (comma-separated, each 3 to 1000), one row each.
+    /// Repeat for each of these cone sizes (comma-separated, each 3 to 1000), one row each
+    /// (with --gap, default 4,6,8,12,16,32).
     #[arg(long, value_delimiter = ',', value_name = "N,N,...",
           value_parser = clap::value_parser!(u16).range(3..=MAX_SIDES))]
     sides: Option<Vec<u16>>,
+    /// Measure the linearization gap instead of time: per cone size, sigma with inscribed
+    /// generators, the exact sigma (circular cones and elliptic limit surfaces, by a conic
+    /// solver) and sigma with circumscribed generators, median and max over the instants
+    /// (the teapot trajectory unless a stream is given), and the relative gaps; an instant
+    /// where circumscribed <= exact <= inscribed fails is an error.
+    #[arg(long, conflicts_with_all = ["time", "cold"])]
+    gap: bool,
     /// Measuring time for all methods together, in milliseconds (at least three rounds).
     #[arg(long, default_value_t = 1500, value_name = "MS")]
     time: u64,
@@ -39,6 +50,48 @@ pub struct Args {
     /// No progress indicator.
     #[arg(long, short)]
     quiet: bool,
+}
+
+/// Where `bench` reads its wrench stream: as [`WrenchSource`], but optional, since `--gap`
+/// has a default (the teapot trajectory).
+#[derive(clap::Args, Debug, Clone)]
+#[group(required = false, multiple = false)]
+struct Source {
+    /// A built-in trajectory: `teapot` (the paper's Section V, 1000 instants of 5 ms).
+    #[arg(long, value_name = "NAME", value_parser = ["teapot"])]
+    trajectory: Option<String>,
+    /// A CSV file with header `t,fx,fy,fz,tx,ty,tz` (the external wrench), or `-` for
+    /// standard input.
+    #[arg(long, value_name = "CSV")]
+    wrenches: Option<PathBuf>,
+}
+
+impl Source {
+    /// A usage error when no stream was given and there is no default.
+    fn check(&self, default_teapot: bool) -> Result<(), Failure> {
+        if default_teapot || self.trajectory.is_some() || self.wrenches.is_some() {
+            return Ok(());
+        }
+        Err(Failure::Usage(
+            "bench needs a wrench stream: give --trajectory teapot or --wrenches CSV (with \
+             --gap the teapot trajectory is the default)"
+                .to_owned(),
+        ))
+    }
+
+    /// The stream, or the teapot trajectory when none was given and `default_teapot`.
+    fn load(&self, default_teapot: bool) -> Result<Vec<graspforce::WrenchSample>, Failure> {
+        self.check(default_teapot)?;
+        let trajectory = match (&self.trajectory, &self.wrenches) {
+            (None, None) => Some("teapot".to_owned()),
+            (t, _) => t.clone(),
+        };
+        let source = WrenchSource {
+            trajectory,
+            wrenches: self.wrenches.clone(),
+        };
+        Ok(source.load()?)
+    }
 }
 
 /// The most cone sides `--sides` takes: beyond it a linearized cone gains nothing a
@@ -110,13 +163,28 @@ fn label(kind: MethodKind) -> &'static str {
 }
 
 pub fn run(args: &Args) -> Result<(), Failure> {
+    args.source.check(args.gap)?;
     let grasp = Grasp::load(&args.grasp)?;
-    let samples = args.source.load()?;
+    let samples = args.source.load(args.gap)?;
     let wrenches: Vec<Vec6> = samples.iter().map(|s| s.w_ext).collect();
     if wrenches.is_empty() {
-        return Err(Failure::Bad(
-            "the wrench stream has no instants to time".to_owned(),
-        ));
+        return Err(Failure::Bad(format!(
+            "the wrench stream has no instants to {}",
+            if args.gap { "solve" } else { "time" }
+        )));
+    }
+    if args.gap {
+        let times: Vec<f64> = samples.iter().map(|s| s.t).collect();
+        let sides = args.sides.as_deref().unwrap_or(&gap::DEFAULT_SIDES);
+        return gap::run(
+            &args.grasp,
+            &grasp,
+            &times,
+            &wrenches,
+            sides,
+            args.json,
+            args.quiet,
+        );
     }
     let budget = Budget {
         time: Duration::from_millis(args.time),
