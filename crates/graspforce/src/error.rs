@@ -272,8 +272,8 @@ pub enum Error {
 fn exact_advice(status: &str) -> &'static str {
     match status {
         "PrimalInfeasible" | "AlmostPrimalInfeasible" => {
-            "no contact forces inside the exact friction cones balance it: the grasp is not \
-             force-closure for this wrench"
+            "no contact forces inside the exact friction cones and limit surfaces balance it: \
+             the grasp is not force-closure for this wrench"
         }
         "AlmostSolved" => {
             "it reached only reduced accuracy, short of the tolerances of the exact reference"

@@ -60,7 +60,6 @@ mod program;
 /// The contact models whose exact sets this module solves with, and the cone
 /// approximations whose bounds it brackets (the types of [`crate::Contact::model`] and
 /// [`Grasp::cone_approximation`]), named here for callers that set them.
-pub use crate::grasp::{ConeApproximation, ContactModel};
 pub use linearized::LinearizedSolver;
 use program::Program;
 

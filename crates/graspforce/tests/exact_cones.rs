@@ -9,7 +9,8 @@
 mod common;
 
 use common::*;
-use graspforce::exact::{ConeApproximation, ContactModel, LinearizedSolver};
+use graspforce::exact::LinearizedSolver;
+use graspforce::{ConeApproximation, ContactModel};
 use graspforce::{
     ContactSpec, ExactSolution, ExactSolver, ForceTable, Grasp, GraspSpec, Solution, Solver,
     trajectory,

@@ -7,7 +7,8 @@
 
 use super::{machine, progress};
 use crate::{Failure, output};
-use graspforce::exact::{ConeApproximation, ExactSolver, LinearizedSolver};
+use graspforce::ConeApproximation;
+use graspforce::exact::{ExactSolver, LinearizedSolver};
 use graspforce::{Error, ForceTable, Grasp, Solution, Solver, Vec6};
 use serde_json::{Value, json};
 use std::fmt::Write as _;
