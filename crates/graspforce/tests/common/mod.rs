@@ -1,9 +1,13 @@
 //! Shared helpers for the integration tests: grasps to test on, and oracles that do not use
 //! the library's own algorithms (an enumeration of 6-subsets, and qhull with the
-//! `qhull-compare` feature, for hulls; microlp on the dual LP for sigma).
+//! `qhull-compare` feature, for hulls; microlp on the dual LP for sigma); the contact
+//! models' generators and the sets their forces must lie in (`models`); a table's polytope
+//! in the subset search's form (`table_hull`).
 #![allow(dead_code)]
 
+pub mod models;
 pub mod subset_hull;
+pub mod table_hull;
 
 use graspforce::{ContactForce, ContactSpec, Grasp, GraspSpec, Solution};
 use microlp::{ComparisonOp, OptimizationDirection, Problem, SolveOptions};
