@@ -127,3 +127,185 @@ fn random_payloads_under_a_valid_header_are_refused() {
         }
     }
 }
+
+/// A file of the test fixtures.
+fn fixture(name: &str) -> std::path::PathBuf {
+    std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures")
+        .join(name)
+}
+
+/// The format version in a table file's header.
+fn format_version(bytes: &[u8]) -> u32 {
+    assert_eq!(&bytes[..8], b"GRSPFTAB");
+    u32::from_le_bytes(bytes[8..12].try_into().unwrap())
+}
+
+/// Every number of an answer: sigma, then each contact's local force, object-frame force
+/// and torsion.
+fn answer_numbers(s: &Solution) -> Vec<f64> {
+    std::iter::once(s.sigma)
+        .chain(s.forces.iter().flat_map(|f| f.numbers().copied()))
+        .collect()
+}
+
+/// A table file of format version 1, written by the release before the contact models
+/// (`tests/fixtures/README.md`), loads: its grasp is the grasp file's (point contacts, no
+/// torsion anywhere, inscribed), its wrenches are the ones computed here from that file,
+/// its polytope is the subset search's, and every answer of its walk (and of the paper's
+/// walk and the scan of all vertices) equals a freshly built table's to 1e-12 relative
+/// and microlp's sigma on the wrenches computed here to 1e-9.
+#[test]
+fn a_version_1_table_file_still_loads() {
+    use common::models::model_wrenches;
+    let path = fixture("teapot_a_v1.gftab");
+    let bytes = std::fs::read(&path).unwrap();
+    assert_eq!(
+        format_version(&bytes),
+        1,
+        "the fixture is not of format version 1"
+    );
+    let old = ForceTable::load(&path, 1 << 20).unwrap_or_else(|e| panic!("{e}"));
+    let grasp = graspforce::Grasp::load(&fixture("teapot_a_4.toml")).unwrap();
+    assert_eq!(old.grasp(), &grasp);
+    assert_eq!(old.grasp().model_counts(), [4, 0, 0]);
+    assert!(old.grasp().all_point());
+    assert_eq!(old.grasp().friction_sides, 4);
+    assert_eq!(old.grasp().cone_approximation.name(), "inscribed");
+    for c in &old.grasp().contacts {
+        assert_eq!((c.torsional_friction, c.friction_sides), (0.0, None));
+    }
+    let spec = grasp.to_spec();
+    let theirs = model_wrenches(&spec);
+    let w = old.wrenches();
+    assert_eq!((w.len(), w.first.as_slice()), (16, &[0, 4, 8, 12, 16][..]));
+    assert!(w.torsion.iter().all(|&t| t == 0.0));
+    assert!(old.edges().iter().all(|e| e.torsion == 0.0));
+    for (a, b) in w.wrench.iter().zip(&theirs) {
+        for r in 0..6 {
+            assert!(
+                (a[r] - b[r]).abs() <= 1e-12 * (1.0 + b[r].abs()),
+                "{a:?} != {b:?}"
+            );
+        }
+    }
+    for l in 0..old.vertices().len() {
+        assert!(old.force_maps(l).iter().all(|d| d[3] == [0.0; 6]));
+    }
+    let (vertices, _) = common::table_hull::assert_table_matches_subset_search(
+        "the version 1 table",
+        &old,
+        &theirs,
+    );
+    let fresh = ForceTable::build(&grasp).unwrap();
+    assert_eq!(fresh.vertices().len(), vertices);
+
+    let mut rng = StdRng::seed_from_u64(16);
+    let mut wrenches: Vec<common::W6> = trajectory::teapot().iter().map(|s| s.w_ext).collect();
+    wrenches.extend(common::random_wrenches(&mut rng, 200, 60.0, 80.0));
+    let scale = common::oracle_scale(&spec);
+    let mut worst = (0.0f64, 0.0f64);
+    for kind in [MethodKind::Walk, MethodKind::Paper, MethodKind::AllVertices] {
+        let (mut a, mut b) = (kind.solver(&old), kind.solver(&fresh));
+        let (mut sa, mut sb) = (Solution::new(&old), Solution::new(&fresh));
+        for w_ext in &wrenches {
+            a.solve(w_ext, &mut sa).unwrap();
+            b.solve(w_ext, &mut sb).unwrap();
+            let size = sb
+                .forces
+                .iter()
+                .flat_map(|f| f.numbers())
+                .fold(sb.sigma.abs(), |m, x| m.max(x.abs()));
+            for (x, y) in answer_numbers(&sa).iter().zip(answer_numbers(&sb)) {
+                let e = (x - y).abs() / size;
+                assert!(
+                    e <= 1e-12,
+                    "{kind}: {x} but {y} from a fresh table, w_ext {w_ext:?}"
+                );
+                worst.0 = worst.0.max(e);
+            }
+            let want = common::lp_sigma(&spec, &theirs, &w_ext.map(|x| -x));
+            let e = common::rel(sa.sigma, want);
+            assert!(e <= 1e-9, "{kind}: sigma {} but the LP's {want}", sa.sigma);
+            worst.1 = worst.1.max(e);
+            if kind == MethodKind::Walk {
+                let res = common::residual(&spec, &sa, w_ext, &scale);
+                assert!(res <= 1e-9, "equilibrium residual {res:e}");
+            }
+        }
+    }
+    eprintln!(
+        "version 1 table: {vertices} vertices; {} wrenches; worst difference from a fresh \
+         table {:e}, from the LP {:e}",
+        wrenches.len(),
+        worst.0,
+        worst.1
+    );
+}
+
+/// A table of format version 2 of a grasp mixing the three models (with cones of their
+/// own sides, soft contacts, frictionless ones), inscribed and circumscribed: saved and
+/// loaded, it is the same table (saving it again gives the same bytes), and every method
+/// gives bit-identical answers, torsions included.
+#[test]
+fn a_version_2_table_of_a_mixed_grasp_round_trips() {
+    use common::models::{
+        MixedOptions, Model, Shape, model_force_closure, random_mixed_grasp, shape,
+    };
+    let options = MixedOptions {
+        contacts: (4, 6),
+        sides: (3, 8),
+        max_wrenches: 120,
+        circumscribed: 0.5,
+    };
+    let mut rng = StdRng::seed_from_u64(17);
+    let dir = tempfile::tempdir().unwrap();
+    for approximation in ["inscribed", "circumscribed"] {
+        let spec = loop {
+            let mut g = random_mixed_grasp(&mut rng, &options);
+            g.cone_approximation = common::models::by_name(approximation);
+            let all = Model::ALL
+                .iter()
+                .all(|&m| g.contacts.iter().any(|c| Model::of(c) == m))
+                && g.contacts.iter().any(|c| shape(c) == Shape::Rings);
+            let own = g.contacts.iter().any(|c| c.friction_sides.is_some());
+            if all && own && model_force_closure(&g) == Some(true) {
+                break g;
+            }
+        };
+        let grasp = graspforce::Grasp::from_spec(&spec, approximation).unwrap();
+        let built = ForceTable::build(&grasp).unwrap();
+        let path = dir.path().join(format!("{approximation}.gftab"));
+        built.save(&path).unwrap();
+        let bytes = std::fs::read(&path).unwrap();
+        assert_eq!(format_version(&bytes), graspforce::table_file::VERSION);
+        assert_eq!(graspforce::table_file::VERSION, 2);
+        let loaded = ForceTable::load(&path, 1 << 30).unwrap();
+        assert_eq!(
+            loaded.to_bytes(),
+            bytes,
+            "{approximation}: saved again, other bytes"
+        );
+        assert_eq!(loaded.grasp(), built.grasp());
+        assert_eq!(loaded.wrenches(), built.wrenches());
+        assert_eq!(loaded.vertices(), built.vertices());
+        assert_eq!(loaded.bases(), built.bases());
+        assert_eq!(loaded.edges(), built.edges());
+        assert!(built.wrenches().torsion.iter().any(|&t| t != 0.0));
+        let wrenches = common::random_wrenches(&mut rng, 300, 40.0, common::grasp_length(&spec));
+        for kind in MethodKind::ALL {
+            let (mut a, mut b) = (kind.solver(&built), kind.solver(&loaded));
+            let (mut sa, mut sb) = (Solution::new(&built), Solution::new(&loaded));
+            let step = if kind == MethodKind::Simplex { 10 } else { 1 };
+            for w_ext in wrenches.iter().step_by(step) {
+                a.solve(w_ext, &mut sa).unwrap();
+                b.solve(w_ext, &mut sb).unwrap();
+                assert_eq!(sa.vertex, sb.vertex, "{approximation}, {kind}");
+                assert_eq!(sa.basis, sb.basis, "{approximation}, {kind}");
+                for (x, y) in answer_numbers(&sa).iter().zip(answer_numbers(&sb)) {
+                    assert_eq!(x.to_bits(), y.to_bits(), "{approximation}, {kind}");
+                }
+            }
+        }
+    }
+}
