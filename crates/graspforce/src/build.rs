@@ -14,8 +14,10 @@ use std::time::{Duration, Instant};
 mod screen;
 
 /// The largest violation of a constraint of eq. 12 at a vertex of a delicate grasp's table
-/// (relative, see `Polytope::worst_violation`).
-const STRICT: f64 = 1e-10;
+/// (relative, see `Polytope::worst_violation`): the 1e-9 to which the online answers keep
+/// sigma. Soft contacts' torsion rings, a lift of about 1e-3 of the moments out of the
+/// cone's subspace, leave vertices feasible to 1e-10 .. 2e-10.
+const STRICT: f64 = 1e-9;
 
 /// The weight `f_ref / f_i^U` of each primitive wrench of contact `i` for the whitening
 /// (eq. 9 scaled back to unit force bounds), `f_ref` the geometric mean of the bounds: the
@@ -106,7 +108,7 @@ impl ForceTable {
             polytope.internal = wrenches.wrench.iter().map(|w| mat_vec6(&phi, w)).collect();
         }
         // A delicate grasp's table is checked before it is returned: consistent, and every
-        // vertex feasible to 1e-10, so that sigma is within 1e-10 of the optimum (eq. 14).
+        // vertex feasible to 1e-9, so that sigma is within 1e-9 of the optimum (eq. 14).
         if screened.delicate {
             let worst = polytope.worst_violation(&screened.wrenches);
             if polytope.validate(&wrenches.wrench).is_err() || worst.is_nan() || worst > STRICT {

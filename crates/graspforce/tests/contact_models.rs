@@ -501,9 +501,9 @@ fn soft_contacts_tend_to_point_contacts_as_torsional_friction_vanishes() {
 
 /// The limit continued to 1e-5 and 1e-6 of the grasp's size, as the issue asks.
 #[test]
-#[ignore = "library: soft contacts with torsional friction between about 1e-10 and 3e-5 \
-            of the grasp's size are refused (Error::Degenerate), so the limit cannot be \
-            followed to 1e-6"]
+#[ignore = "known limitation: soft contacts with torsional friction between about 1e-11 \
+            and 1e-4 of the grasp's size are refused (Error::Degenerate; see the README's known \
+            limitations), so the limit cannot be followed to 1e-6"]
 fn soft_contacts_tend_to_point_contacts_down_to_a_millionth_of_the_size() {
     for (name, gaps) in soft_gaps(&[1e-2, 1e-4, 1e-5, 1e-6]) {
         assert_gaps_fall(name, &gaps);
@@ -610,10 +610,9 @@ fn the_soft_pinch_holds_and_the_point_pinch_does_not() {
 /// A force-closure grasp with one soft contact of torsional friction 1.4e-3 of the grasp's
 /// size (`tests/fixtures/soft_refused.toml`) builds, and its walk equals the LP: the
 /// refusal's own advice (friction and torsional friction at least 1e-3, the latter of the
-/// grasp's size) is already met.
+/// grasp's size) is already met. (Its vertices are feasible to 1.6e-10, which a bound of
+/// 1e-10 on delicate grasps once refused.)
 #[test]
-#[ignore = "library: refused as Error::Degenerate (a thin limit surface), though the grasp \
-            meets the advice the refusal gives"]
 fn a_soft_contact_of_moderate_torsional_friction_builds() {
     let path =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/soft_refused.toml");

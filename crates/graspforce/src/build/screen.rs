@@ -30,12 +30,13 @@ const THIN: f64 = 1e-7;
 
 /// The least thinness of a soft contact's torsion rings: `mu_tau / L` times the sagitta
 /// `1 − cos Δφ` of their latitude step `Δφ` (the gap between a ring and the chord of its
-/// neighbours, relative to the grasp's moments). Torsion rings are a small lift of a whole
-/// cone out of its subspace, harder on the hull than a thin cone: on the paper's grasps with
-/// soft fingertips, builds fail up to about 5e-6 with 4 to 8 sides and about 1.2e-5 with
-/// 12 (the net in [`diagnose`] refuses those too, after the attempt). Fingertips have
-/// `mu_tau / L` near 1e-2.
-const THIN_TORSION: f64 = 1.5e-5;
+/// neighbours, relative to the grasp's moments) times the azimuthal sagitta
+/// `1 − cos(2 pi / n)`. Torsion rings are a small lift of a whole cone out of its subspace,
+/// harder on the hull than a thin cone. On the paper's grasps (a) and (b) with soft
+/// fingertips and 4 to 16 sides, builds failed up to 3.7e-7 of this measure and succeeded
+/// from 3.1e-7 (one grasp, 12 sides) and mostly above 1e-6; the two-finger pinch built
+/// down to 1e-7 of its size. Fingertips have `mu_tau / L` near 1e-2.
+const THIN_TORSION: f64 = 4e-7;
 
 /// The least relative distance between wrenches of two contacts, unless they coincide:
 /// copies moved by 1e-5 of the grasp's size build, by 1e-6 .. 1e-9 rarely.
@@ -64,6 +65,8 @@ pub(super) struct Screen {
 pub(super) enum Feature {
     /// A thin friction cone, of this contact.
     Thin(usize),
+    /// A soft contact whose torsion is small beside the grasp's size.
+    ThinTorsion(usize),
     /// Two contacts with close wrenches, and their relative distance.
     Close(usize, usize, f64),
     /// A contact whose force bound is far from the others' (ratio to the median).
@@ -79,6 +82,13 @@ fn thinness(friction: f64, sides: usize) -> f64 {
 /// significant digit.
 fn least_friction(sides: usize) -> f64 {
     round_up(THIN / (1.0 - (TAU / sides as f64).cos()))
+}
+
+/// The sagittas of a soft contact's generators with `sides` azimuths: between torsion
+/// levels, `1 − cos Δφ`, times between azimuths, `1 − cos(2 pi / n)`.
+fn torsion_sagitta(sides: usize) -> f64 {
+    let step = FRAC_PI_2 / (torsion_levels(sides) + 1) as f64;
+    (1.0 - step.cos()) * (1.0 - (TAU / sides as f64).cos())
 }
 
 /// `x` rounded up to one significant digit.
@@ -107,9 +117,8 @@ pub(super) fn screen(grasp: &Grasp, pw: &PrimitiveWrenches) -> Result<Screen, Er
         if c.model == ContactModel::Soft && c.torsional_friction > 0.0 {
             // The torsion rings' profile (its sagitta between latitudes), relative to the
             // grasp's moments.
-            let step = FRAC_PI_2 / (torsion_levels(n) + 1) as f64;
             let relative = c.torsional_friction * inv_length;
-            let t = relative * (1.0 - step.cos());
+            let t = relative * torsion_sagitta(n);
             if relative <= SNAP {
                 // Torsion within round-off of none: the point contact's generators.
                 for k in ks.clone() {
@@ -119,7 +128,7 @@ pub(super) fn screen(grasp: &Grasp, pw: &PrimitiveWrenches) -> Result<Screen, Er
             } else if t < THIN_TORSION {
                 thin_torsion.push(i);
             } else if t < DELICATE_THIN {
-                features.push(Feature::Thin(i));
+                features.push(Feature::ThinTorsion(i));
             }
         }
         if c.friction == 0.0 || c.model == ContactModel::Frictionless {
@@ -145,7 +154,6 @@ pub(super) fn screen(grasp: &Grasp, pw: &PrimitiveWrenches) -> Result<Screen, Er
     if let Some(&i) = thin_torsion.first() {
         let c = &grasp.contacts[i];
         let n = grasp.sides_of(i);
-        let step = FRAC_PI_2 / (torsion_levels(n) + 1) as f64;
         return Err(Error::Degenerate {
             contacts: thin_torsion.iter().map(|i| i + 1).collect(),
             reason: format!(
@@ -156,7 +164,7 @@ pub(super) fn screen(grasp: &Grasp, pw: &PrimitiveWrenches) -> Result<Screen, Er
             ),
             advice: format!(
                 "Use model = \"point\" (no torsion), or torsional_friction at least {:e}",
-                round_up(THIN_TORSION / (1.0 - step.cos()) * length.max(f64::MIN_POSITIVE))
+                round_up(THIN_TORSION / torsion_sagitta(n) * length.max(f64::MIN_POSITIVE))
             ),
         });
     }
@@ -284,16 +292,24 @@ pub(super) fn diagnose(grasp: &Grasp, features: &[Feature], snapped: &[usize]) -
             Feature::Thin(i) => {
                 contacts.push(i + 1);
                 reasons.push(format!(
-                    "contact {} has a thin friction cone or limit surface (friction {:e}, \
-                     torsional friction {:e})",
+                    "contact {} has a thin friction cone (friction {:e})",
                     i + 1,
                     grasp.contacts[i].friction,
+                ));
+            }
+            Feature::ThinTorsion(i) => {
+                contacts.push(i + 1);
+                reasons.push(format!(
+                    "soft contact {} has a torsional friction {:e}, small beside the grasp's \
+                     size",
+                    i + 1,
                     grasp.contacts[i].torsional_friction
                 ));
                 advise(
-                    "use friction exactly 0 or at least 1e-3, and torsional friction 0 or at \
-                     least 1e-3 of the grasp's size",
+                    "use model = \"point\" for a contact without torsion, a larger \
+                     torsional_friction, or fewer friction_sides at the soft contact",
                 );
+                advise("use friction exactly 0 or at least 1e-3");
             }
             Feature::Close(a, b, d) => {
                 contacts.extend([a + 1, b + 1]);
