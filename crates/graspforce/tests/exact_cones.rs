@@ -168,7 +168,30 @@ fn bracket(name: &str, spec: &GraspSpec, wrenches: &[W6]) -> Vec<(f64, f64)> {
     let grasp = Grasp::from_spec(spec, name).unwrap();
     let upper = inscribed_sigmas(&grasp, wrenches);
     let lower = circumscribed_sigmas(spec, wrenches);
-    let exact = exact_solutions(&grasp, wrenches);
+    check_bracket(
+        name,
+        spec,
+        &grasp,
+        wrenches,
+        &upper,
+        &lower,
+        "circumscribed LP",
+    )
+}
+
+/// The bracket `lower <= sigma_exact <= upper` on every wrench, each within `BRACKET` of
+/// sigma_exact, every exact answer checked; the relative gaps `(upper/exact - 1,
+/// 1 - lower/exact)` per wrench. `lower_name` names the lower bound in messages.
+fn check_bracket(
+    name: &str,
+    spec: &GraspSpec,
+    grasp: &Grasp,
+    wrenches: &[W6],
+    upper: &[f64],
+    lower: &[f64],
+    lower_name: &str,
+) -> Vec<(f64, f64)> {
+    let exact = exact_solutions(grasp, wrenches);
     let mut gaps = Vec::with_capacity(wrenches.len());
     for (k, w) in wrenches.iter().enumerate() {
         check_exact(name, spec, w, &exact[k]);
@@ -184,7 +207,7 @@ fn bracket(name: &str, spec: &GraspSpec, wrenches: &[W6]) -> Vec<(f64, f64)> {
         );
         assert!(
             lower[k] <= e + BRACKET * e,
-            "{name}: the circumscribed LP's {} above sigma_exact {e} (w_ext {w:?})",
+            "{name}: the {lower_name}'s {} above sigma_exact {e} (w_ext {w:?})",
             lower[k]
         );
         gaps.push((upper[k] / e - 1.0, 1.0 - lower[k] / e));
@@ -320,28 +343,15 @@ fn bracket_tables(name: &str, grasp: &Grasp, wrenches: &[W6]) -> Vec<(f64, f64)>
         &grasp.with_approximation(ConeApproximation::Circumscribed),
         wrenches,
     );
-    let exact = exact_solutions(grasp, wrenches);
-    let mut gaps = Vec::with_capacity(wrenches.len());
-    for (k, w) in wrenches.iter().enumerate() {
-        check_exact(name, &spec, w, &exact[k]);
-        let e = exact[k].sigma;
-        assert!(
-            e > 0.0,
-            "{name}: sigma_exact {e} for the nonzero wrench {w:?}"
-        );
-        assert!(
-            e <= upper[k] + BRACKET * e,
-            "{name}: sigma_exact {e} above the inscribed walk's {} (w_ext {w:?})",
-            upper[k]
-        );
-        assert!(
-            lower[k] <= e + BRACKET * e,
-            "{name}: the circumscribed walk's {} above sigma_exact {e} (w_ext {w:?})",
-            lower[k]
-        );
-        gaps.push((upper[k] / e - 1.0, 1.0 - lower[k] / e));
-    }
-    gaps
+    check_bracket(
+        name,
+        &spec,
+        grasp,
+        wrenches,
+        &upper,
+        &lower,
+        "circumscribed walk",
+    )
 }
 
 fn load(name: &str) -> Grasp {

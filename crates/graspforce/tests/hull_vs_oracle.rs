@@ -8,67 +8,11 @@
 mod common;
 
 use common::subset_hull::{Hull, subset_hull};
+use common::table_hull::{assert_same_sets, table_hull};
 use common::*;
 use graspforce::{ForceTable, Grasp, GraspSpec};
 use rand::SeedableRng;
 use rand::rngs::StdRng;
-use std::collections::BTreeSet;
-use std::fmt::Debug;
-
-/// The polytope the library built, read through the table's accessors only: each vertex
-/// `l` as its incidence set `W_{l,1}`, and each pair of adjacent vertices as the pair of
-/// their incidence sets (the smaller first).
-fn library_hull(name: &str, table: &ForceTable) -> Hull {
-    let n = table.vertices().len();
-    let incidence = |l: usize| {
-        let mut s = table.incident(l).to_vec();
-        s.sort_unstable();
-        s.dedup();
-        assert_eq!(
-            s.len(),
-            table.incident(l).len(),
-            "{name}: vertex {l} lists a wrench twice"
-        );
-        s
-    };
-    let facets: BTreeSet<Vec<u32>> = (0..n).map(incidence).collect();
-    assert_eq!(
-        facets.len(),
-        n,
-        "{name}: two vertices share an incidence set"
-    );
-    let mut adjacency = BTreeSet::new();
-    for l in 0..n {
-        for &g in table.neighbours(l) {
-            let g = g as usize;
-            assert!(g != l && g < n, "{name}: vertex {l} lists neighbour {g}");
-            assert!(
-                table.neighbours(g).contains(&(l as u32)),
-                "{name}: {g} is a neighbour of {l}, but not {l} of {g}"
-            );
-            let (a, b) = (incidence(l), incidence(g));
-            adjacency.insert(if a < b { (a, b) } else { (b, a) });
-        }
-    }
-    Hull { facets, adjacency }
-}
-
-/// Panics, naming a few of the differences, unless `ours == theirs`.
-fn assert_same<T: Ord + Debug>(name: &str, what: &str, ours: &BTreeSet<T>, theirs: &BTreeSet<T>) {
-    let extra: Vec<&T> = ours.difference(theirs).collect();
-    let missing: Vec<&T> = theirs.difference(ours).collect();
-    assert!(
-        extra.is_empty() && missing.is_empty(),
-        "{name}: {what} differ from the subset search's: {} of ours are not among its {} \
-         (first: {:?}), {} of its are not among our {} (first: {:?})",
-        extra.len(),
-        theirs.len(),
-        extra.iter().take(3).collect::<Vec<_>>(),
-        missing.len(),
-        ours.len(),
-        missing.iter().take(3).collect::<Vec<_>>(),
-    );
-}
 
 /// The library's polytope for `spec` against the subset search on wrenches computed
 /// independently from the spec; returns the number of vertices.
@@ -102,7 +46,7 @@ fn compare_with(name: &str, spec: &GraspSpec, perturb: impl FnOnce(&mut Hull)) -
     }
     let mut oracle = subset_hull(&theirs);
     perturb(&mut oracle);
-    let ours = library_hull(name, &table);
+    let ours = table_hull(name, &table);
     let n = table.vertices().len();
     assert_eq!(
         n,
@@ -110,8 +54,8 @@ fn compare_with(name: &str, spec: &GraspSpec, perturb: impl FnOnce(&mut Hull)) -
         "{name}: {n} vertices, the subset search {}",
         oracle.facets.len()
     );
-    assert_same(name, "incidence sets", &ours.facets, &oracle.facets);
-    assert_same(name, "adjacent pairs", &ours.adjacency, &oracle.adjacency);
+    assert_same_sets(name, "incidence sets", &ours.facets, &oracle.facets);
+    assert_same_sets(name, "adjacent pairs", &ours.adjacency, &oracle.adjacency);
     eprintln!(
         "{name}: {} contacts, {} sides, K = {}, {n} vertices, {} adjacent pairs",
         spec.contacts.len(),
