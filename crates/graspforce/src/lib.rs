@@ -100,13 +100,15 @@
 //! pipeline ([`ForceTable::build`]: polytope, force maps `D_{i,l}` of eq. 11, seeds) →
 //! [`ForceTable`] (the data the online phase reads; saved and loaded by [`table_file`])
 //! → [`methods`] (the exact walk, and the methods it is compared with) → [`Solution`] and
-//! its [`Certificate`]. Beside them: [`Quality`] (the Ferrari–Canny epsilon),
+//! its [`Certificate`]. Beside them: [`Quality`] (the Ferrari–Canny epsilon), [`batch`]
+//! (many grasps at once on every core: force closure, epsilon, vertices, sigma),
 //! [`trajectory`] (the paper's wrench stream, CSV streams), and [`exact`] (the reference
 //! with the exact circular cones, a second-order cone program by Clarabel: the bound the
 //! linearization approaches).
 
 #![warn(missing_docs)]
 
+pub mod batch;
 pub mod budget;
 mod build;
 mod certificate;
@@ -126,6 +128,7 @@ pub mod table_file;
 pub mod trajectory;
 mod vertex_blocks;
 
+pub use batch::Evaluation;
 pub use build::BuildOptions;
 pub use certificate::Certificate;
 pub use error::{Error, Result};
