@@ -15,6 +15,7 @@ mod info;
 mod offline;
 mod output;
 mod plot;
+mod quality;
 mod solve;
 mod timing;
 
@@ -49,6 +50,10 @@ enum Command {
     /// Time every online method per instant (the paper's Table I), the cold start and the
     /// offline phase.
     Bench(bench::Args),
+    /// Score many grasps: force closure, the Ferrari-Canny epsilon, the vertex count and, with
+    /// `--wrench`, sigma for that load; one row per grasp file in input order (CSV:
+    /// `grasp,force_closure,epsilon,vertices,sigma,error`), on every core.
+    Quality(quality::Args),
 }
 
 /// Where a wrench stream comes from.
@@ -128,6 +133,7 @@ fn main() -> ExitCode {
         Command::Bench(args) => bench::run(args),
         Command::Build(args) => build::run(args),
         Command::Plot(args) => plot::run(args),
+        Command::Quality(args) => quality::run(args),
     };
     match result {
         Ok(()) | Err(Failure::ReaderGone) => ExitCode::SUCCESS,
