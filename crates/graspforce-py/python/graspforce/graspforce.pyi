@@ -1,0 +1,254 @@
+"""Type stubs of the extension module graspforce.graspforce (re-exported by graspforce)."""
+
+from os import PathLike
+from typing import Literal, Sequence, TypedDict, final
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+_Vec3 = Sequence[float] | npt.ArrayLike
+_Path = str | PathLike[str]
+_Model = Literal["point", "frictionless", "soft"]
+
+class GraspError(ValueError):
+    """Bad input: the message says what is wrong, where, and what would be valid."""
+
+@final
+class Contact:
+    """One contact of a grasp, as a grasp file's [[contacts]] table writes it."""
+
+    def __new__(
+        cls,
+        position: _Vec3,
+        normal: _Vec3,
+        *,
+        friction: float | None = None,
+        max_force: float,
+        model: _Model = "point",
+        torsional_friction: float | None = None,
+        friction_sides: int | None = None,
+        tangent: _Vec3 | None = None,
+    ) -> Contact: ...
+    @property
+    def position(self) -> list[float]:
+        """r_i, the contact point in the object frame."""
+    @property
+    def normal(self) -> list[float]:
+        """n_i, the inward normal as given."""
+    @property
+    def friction(self) -> float:
+        """mu_i, the Coulomb friction coefficient."""
+    @property
+    def max_force(self) -> float:
+        """f_i^U, the force bound."""
+    @property
+    def model(self) -> _Model:
+        """'point', 'frictionless' or 'soft'."""
+    @property
+    def torsional_friction(self) -> float | None:
+        """mu_tau of a soft contact, None for the other models."""
+    @property
+    def friction_sides(self) -> int | None:
+        """This contact's own cone sides, or None (the grasp's)."""
+    @property
+    def tangent(self) -> list[float] | None:
+        """The first tangent o_i as given, or None (the default frame)."""
+    def __eq__(self, other: object, /) -> bool: ...
+
+class _PrimitiveWrenches(TypedDict):
+    wrench: npt.NDArray[np.float64]
+    contact: npt.NDArray[np.int64]
+    local: npt.NDArray[np.float64]
+    object: npt.NDArray[np.float64]
+    torsion: npt.NDArray[np.float64]
+
+@final
+class Grasp:
+    """A grasp: contacts, cone sides, and the cone approximation."""
+
+    def __new__(
+        cls,
+        contacts: Sequence[Contact],
+        friction_sides: int,
+        cone_approximation: Literal["inscribed", "circumscribed"] = "inscribed",
+    ) -> Grasp: ...
+    @classmethod
+    def load(cls, path: _Path) -> Grasp:
+        """Reads a grasp file (TOML, or JSON when the name ends in .json)."""
+    @classmethod
+    def from_toml(cls, text: str) -> Grasp:
+        """Parses a grasp file's text (TOML)."""
+    def build(self, max_memory: int | None = None) -> Table:
+        """Runs the offline phase and returns the Table."""
+    @property
+    def contacts(self) -> list[Contact]:
+        """The contacts, validated: unit normals, and each tangent explicit."""
+    @property
+    def friction_sides(self) -> int:
+        """n, the cone sides of every contact without its own."""
+    @property
+    def cone_approximation(self) -> Literal["inscribed", "circumscribed"]: ...
+    @property
+    def path(self) -> str | None:
+        """The grasp file it was read from, or None."""
+    @property
+    def frames(self) -> npt.NDArray[np.float64]:
+        """The contact frames (m, 3, 3): rows n_i, o_i, t_i."""
+    @property
+    def generators(self) -> list[int]:
+        """The number of generators of each contact."""
+    def primitive_wrenches(self) -> _PrimitiveWrenches:
+        """The primitive wrenches (eq. 9 with the torsion), contact by contact."""
+    def __len__(self) -> int: ...
+    def __eq__(self, other: object, /) -> bool: ...
+
+class _Info(TypedDict):
+    contacts: int
+    friction_sides: int
+    primitive_wrenches: int
+    vertices: int
+    max_adjacency: int
+    adjacency_histogram: dict[str, int]
+    force_closure: bool
+    offline_ms: float
+    degenerate_vertices: int
+    bases: int
+    unmatched_faces: int
+    table_bytes: int
+    epsilon: float
+    epsilon_torque_scale: float
+    hardest_external_wrench: list[float]
+    models: dict[str, list[int]]
+    generators: list[int]
+    cone_approximation: str
+
+@final
+class Table:
+    """The offline table of a grasp: the polar polytope, its bases and force maps."""
+
+    @property
+    def vertices(self) -> int:
+        """The number of vertices of the polar polytope."""
+    @property
+    def max_adjacency(self) -> int:
+        """The most neighbours any vertex has."""
+    @property
+    def bases(self) -> int:
+        """The number of simplicial bases."""
+    @property
+    def primitive_wrenches(self) -> int:
+        """K, the number of primitive wrenches."""
+    @property
+    def contacts(self) -> int:
+        """m, the number of contacts."""
+    @property
+    def epsilon(self) -> float:
+        """The Ferrari-Canny quality."""
+    @property
+    def grasp(self) -> Grasp:
+        """The grasp the table was built for."""
+    def info(self) -> _Info:
+        """The dict `graspforce info GRASP --json` prints."""
+    def solver(self) -> Solver:
+        """A solver that walks this table."""
+    def save(self, path: _Path) -> None:
+        """Writes the table file, atomically."""
+    @classmethod
+    def load(cls, path: _Path, max_memory: int | None = None) -> Table:
+        """Reads a table file (checked number by number)."""
+    def to_bytes(self) -> bytes:
+        """The bytes of the table's file."""
+    @classmethod
+    def from_bytes(cls, data: bytes) -> Table:
+        """A table from the bytes of a table file."""
+
+class _Batch(TypedDict):
+    sigma: npt.NDArray[np.float64]
+    vertex: npt.NDArray[np.int64]
+    forces: npt.NDArray[np.float64]
+    local_forces: npt.NDArray[np.float64]
+    torsion: npt.NDArray[np.float64]
+
+@final
+class Solver:
+    """The exact warm-started walk of one table."""
+
+    def solve(self, w_ext: npt.ArrayLike) -> Solution:
+        """Solves one instant: w_ext = [fx, fy, fz, tx, ty, tz]."""
+    def solve_batch(self, W_ext: npt.ArrayLike) -> _Batch:
+        """Solves the rows of W_ext (N, 6) in order, the interpreter released."""
+    @property
+    def warm_start(self) -> int | None:
+        """The basis the next instant starts from, or None."""
+    def reset(self) -> None:
+        """Forgets the warm start."""
+    @property
+    def table(self) -> Table:
+        """The table this solver walks."""
+
+# "lambda" is a keyword, hence the functional form.
+_SupportMember = TypedDict(
+    "_SupportMember", {"wrench": int, "contact": int, "edge": int, "lambda": float}
+)
+
+class _Certificate(TypedDict):
+    sigma: float
+    vertex: int
+    basis: int | None
+    steps: int
+    support: list[_SupportMember]
+    dual: list[float]
+    primal_residual: float
+    dual_residual: float
+    duality_gap: float
+    over_bound: bool
+
+@final
+class Solution:
+    """The answer for one instant."""
+
+    @property
+    def sigma(self) -> float:
+        """sigma = sum f_in / f_i^U (eq. 3), the optimum."""
+    @property
+    def vertex(self) -> int:
+        """The solution vertex (0-based)."""
+    @property
+    def basis(self) -> int | None:
+        """The simplicial basis that carries the forces."""
+    @property
+    def steps(self) -> int:
+        """Walk steps taken for this instant."""
+    @property
+    def status(self) -> Literal["optimal", "fallback"]: ...
+    @property
+    def w_ext(self) -> npt.NDArray[np.float64]:
+        """The external wrench solved, (6,)."""
+    @property
+    def forces(self) -> npt.NDArray[np.float64]:
+        """Contact forces in the object frame, (m, 3)."""
+    @property
+    def local_forces(self) -> npt.NDArray[np.float64]:
+        """Contact forces in each contact's (n, o, t) frame, (m, 3)."""
+    @property
+    def torsion(self) -> npt.NDArray[np.float64]:
+        """Each contact's torsion about its normal, (m,)."""
+    @property
+    def certificate(self) -> _Certificate | None:
+        """The LP duality certificate, as `solve --certificate` writes it."""
+
+def teapot_trajectory() -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """The paper's teapot trajectory: t (1000,) and W_ext (1000, 6)."""
+
+__all__ = [
+    "Contact",
+    "Grasp",
+    "GraspError",
+    "Solution",
+    "Solver",
+    "Table",
+    "__version__",
+    "teapot_trajectory",
+]

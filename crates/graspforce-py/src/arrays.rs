@@ -1,0 +1,164 @@
+//! Numbers and arrays from Python, checked, and numpy arrays back.
+//!
+//! Anything `numpy.asarray` turns into real numbers (float64 or another float or integer
+//! dtype, a list, a tuple) is taken; a float64 array of the right shape is read without
+//! numpy's help (the fast path of `Solver.solve`). Every refusal is a `GraspError` that
+//! names the argument, the shape or dtype it has, and the one it needs.
+
+use crate::error::grasp_error;
+use numpy::ndarray::{Array2, Array3};
+use numpy::{
+    IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayDyn, PyArrayMethods, PyReadonlyArray2,
+    PyReadonlyArrayDyn, PyUntypedArrayMethods,
+};
+use pyo3::prelude::*;
+use pyo3::types::{PyList, PyTuple};
+
+/// `obj` as `N` numbers: `name` is the argument in messages, `what` the numbers' meaning
+/// (`[x, y, z]`).
+pub fn fixed<const N: usize>(obj: &Bound<'_, PyAny>, name: &str, what: &str) -> PyResult<[f64; N]> {
+    if let Ok(a) = obj.cast::<PyArray1<f64>>() {
+        // A contiguous 1-D array is in order whichever way round numpy calls it.
+        if let Ok(r) = a.try_readonly()
+            && let Ok(s) = r.as_slice()
+            && let Ok(v) = <[f64; N]>::try_from(s)
+        {
+            return Ok(v);
+        }
+    } else if (obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>())
+        && let Ok(v) = obj.extract::<[f64; N]>()
+    {
+        return Ok(v);
+    }
+    let a = real_array(obj, name)?;
+    let shape = a.shape().to_vec();
+    if shape != [N] {
+        return Err(grasp_error(format!(
+            "{name} must have shape ({N},), {N} numbers {what}; got shape {}",
+            shape_text(&shape)
+        )));
+    }
+    let r = a.readonly();
+    let s = r
+        .as_slice()
+        .map_err(|e| grasp_error(format!("{name}: {e}")))?;
+    Ok(<[f64; N]>::try_from(s).expect("shape checked"))
+}
+
+/// Rows of six numbers: a C-contiguous float64 array read in place, or a copy.
+pub enum Rows<'py> {
+    /// The caller's array, borrowed (read-only) for as long as this lives.
+    Borrowed(PyReadonlyArray2<'py, f64>),
+    /// A converted copy.
+    Owned(PyReadonlyArrayDyn<'py, f64>),
+}
+
+impl Rows<'_> {
+    /// The numbers, row after row (six a row).
+    pub fn flat(&self) -> &[f64] {
+        let s = match self {
+            Rows::Borrowed(r) => r.as_slice(),
+            Rows::Owned(r) => r.as_slice(),
+        };
+        s.expect("a C-contiguous array")
+    }
+}
+
+/// `obj` as rows of six numbers, shape `(N, 6)` (`N` may be 0).
+pub fn rows6<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<Rows<'py>> {
+    if let Ok(a) = obj.cast::<PyArray2<f64>>()
+        && a.shape()[1] == 6
+        && a.is_c_contiguous()
+        && let Ok(r) = a.try_readonly()
+    {
+        return Ok(Rows::Borrowed(r));
+    }
+    let a = real_array(obj, name)?;
+    let shape = a.shape().to_vec();
+    if shape.len() != 2 || shape[1] != 6 {
+        let hint = if shape == [6] {
+            "; for one instant use Solver.solve, or give W_ext[None, :]"
+        } else {
+            ""
+        };
+        return Err(grasp_error(format!(
+            "{name} must have shape (N, 6), one external wrench [fx, fy, fz, tx, ty, tz] a \
+             row; got shape {}{hint}",
+            shape_text(&shape)
+        )));
+    }
+    Ok(Rows::Owned(a.readonly()))
+}
+
+/// `obj` as a C-contiguous float64 array, if its numbers are real (a float or integer
+/// dtype).
+fn real_array<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let np = obj.py().import("numpy")?;
+    let a = np
+        .call_method1("asarray", (obj,))
+        .map_err(|e| grasp_error(format!("{name} is not an array of numbers: {e}")))?;
+    let dtype = a.getattr("dtype")?;
+    let kind: String = dtype.getattr("kind")?.extract()?;
+    if !matches!(kind.as_str(), "f" | "i" | "u") {
+        let shown = if obj.is_instance_of::<numpy::PyUntypedArray>() {
+            String::new()
+        } else {
+            format!(" ({})", short_repr(obj))
+        };
+        return Err(grasp_error(format!(
+            "{name} has dtype {}{shown}; give real numbers (float64, or another float or \
+             integer dtype)",
+            dtype.str()?
+        )));
+    }
+    let a = np.call_method1("ascontiguousarray", (a, "float64"))?;
+    Ok(a.cast_into::<PyArrayDyn<f64>>()?)
+}
+
+/// A shape as Python writes it: `(5,)`, `(3, 4)`, `()`.
+pub fn shape_text(shape: &[usize]) -> String {
+    match shape {
+        [n] => format!("({n},)"),
+        _ => {
+            let s: Vec<String> = shape.iter().map(|n| n.to_string()).collect();
+            format!("({})", s.join(", "))
+        }
+    }
+}
+
+/// `repr(obj)`, cut to 60 characters.
+pub fn short_repr(obj: &Bound<'_, PyAny>) -> String {
+    let r = obj
+        .repr()
+        .map(|s| s.to_string())
+        .unwrap_or_else(|_| "?".to_owned());
+    if r.chars().count() > 60 {
+        let cut: String = r.chars().take(57).collect();
+        format!("{cut}...")
+    } else {
+        r
+    }
+}
+
+/// A `(rows, cols)` float64 array that takes over `data` (row-major) without copying.
+pub fn matrix(
+    py: Python<'_>,
+    data: Vec<f64>,
+    rows: usize,
+    cols: usize,
+) -> Bound<'_, PyArray2<f64>> {
+    Array2::from_shape_vec((rows, cols), data)
+        .expect("rows * cols numbers")
+        .into_pyarray(py)
+}
+
+/// A `(a, b, c)` float64 array that takes over `data` (row-major) without copying.
+pub fn cube(
+    py: Python<'_>,
+    data: Vec<f64>,
+    shape: (usize, usize, usize),
+) -> Bound<'_, PyArray3<f64>> {
+    Array3::from_shape_vec(shape, data)
+        .expect("a * b * c numbers")
+        .into_pyarray(py)
+}

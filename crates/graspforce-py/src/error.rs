@@ -1,0 +1,82 @@
+//! `GraspError`, and the library's errors in the words of the `graspforce` command (its
+//! `phrase` and `refused`), with Python's names for the options they mention.
+
+use graspforce::{Error, Grasp};
+use pyo3::PyErr;
+use pyo3::exceptions::PyValueError;
+
+pyo3::create_exception!(
+    graspforce,
+    GraspError,
+    PyValueError,
+    "Bad input to graspforce: an invalid contact or grasp (with the contact and the field), a \
+     grasp that is not force-closure (with a wrench it cannot resist), an array of the wrong \
+     shape or dtype, a non-finite wrench (with its row), an unreadable or damaged file. The \
+     message is the one the `graspforce` command prints. A subclass of ValueError."
+);
+
+/// A `GraspError` with this message.
+pub fn grasp_error(message: impl Into<String>) -> PyErr {
+    GraspError::new_err(message.into())
+}
+
+/// A library error as a `GraspError`.
+pub fn library(e: &Error) -> PyErr {
+    grasp_error(phrase(e))
+}
+
+/// A library error about one input (`w_ext`, `W_ext[17]`, a file) as a `GraspError`.
+pub fn about(input: &str, e: &Error) -> PyErr {
+    grasp_error(format!("{input}: {}", phrase(e)))
+}
+
+/// A library error as the command line words it, naming the Python argument or method
+/// that changes it where the command names a flag or a command.
+pub fn phrase(e: &Error) -> String {
+    match e {
+        Error::OverBudget { .. }
+        | Error::BudgetReached { .. }
+        | Error::PilotOverBudget { .. }
+        | Error::TableTooLarge { .. }
+        | Error::InputTooLarge {
+            what: "table file", ..
+        } => format!("{e} (the max_memory argument, in bytes)"),
+        Error::TableFile { .. } => {
+            format!("{e}; `Grasp.load(path).build().save(table_path)` writes one")
+        }
+        _ => e.to_string(),
+    }
+}
+
+/// A failed build of `grasp` (from the file `origin`, if it was loaded): the message the
+/// command prints, with the file first, and for a grasp that is not force-closure the
+/// contacts that are frictionless.
+pub fn refused(origin: Option<&str>, grasp: &Grasp, e: &Error) -> PyErr {
+    let frictionless: Vec<usize> = (grasp.contacts.iter().enumerate())
+        .filter(|(_, c)| c.model == graspforce::ContactModel::Frictionless)
+        .map(|(i, _)| i + 1)
+        .collect();
+    let hint = match (e, frictionless.len()) {
+        (Error::NotForceClosure { .. }, n @ 1..) => format!(
+            "; {} {} frictionless (each pushes along its normal only), a contact with friction \
+             (model = \"point\" or \"soft\") resists more",
+            contact_list(&frictionless),
+            if n == 1 { "is" } else { "are" }
+        ),
+        _ => String::new(),
+    };
+    match origin {
+        Some(path) => grasp_error(format!("{path}: {}{hint}", phrase(e))),
+        None => grasp_error(format!("{}{hint}", phrase(e))),
+    }
+}
+
+/// Contacts by their 1-based numbers: `contact 3`, `contacts 1, 2 and 4`.
+pub fn contact_list(numbers: &[usize]) -> String {
+    let numbers: Vec<String> = numbers.iter().map(|i| i.to_string()).collect();
+    match numbers.as_slice() {
+        [] => "no contacts".to_owned(),
+        [one] => format!("contact {one}"),
+        [rest @ .., last] => format!("contacts {} and {last}", rest.join(", ")),
+    }
+}

@@ -1,0 +1,598 @@
+//! `Contact` and `Grasp`: a grasp from Python values or from a grasp file, validated by the
+//! library (paper Section II, eq. 1–9, and the contact models), and its offline phase.
+
+use crate::arrays::{self, fixed, short_repr};
+use crate::error::{self, grasp_error};
+use crate::table::Table;
+use graspforce::{
+    BuildOptions, ConeApproximation, ContactModel, ContactSpec, ForceTable, GraspSpec,
+};
+use numpy::{PyArray1, PyArray3};
+use pyo3::prelude::*;
+use pyo3::types::{PyTuple, PyType};
+use std::path::PathBuf;
+use std::sync::Arc;
+
+/// One contact of a grasp, as a grasp file's `[[contacts]]` table writes it.
+///
+/// Contact(position, normal, *, friction=0.0, max_force, model="point",
+///         torsional_friction=None, friction_sides=None, tangent=None)
+///
+/// position: r_i, the contact point in the object frame (3 numbers).
+/// normal: n_i, the inward normal (3 numbers, any nonzero length).
+/// friction: mu_i >= 0, Coulomb friction (0 for a frictionless contact).
+/// max_force: f_i^U > 0, the normal force that counts as one unit of sigma (eq. 3).
+/// model: "point" (point contact with friction, eq. 2), "frictionless" (a push along n)
+///     or "soft" (friction and a torsion about n under an elliptic limit surface).
+/// torsional_friction: mu_tau >= 0 of a soft contact, the largest torsion about n per
+///     unit normal force (a length); only soft contacts have it.
+/// friction_sides: this contact's own number of cone sides (>= 3), overriding the grasp's.
+/// tangent: the first tangent o_i (3 numbers); by default normalize(z x n), or x when n is
+///     along z.
+///
+/// Each field is checked as the library checks a grasp file, and a bad one raises
+/// GraspError naming the field and what would be valid.
+#[pyclass(module = "graspforce", frozen)]
+#[derive(Clone)]
+pub struct Contact {
+    pub(crate) spec: ContactSpec,
+}
+
+/// The name a grasp file gives a model, or a `GraspError` listing the valid names.
+fn model_named(name: &str, input: &str) -> PyResult<ContactModel> {
+    ContactModel::ALL
+        .into_iter()
+        .find(|m| m.name() == name)
+        .ok_or_else(|| {
+            grasp_error(format!(
+                "{input}: `model` is {name:?}; choose \"point\", \"frictionless\" or \"soft\""
+            ))
+        })
+}
+
+fn approximation_named(name: &str) -> PyResult<ConeApproximation> {
+    match name {
+        "inscribed" => Ok(ConeApproximation::Inscribed),
+        "circumscribed" => Ok(ConeApproximation::Circumscribed),
+        other => Err(grasp_error(format!(
+            "Grasp: `cone_approximation` is {other:?}; choose \"inscribed\" (generators on the \
+             exact cones, the default) or \"circumscribed\" (around them)"
+        ))),
+    }
+}
+
+/// A number of cone sides from Python: a nonnegative integer.
+fn sides(obj: &Bound<'_, PyAny>, input: &str) -> PyResult<usize> {
+    obj.extract::<usize>().map_err(|_| {
+        grasp_error(format!(
+            "{input}: `friction_sides` is {}; give an integer >= 3",
+            short_repr(obj)
+        ))
+    })
+}
+
+/// A real number from Python.
+fn number(obj: &Bound<'_, PyAny>, input: &str, field: &str) -> PyResult<f64> {
+    obj.extract::<f64>().map_err(|_| {
+        grasp_error(format!(
+            "{input}: `{field}` is {}; give a number",
+            short_repr(obj)
+        ))
+    })
+}
+
+impl Contact {
+    /// Checks one contact as the library checks it in a grasp (its own fields only; the
+    /// grasp's cone sides do not change them), in `Contact(...)`'s words.
+    fn checked(spec: ContactSpec) -> PyResult<Contact> {
+        let one = GraspSpec {
+            friction_sides: 3,
+            cone_approximation: ConeApproximation::Inscribed,
+            contacts: vec![spec],
+        };
+        match graspforce::Grasp::from_spec(&one, "Contact") {
+            Ok(_) => Ok(Contact {
+                spec: one.contacts.into_iter().next().expect("one contact"),
+            }),
+            Err(graspforce::Error::Contact { field, problem, .. }) => {
+                Err(grasp_error(format!("Contact: `{field}` {problem}")))
+            }
+            Err(e) => Err(error::library(&e)),
+        }
+    }
+
+    fn vec3_or_none(v: &Option<[f64; 3]>) -> Option<Vec<f64>> {
+        v.map(|v| v.to_vec())
+    }
+}
+
+#[pymethods]
+impl Contact {
+    #[new]
+    #[pyo3(signature = (position, normal, *, friction = None, max_force, model = "point", torsional_friction = None, friction_sides = None, tangent = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        position: &Bound<'_, PyAny>,
+        normal: &Bound<'_, PyAny>,
+        friction: Option<&Bound<'_, PyAny>>,
+        max_force: &Bound<'_, PyAny>,
+        model: &str,
+        torsional_friction: Option<&Bound<'_, PyAny>>,
+        friction_sides: Option<&Bound<'_, PyAny>>,
+        tangent: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Contact> {
+        let input = "Contact";
+        let spec = ContactSpec {
+            model: model_named(model, input)?,
+            position: fixed::<3>(position, "Contact: `position`", "[x, y, z]")?,
+            normal: fixed::<3>(normal, "Contact: `normal`", "[x, y, z]")?,
+            friction: friction
+                .map(|f| number(f, input, "friction"))
+                .transpose()?
+                .unwrap_or(0.0),
+            max_force: number(max_force, input, "max_force")?,
+            tangent: tangent
+                .map(|t| fixed::<3>(t, "Contact: `tangent`", "[x, y, z]"))
+                .transpose()?,
+            torsional_friction: torsional_friction
+                .map(|t| number(t, input, "torsional_friction"))
+                .transpose()?,
+            friction_sides: friction_sides.map(|n| sides(n, input)).transpose()?,
+        };
+        Contact::checked(spec)
+    }
+
+    /// r_i, the contact point in the object frame.
+    #[getter]
+    fn position(&self) -> Vec<f64> {
+        self.spec.position.to_vec()
+    }
+
+    /// n_i, the inward normal as given (the grasp normalizes it).
+    #[getter]
+    fn normal(&self) -> Vec<f64> {
+        self.spec.normal.to_vec()
+    }
+
+    /// mu_i, the Coulomb friction coefficient.
+    #[getter]
+    fn friction(&self) -> f64 {
+        self.spec.friction
+    }
+
+    /// f_i^U, the force bound.
+    #[getter]
+    fn max_force(&self) -> f64 {
+        self.spec.max_force
+    }
+
+    /// "point", "frictionless" or "soft".
+    #[getter]
+    fn model(&self) -> &'static str {
+        self.spec.model.name()
+    }
+
+    /// mu_tau of a soft contact, None for the other models.
+    #[getter]
+    fn torsional_friction(&self) -> Option<f64> {
+        self.spec.torsional_friction
+    }
+
+    /// This contact's own cone sides, or None (the grasp's).
+    #[getter]
+    fn friction_sides(&self) -> Option<usize> {
+        self.spec.friction_sides
+    }
+
+    /// The first tangent o_i as given, or None (the default frame).
+    #[getter]
+    fn tangent(&self) -> Option<Vec<f64>> {
+        Contact::vec3_or_none(&self.spec.tangent)
+    }
+
+    fn __repr__(&self) -> String {
+        let s = &self.spec;
+        let mut r = format!(
+            "Contact(position={:?}, normal={:?}, friction={:?}, max_force={:?}",
+            s.position, s.normal, s.friction, s.max_force
+        );
+        if s.model != ContactModel::Point {
+            r.push_str(&format!(", model={:?}", s.model.name()));
+        }
+        if let Some(t) = s.torsional_friction {
+            r.push_str(&format!(", torsional_friction={t:?}"));
+        }
+        if let Some(n) = s.friction_sides {
+            r.push_str(&format!(", friction_sides={n}"));
+        }
+        if let Some(t) = s.tangent {
+            r.push_str(&format!(", tangent={t:?}"));
+        }
+        r.push(')');
+        r
+    }
+
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .cast::<Contact>()
+            .is_ok_and(|o| o.get().spec == self.spec)
+    }
+
+    /// Pickling: the fields as given.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
+        let py = slf.py();
+        let s = &slf.get().spec;
+        let state = (
+            s.position.to_vec(),
+            s.normal.to_vec(),
+            s.friction,
+            s.max_force,
+            s.model.name(),
+            s.torsional_friction,
+            s.friction_sides,
+            Contact::vec3_or_none(&s.tangent),
+        );
+        let restore = py.get_type::<Contact>().getattr("_from_state")?;
+        PyTuple::new(
+            py,
+            [
+                restore,
+                PyTuple::new(py, [state.into_pyobject(py)?])?.into_any(),
+            ],
+        )
+    }
+
+    /// Rebuilds a pickled contact (checked again).
+    #[classmethod]
+    #[allow(clippy::type_complexity)]
+    fn _from_state(
+        _cls: &Bound<'_, PyType>,
+        state: (
+            [f64; 3],
+            [f64; 3],
+            f64,
+            f64,
+            String,
+            Option<f64>,
+            Option<usize>,
+            Option<[f64; 3]>,
+        ),
+    ) -> PyResult<Contact> {
+        let (
+            position,
+            normal,
+            friction,
+            max_force,
+            model,
+            torsional_friction,
+            friction_sides,
+            tangent,
+        ) = state;
+        Contact::checked(ContactSpec {
+            model: model_named(&model, "Contact")?,
+            position,
+            normal,
+            friction,
+            max_force,
+            tangent,
+            torsional_friction,
+            friction_sides,
+        })
+    }
+}
+
+/// A grasp: its contacts, the cone sides n of each linearized friction cone (eq. 5), and
+/// whether the generators sit on the exact cones ("inscribed", the default: sigma is an
+/// upper bound on the exact optimum) or around them ("circumscribed": a lower bound).
+///
+/// Grasp(contacts, friction_sides, cone_approximation="inscribed")
+///
+/// contacts: a sequence of Contact.
+/// friction_sides: n >= 3, for every contact without its own.
+///
+/// Grasp.load(path) reads a grasp file (TOML, or JSON when the name ends in .json).
+/// Normals are normalized and tangent frames completed as the library does; a bad field
+/// raises GraspError naming the contact (from 1) and the field.
+#[pyclass(module = "graspforce", frozen)]
+pub struct Grasp {
+    pub(crate) grasp: graspforce::Grasp,
+    /// The grasp file it was read from, named first in the messages of its build.
+    pub(crate) origin: Option<String>,
+}
+
+impl Grasp {
+    fn from_spec(spec: &GraspSpec, origin: &str) -> PyResult<graspforce::Grasp> {
+        graspforce::Grasp::from_spec(spec, origin).map_err(|e| error::library(&e))
+    }
+}
+
+#[pymethods]
+impl Grasp {
+    #[new]
+    #[pyo3(signature = (contacts, friction_sides, cone_approximation = "inscribed"))]
+    fn new(
+        contacts: &Bound<'_, PyAny>,
+        friction_sides: &Bound<'_, PyAny>,
+        cone_approximation: &str,
+    ) -> PyResult<Grasp> {
+        let mut specs = Vec::new();
+        let items = contacts.try_iter().map_err(|_| {
+            grasp_error(format!(
+                "Grasp: `contacts` is {}; give a list of graspforce.Contact",
+                short_repr(contacts)
+            ))
+        })?;
+        for (i, item) in items.enumerate() {
+            let item = item?;
+            let c = item.cast::<Contact>().map_err(|_| {
+                grasp_error(format!(
+                    "Grasp: contact {} is {}, not a graspforce.Contact",
+                    i + 1,
+                    short_repr(&item)
+                ))
+            })?;
+            specs.push(c.get().spec.clone());
+        }
+        if specs.is_empty() {
+            return Err(grasp_error(
+                "Grasp: `contacts` is empty; give at least one graspforce.Contact",
+            ));
+        }
+        let spec = GraspSpec {
+            friction_sides: sides(friction_sides, "Grasp")?,
+            cone_approximation: approximation_named(cone_approximation)?,
+            contacts: specs,
+        };
+        Ok(Grasp {
+            grasp: Grasp::from_spec(&spec, "Grasp")?,
+            origin: None,
+        })
+    }
+
+    /// Reads a grasp file: JSON when the name ends in .json, TOML otherwise (the format of
+    /// the README's "File formats"). Raises GraspError naming the file, the contact and the
+    /// field of anything invalid.
+    #[classmethod]
+    fn load(_cls: &Bound<'_, PyType>, path: PathBuf) -> PyResult<Grasp> {
+        let grasp = graspforce::Grasp::load(&path).map_err(|e| error::library(&e))?;
+        Ok(Grasp {
+            grasp,
+            origin: Some(path.display().to_string()),
+        })
+    }
+
+    /// Parses a grasp file's text (TOML).
+    #[classmethod]
+    fn from_toml(_cls: &Bound<'_, PyType>, text: &str) -> PyResult<Grasp> {
+        let grasp =
+            graspforce::Grasp::from_toml_str(text, "<toml>").map_err(|e| error::library(&e))?;
+        Ok(Grasp {
+            grasp,
+            origin: None,
+        })
+    }
+
+    /// Runs the offline phase (the polar polytope, its bases and force maps) and returns the
+    /// Table. Raises GraspError when the grasp is not force-closure (with a wrench it cannot
+    /// resist), is too degenerate for double precision, or its table would exceed
+    /// max_memory bytes (default 4 GiB). Other Python threads run meanwhile.
+    #[pyo3(signature = (max_memory = None))]
+    fn build(&self, py: Python<'_>, max_memory: Option<usize>) -> PyResult<Table> {
+        let mut options = BuildOptions::default();
+        if let Some(bytes) = max_memory {
+            options.max_bytes = bytes;
+        }
+        let grasp = &self.grasp;
+        let built = py.detach(|| ForceTable::build_with(grasp, &options));
+        match built {
+            Ok(t) => Ok(Table::new(Arc::new(t))),
+            Err(e) => Err(error::refused(self.origin.as_deref(), grasp, &e)),
+        }
+    }
+
+    /// The contacts, validated: unit normals, and each tangent explicit.
+    #[getter]
+    fn contacts(&self) -> Vec<Contact> {
+        self.grasp
+            .contacts
+            .iter()
+            .map(|c| Contact { spec: c.to_spec() })
+            .collect()
+    }
+
+    /// n, the cone sides of every contact without its own.
+    #[getter]
+    fn friction_sides(&self) -> usize {
+        self.grasp.friction_sides
+    }
+
+    /// "inscribed" or "circumscribed".
+    #[getter]
+    fn cone_approximation(&self) -> &'static str {
+        self.grasp.cone_approximation.name()
+    }
+
+    /// The grasp file it was read from, or None.
+    #[getter]
+    fn path(&self) -> Option<String> {
+        self.origin.clone()
+    }
+
+    /// The contact frames, shape (m, 3, 3): row 0 the unit normal n_i, row 1 the tangent
+    /// o_i, row 2 t_i = n_i x o_i (local forces are [f_n, f_o, f_t] in this frame, eq. 1).
+    #[getter]
+    fn frames<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray3<f64>> {
+        let data: Vec<f64> = (self.grasp.contacts.iter())
+            .flat_map(|c| c.normal.into_iter().chain(c.tangent).chain(c.bitangent))
+            .collect();
+        arrays::cube(py, data, (self.grasp.len(), 3, 3))
+    }
+
+    /// The number of generators (primitive wrenches) of each contact: n for a point contact,
+    /// 1 for a frictionless one, (2L + 1) n + 2 for a soft one (L = max(1, n // 4)).
+    #[getter]
+    fn generators(&self) -> Vec<usize> {
+        (0..self.grasp.len())
+            .map(|i| self.grasp.generators_of(i))
+            .collect()
+    }
+
+    /// The primitive wrenches w_k = [R s; r x R s + tau n] (eq. 9 with the torsion), contact
+    /// by contact: a dict of numpy arrays `wrench` (K, 6), `contact` (K,) (0-based),
+    /// `local` (K, 3) (s_k in (n, o, t)), `object` (K, 3), `torsion` (K,).
+    fn primitive_wrenches<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let pw = self.grasp.primitive_wrenches();
+        let k = pw.len();
+        let d = pyo3::types::PyDict::new(py);
+        let flat3 = |v: &[[f64; 3]]| v.iter().flatten().copied().collect::<Vec<f64>>();
+        d.set_item(
+            "wrench",
+            arrays::matrix(py, pw.wrench.iter().flatten().copied().collect(), k, 6),
+        )?;
+        d.set_item(
+            "contact",
+            PyArray1::from_vec(py, pw.contact.iter().map(|&c| c as i64).collect()),
+        )?;
+        d.set_item("local", arrays::matrix(py, flat3(&pw.local), k, 3))?;
+        d.set_item("object", arrays::matrix(py, flat3(&pw.object), k, 3))?;
+        d.set_item("torsion", PyArray1::from_vec(py, pw.torsion.clone()))?;
+        Ok(d.into_any())
+    }
+
+    /// m, the number of contacts.
+    fn __len__(&self) -> usize {
+        self.grasp.len()
+    }
+
+    fn __repr__(&self) -> String {
+        let counts = self.grasp.model_counts();
+        let models: Vec<String> = (ContactModel::ALL.iter().zip(counts))
+            .filter(|(_, n)| *n > 0)
+            .map(|(m, n)| format!("{n} {}", m.name()))
+            .collect();
+        let from = match &self.origin {
+            Some(p) => format!(" from {p:?}"),
+            None => String::new(),
+        };
+        format!(
+            "<graspforce.Grasp{from}: {} contacts ({}), {} sides, {} primitive wrenches>",
+            self.grasp.len(),
+            models.join(", "),
+            self.grasp.friction_sides,
+            self.grasp.wrench_count()
+        )
+    }
+
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .cast::<Grasp>()
+            .is_ok_and(|o| o.get().grasp == self.grasp)
+    }
+
+    /// Pickling: every validated number, so that the grasp comes back bit for bit.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
+        let py = slf.py();
+        let g = &slf.get().grasp;
+        let contacts: Vec<_> = g
+            .contacts
+            .iter()
+            .map(|c| {
+                (
+                    c.model.name(),
+                    c.position,
+                    c.normal,
+                    c.tangent,
+                    c.bitangent,
+                    c.friction,
+                    c.max_force,
+                    c.torsional_friction,
+                    c.friction_sides,
+                )
+            })
+            .collect();
+        let state = (
+            g.friction_sides,
+            g.cone_approximation.name(),
+            contacts,
+            slf.get().origin.clone(),
+        );
+        let restore = py.get_type::<Grasp>().getattr("_from_state")?;
+        PyTuple::new(
+            py,
+            [
+                restore,
+                PyTuple::new(py, [state.into_pyobject(py)?])?.into_any(),
+            ],
+        )
+    }
+
+    /// Rebuilds a pickled grasp: validated again, then given its exact frames back.
+    #[classmethod]
+    #[allow(clippy::type_complexity)]
+    fn _from_state(
+        _cls: &Bound<'_, PyType>,
+        state: (
+            usize,
+            String,
+            Vec<(
+                String,
+                [f64; 3],
+                [f64; 3],
+                [f64; 3],
+                [f64; 3],
+                f64,
+                f64,
+                f64,
+                Option<usize>,
+            )>,
+            Option<String>,
+        ),
+    ) -> PyResult<Grasp> {
+        let (friction_sides, approximation, contacts, origin) = state;
+        let mut specs = Vec::with_capacity(contacts.len());
+        for (model, position, normal, tangent, _, friction, max_force, mu_tau, own) in &contacts {
+            let model = model_named(model, "Grasp")?;
+            specs.push(ContactSpec {
+                model,
+                position: *position,
+                normal: *normal,
+                friction: *friction,
+                max_force: *max_force,
+                tangent: Some(*tangent),
+                torsional_friction: (model == ContactModel::Soft).then_some(*mu_tau),
+                friction_sides: *own,
+            });
+        }
+        let spec = GraspSpec {
+            friction_sides,
+            cone_approximation: approximation_named(&approximation)?,
+            contacts: specs,
+        };
+        let mut grasp = Grasp::from_spec(&spec, "pickled Grasp")?;
+        // Normalizing a unit vector again may move its last bit: the frames are restored as
+        // they were, once they agree with the validated ones.
+        for (c, (_, _, normal, tangent, bitangent, ..)) in grasp.contacts.iter_mut().zip(&contacts)
+        {
+            let close =
+                |a: &[f64; 3], b: &[f64; 3]| a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-12);
+            if !(close(&c.normal, normal)
+                && close(&c.tangent, tangent)
+                && close(&c.bitangent, bitangent))
+            {
+                return Err(grasp_error(
+                    "pickled Grasp: a contact frame is not orthonormal; the pickle is damaged",
+                ));
+            }
+            (c.normal, c.tangent, c.bitangent) = (*normal, *tangent, *bitangent);
+        }
+        Ok(Grasp { grasp, origin })
+    }
+}
+
+/// A table's grasp as a Python `Grasp`.
+pub fn of_table(table: &ForceTable) -> Grasp {
+    Grasp {
+        grasp: table.grasp().clone(),
+        origin: None,
+    }
+}

@@ -1,0 +1,56 @@
+//! The Python module `graspforce.graspforce`, re-exported by the package `graspforce`:
+//! grasps in, numpy arrays out.
+//!
+//! - `grasp`: `Contact` and `Grasp` (contacts, contact models, grasp files), `Grasp.build`;
+//! - `table`: `Table`, the offline product (its figures, `info()`, files, pickling);
+//! - `solver`: `Solver`, the exact warm-started walk (`solve`, `solve_batch`);
+//! - `solution`: `Solution`, one instant's answer with its certificate;
+//! - `info`: the `graspforce info --json` object of a table;
+//! - `arrays`: numbers and arrays from Python, checked, with messages that say where;
+//! - `error`: `GraspError` and the library's messages, phrased as the command line does.
+//!
+//! The library's `Solver` borrows its table, so the Python `Solver` holds the table in an
+//! `Arc` and keeps only the warm start (a basis index) between calls; each call makes a
+//! short-lived library solver from it.
+
+mod arrays;
+mod error;
+mod grasp;
+mod info;
+mod solution;
+mod solver;
+mod table;
+
+use numpy::{PyArray1, PyArray2};
+use pyo3::prelude::*;
+
+pub use error::GraspError;
+
+/// The paper's teapot trajectory (Section V): the times `t` (1000 instants, 5 ms apart,
+/// shape `(1000,)`) and the external wrench `W_ext` at each, shape `(1000, 6)`, columns
+/// `fx, fy, fz, tx, ty, tz`.
+#[pyfunction]
+fn teapot_trajectory(py: Python<'_>) -> (Bound<'_, PyArray1<f64>>, Bound<'_, PyArray2<f64>>) {
+    let samples = graspforce::trajectory::teapot();
+    let t: Vec<f64> = samples.iter().map(|s| s.t).collect();
+    let w: Vec<f64> = samples.iter().flat_map(|s| s.w_ext).collect();
+    (
+        PyArray1::from_vec(py, t),
+        arrays::matrix(py, w, samples.len(), 6),
+    )
+}
+
+/// Optimal contact forces for multifingered grasps, at control rate.
+#[pymodule]
+#[pyo3(name = "graspforce")]
+fn graspforce_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("GraspError", m.py().get_type::<GraspError>())?;
+    m.add_class::<grasp::Contact>()?;
+    m.add_class::<grasp::Grasp>()?;
+    m.add_class::<table::Table>()?;
+    m.add_class::<solver::Solver>()?;
+    m.add_class::<solution::Solution>()?;
+    m.add_function(wrap_pyfunction!(teapot_trajectory, m)?)?;
+    Ok(())
+}
