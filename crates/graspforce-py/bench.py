@@ -1,0 +1,133 @@
+"""How fast graspforce is from Python, on the paper's grasp (a) over its teapot trajectory.
+
+One run prints, from that run:
+- Solver.solve_batch per instant (the 1000 instants in one call, arrays back), beside the
+  Rust walk per instant measured by `graspforce bench` (median and mean of its walk);
+- one Solver.solve call from Python (a wrench in, a Solution out);
+- scipy.optimize.linprog (HiGHS) per instant on the same linearized problem, and the
+  speed-up of solve_batch and of solve over it.
+
+Run from anywhere in the repository, with the package installed:
+
+    python crates/graspforce-py/bench.py
+
+This is a benchmark, not a test: nothing here asserts a time. Times on a shared machine
+move from minute to minute; the ratios of one run are the figures to read.
+"""
+
+from __future__ import annotations
+
+import os
+
+# One BLAS thread: numpy's thread pool would otherwise compete with the timed code for the
+# machine's cores (nothing timed here calls BLAS).
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import json  # noqa: E402
+import platform  # noqa: E402
+import statistics  # noqa: E402
+import subprocess  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+import graspforce as gf  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[2]
+GRASP = ROOT / "examples" / "teapot_a.toml"
+
+
+def machine() -> str:
+    model = platform.processor() or platform.machine()
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return f"{model}, {os.cpu_count()} logical CPUs, {platform.system()}"
+
+
+def rust_walk() -> dict | None:
+    """`graspforce bench` on the same grasp and trajectory: the walk's per-instant times."""
+    cmd = ["cargo", "run", "--release", "-q", "--", "bench", str(GRASP), "--trajectory", "teapot", "--json"]
+    try:
+        out = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, check=True)
+    except (OSError, subprocess.CalledProcessError) as e:
+        print(f"(the Rust figure is missing: {' '.join(cmd)} failed: {e})")
+        return None
+    return json.loads(out.stdout)["online"]["walk"]
+
+
+def per_call(fn, calls: int, rounds: int) -> list[float]:
+    """Seconds per call of fn(), one figure per round."""
+    out = []
+    for _ in range(rounds):
+        start = time.perf_counter()
+        for _ in range(calls):
+            fn()
+        out.append((time.perf_counter() - start) / calls)
+    return out
+
+
+def main() -> None:
+    print(f"machine: {machine()}")
+    print(f"graspforce {gf.__version__}, numpy {np.__version__}")
+    table = gf.Grasp.load(GRASP).build()
+    solver = table.solver()
+    _, W = gf.teapot_trajectory()
+    n = len(W)
+    print(f"grasp (a): {table.vertices} vertices, {table.bases} bases; {n} instants\n")
+
+    # solve_batch: the whole trajectory per call, arrays back.
+    solver.solve_batch(W)
+    batch = [t / n for t in per_call(lambda: solver.solve_batch(W), 20, 60)]
+    batch_ns = statistics.median(batch) * 1e9
+
+    # solve: one call per instant, through the trajectory (the warm start walks as in a
+    # controller); the loop's own cost is measured and taken off.
+    rows = list(W)
+    f = solver.solve
+
+    def through():
+        for w in rows:
+            f(w)
+
+    def empty():
+        for w in rows:
+            pass
+
+    solve = per_call(through, 5, 40)
+    loop = per_call(empty, 5, 40)
+    solve_ns = (statistics.median(solve) - statistics.median(loop)) / n * 1e9
+
+    # linprog (HiGHS) on the same primitive wrenches, per instant.
+    from scipy.optimize import linprog
+
+    Wk = table.grasp.primitive_wrenches()["wrench"]
+    K = len(Wk)
+    sample = W[:: n // 200]
+    start = time.perf_counter()
+    for w in sample:
+        res = linprog(np.ones(K), A_eq=Wk.T, b_eq=-w, bounds=(0, None), method="highs")
+        assert res.status == 0
+    lp_ns = (time.perf_counter() - start) / len(sample) * 1e9
+
+    walk = rust_walk()
+    print(f"{'per instant':44} {'median':>12}")
+    print(f"{'Solver.solve_batch (1000 instants a call)':44} {batch_ns:10.1f} ns   (fastest round {min(batch) * 1e9:.1f} ns)")
+    if walk:
+        print(f"{'Rust walk, graspforce bench: median':44} {walk['median_ns']:10.1f} ns")
+        print(f"{'Rust walk, graspforce bench: mean of passes':44} {walk['mean_ns']:10.1f} ns")
+    print(f"{'Solver.solve, one call from Python':44} {solve_ns:10.1f} ns")
+    print(f"{'scipy.optimize.linprog (HiGHS)':44} {lp_ns / 1e3:10.1f} us\n")
+    if walk:
+        print(f"solve_batch / Rust walk: {batch_ns / walk['median_ns']:.2f}x the median, {batch_ns / walk['mean_ns']:.2f}x the mean")
+    print(f"solve one call: {'under' if solve_ns < 1000 else 'over'} 1 us")
+    print(f"speed-up over linprog per instant: solve_batch {lp_ns / batch_ns:,.0f}x, solve {lp_ns / solve_ns:,.0f}x")
+
+
+if __name__ == "__main__":
+    main()
