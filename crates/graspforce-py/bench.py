@@ -81,27 +81,39 @@ def main() -> None:
     n = len(W)
     print(f"grasp (a): {table.vertices} vertices, {table.bases} bases; {n} instants\n")
 
-    # solve_batch: the whole trajectory per call, arrays back.
+    # Many short rounds, and their median: a round the machine's other work interrupts is
+    # an outlier, not a shift (as `graspforce bench` times short batches of one instant).
+
+    # solve_batch: the whole trajectory per call, arrays back; one call a round.
     solver.solve_batch(W)
-    batch = [t / n for t in per_call(lambda: solver.solve_batch(W), 20, 60)]
+    batch = [t / n for t in per_call(lambda: solver.solve_batch(W), 1, 3000)]
     batch_ns = statistics.median(batch) * 1e9
 
-    # solve: one call per instant, through the trajectory (the warm start walks as in a
-    # controller); the loop's own cost is measured and taken off.
-    rows = list(W)
+    # solve: one call per instant, through the trajectory 50 instants a round (the warm
+    # start walks as in a controller); the loop's own cost is measured and taken off.
+    chunks = [list(W[k : k + 50]) for k in range(0, n, 50)]
     f = solver.solve
 
-    def through():
+    def rounds(body):
+        out = []
+        for _ in range(100):
+            for rows in chunks:
+                start = time.perf_counter()
+                body(rows)
+                out.append((time.perf_counter() - start) / len(rows))
+        return out
+
+    def through(rows):
         for w in rows:
             f(w)
 
-    def empty():
+    def empty(rows):
         for w in rows:
             pass
 
-    solve = per_call(through, 5, 40)
-    loop = per_call(empty, 5, 40)
-    solve_ns = (statistics.median(solve) - statistics.median(loop)) / n * 1e9
+    solve = rounds(through)
+    loop = rounds(empty)
+    solve_ns = (statistics.median(solve) - statistics.median(loop)) * 1e9
 
     # linprog (HiGHS) on the same primitive wrenches, per instant.
     from scipy.optimize import linprog
@@ -117,7 +129,7 @@ def main() -> None:
 
     walk = rust_walk()
     print(f"{'per instant':44} {'median':>12}")
-    print(f"{'Solver.solve_batch (1000 instants a call)':44} {batch_ns:10.1f} ns   (fastest round {min(batch) * 1e9:.1f} ns)")
+    print(f"{'Solver.solve_batch (1000 instants a call)':44} {batch_ns:10.1f} ns")
     if walk:
         print(f"{'Rust walk, graspforce bench: median':44} {walk['median_ns']:10.1f} ns")
         print(f"{'Rust walk, graspforce bench: mean of passes':44} {walk['mean_ns']:10.1f} ns")
