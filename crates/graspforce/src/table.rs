@@ -46,6 +46,9 @@ pub struct ForceTable {
     force_maps: Vec<ForceMap>,
     pub(crate) seeds: Vec<Seed>,
     pub(crate) offline: Duration,
+    /// The largest `Σ_j |λ_j|` whose forces are surely finite, for the walk's overflow
+    /// test: `f64::MAX / (8 max |s_jc|)`, with room for the six additions.
+    lambda_limit: f64,
 }
 
 impl ForceTable {
@@ -58,7 +61,7 @@ impl ForceTable {
         seeds: Vec<Seed>,
         offline: Duration,
     ) -> ForceTable {
-        let edges = (0..wrenches.len())
+        let edges: Vec<Edge> = (0..wrenches.len())
             .map(|k| {
                 let (l, o) = (wrenches.local[k], wrenches.object[k]);
                 Edge {
@@ -69,7 +72,12 @@ impl ForceTable {
             })
             .collect();
         polytope.assign_contacts(&wrenches.contact);
+        let largest = edges
+            .iter()
+            .flat_map(|e| e.force.iter().chain(std::iter::once(&e.torsion)))
+            .fold(0.0f64, |m, x| m.max(x.abs()));
         ForceTable {
+            lambda_limit: f64::MAX / (8.0 * largest.max(1.0)),
             grasp,
             wrenches,
             edges,
@@ -152,6 +160,13 @@ impl ForceTable {
     #[inline]
     pub fn seeds(&self) -> &[Seed] {
         &self.seeds
+    }
+
+    /// The largest `Σ_j |λ_j|` of basis coordinates whose forces `Σ_j λ_j s_j` (local and
+    /// object frame, torsion) are surely finite.
+    #[inline]
+    pub(crate) fn lambda_limit(&self) -> f64 {
+        self.lambda_limit
     }
 
     /// Wall-clock time of the offline phase.

@@ -26,7 +26,7 @@ pub struct Solver<'t> {
     table: &'t ForceTable,
     current: Option<u32>,
     max_steps: u32,
-    /// The largest `Σ_j |λ_j|` whose forces are surely finite (see [`lambda_limit`]).
+    /// The largest `Σ_j |λ_j|` whose forces are surely finite (the table's, computed once).
     lambda_limit: f64,
 }
 
@@ -37,7 +37,7 @@ impl<'t> Solver<'t> {
             table,
             current: None,
             max_steps: default_step_bound(table),
-            lambda_limit: lambda_limit(table),
+            lambda_limit: table.lambda_limit(),
         }
     }
 
@@ -164,17 +164,6 @@ fn uncovered(lambda: &Vec6, w_ext: &Vec6) -> Result<()> {
             ),
         })
     }
-}
-
-/// The largest `Σ_j |λ_j|` for which every force `Σ_j λ_j s_j` (local and object frame)
-/// is finite, with room for the six additions: `f64::MAX / (8 max |s_jc|)`.
-fn lambda_limit(t: &ForceTable) -> f64 {
-    let largest = t
-        .edges()
-        .iter()
-        .flat_map(|e| e.force.iter().chain(std::iter::once(&e.torsion)))
-        .fold(0.0f64, |m, x| m.max(x.abs()));
-    f64::MAX / (8.0 * largest.max(1.0))
 }
 
 impl Method for Solver<'_> {
