@@ -83,17 +83,8 @@ pub fn contact_list(numbers: &[usize]) -> String {
 /// force-closure and has frictionless contacts is told which of them push along their
 /// normals only.
 pub fn refused(path: &std::path::Path, grasp: &Grasp, e: Error) -> Failure {
-    let frictionless: Vec<usize> = (grasp.contacts.iter().enumerate())
-        .filter(|(_, c)| c.model.name() == "frictionless")
-        .map(|(i, _)| i + 1)
-        .collect();
-    let hint = match (&e, frictionless.len()) {
-        (Error::NotForceClosure { .. }, n @ 1..) => format!(
-            "; {} {} frictionless (each pushes along its normal only), a contact with friction \
-             (model = \"point\" or \"soft\") resists more",
-            contact_list(&frictionless),
-            if n == 1 { "is" } else { "are" }
-        ),
+    let hint = match (&e, grasp.frictionless_hint()) {
+        (Error::NotForceClosure { .. }, Some(h)) => format!("; {h}"),
         _ => String::new(),
     };
     match Failure::about(path, e) {

@@ -52,31 +52,12 @@ pub fn phrase(e: &Error) -> String {
 /// command prints, with the file first, and for a grasp that is not force-closure the
 /// contacts that are frictionless.
 pub fn refused(origin: Option<&str>, grasp: &Grasp, e: &Error) -> PyErr {
-    let frictionless: Vec<usize> = (grasp.contacts.iter().enumerate())
-        .filter(|(_, c)| c.model == graspforce::ContactModel::Frictionless)
-        .map(|(i, _)| i + 1)
-        .collect();
-    let hint = match (e, frictionless.len()) {
-        (Error::NotForceClosure { .. }, n @ 1..) => format!(
-            "; {} {} frictionless (each pushes along its normal only), a contact with friction \
-             (model = \"point\" or \"soft\") resists more",
-            contact_list(&frictionless),
-            if n == 1 { "is" } else { "are" }
-        ),
+    let hint = match (e, grasp.frictionless_hint()) {
+        (Error::NotForceClosure { .. }, Some(h)) => format!("; {h}"),
         _ => String::new(),
     };
     match origin {
         Some(path) => grasp_error(format!("{path}: {}{hint}", phrase(e))),
         None => grasp_error(format!("{}{hint}", phrase(e))),
-    }
-}
-
-/// Contacts by their 1-based numbers: `contact 3`, `contacts 1, 2 and 4`.
-pub fn contact_list(numbers: &[usize]) -> String {
-    let numbers: Vec<String> = numbers.iter().map(|i| i.to_string()).collect();
-    match numbers.as_slice() {
-        [] => "no contacts".to_owned(),
-        [one] => format!("contact {one}"),
-        [rest @ .., last] => format!("contacts {} and {last}", rest.join(", ")),
     }
 }

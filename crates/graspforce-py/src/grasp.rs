@@ -232,14 +232,7 @@ impl Contact {
             s.friction_sides,
             Contact::vec3_or_none(&s.tangent),
         );
-        let restore = py.get_type::<Contact>().getattr("_from_state")?;
-        PyTuple::new(
-            py,
-            [
-                restore,
-                PyTuple::new(py, [state.into_pyobject(py)?])?.into_any(),
-            ],
-        )
+        crate::pickle::reduce::<Contact>(py, state)
     }
 
     /// Rebuilds a pickled contact (checked again).
@@ -516,14 +509,7 @@ impl Grasp {
             contacts,
             slf.get().origin.clone(),
         );
-        let restore = py.get_type::<Grasp>().getattr("_from_state")?;
-        PyTuple::new(
-            py,
-            [
-                restore,
-                PyTuple::new(py, [state.into_pyobject(py)?])?.into_any(),
-            ],
-        )
+        crate::pickle::reduce::<Grasp>(py, state)
     }
 
     /// Rebuilds a pickled grasp: validated again, then given its exact frames back.

@@ -17,6 +17,7 @@ mod arrays;
 mod error;
 mod grasp;
 mod info;
+mod pickle;
 mod solution;
 mod solver;
 mod table;

@@ -230,14 +230,7 @@ impl Solution {
             forces,
             evidence,
         );
-        let restore = py.get_type::<Solution>().getattr("_from_state")?;
-        PyTuple::new(
-            py,
-            [
-                restore,
-                PyTuple::new(py, [state.into_pyobject(py)?])?.into_any(),
-            ],
-        )
+        crate::pickle::reduce::<Solution>(py, state)
     }
 
     /// Rebuilds a pickled solution.

@@ -300,7 +300,7 @@ fn advice(what: &str) -> &'static str {
 }
 
 /// `contact 3`, `contacts 2 and 5`, `contacts 1, 2 and 4`.
-fn contacts_text(contacts: &[usize]) -> String {
+pub(crate) fn contacts_text(contacts: &[usize]) -> String {
     match contacts {
         [] => "the grasp".to_owned(),
         [c] => format!("contact {c}"),

@@ -301,6 +301,23 @@ impl Grasp {
         n
     }
 
+    /// For a grasp refused as not force-closure: which of its contacts are frictionless,
+    /// and what would resist more (`None` when none is).
+    pub fn frictionless_hint(&self) -> Option<String> {
+        let frictionless: Vec<usize> = (self.contacts.iter().enumerate())
+            .filter(|(_, c)| c.model == ContactModel::Frictionless)
+            .map(|(i, _)| i + 1)
+            .collect();
+        (!frictionless.is_empty()).then(|| {
+            format!(
+                "{} {} frictionless (each pushes along its normal only), a contact with \
+                 friction (model = \"point\" or \"soft\") resists more",
+                crate::error::contacts_text(&frictionless),
+                if frictionless.len() == 1 { "is" } else { "are" }
+            )
+        })
+    }
+
     /// True when every contact is a point contact (the paper's grasps).
     pub fn all_point(&self) -> bool {
         self.contacts.iter().all(|c| c.model == ContactModel::Point)
