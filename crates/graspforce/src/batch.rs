@@ -14,10 +14,8 @@ use crate::build::BuildOptions;
 use crate::error::{Error, Result};
 use crate::grasp::Grasp;
 use crate::linalg::Vec6;
-use crate::methods::Solver;
+use crate::facets::Facets;
 use crate::quality::Quality;
-use crate::solution::Solution;
-use crate::table::ForceTable;
 use rayon::prelude::*;
 
 /// What one grasp of a batch is worth.
@@ -50,11 +48,11 @@ impl Evaluation {
     /// wrench `[fx, fy, fz, tx, ty, tz]` whose least sigma is wanted.
     ///
     /// # Errors
-    /// Every error of [`ForceTable::build_with`] but [`Error::NotForceClosure`] (which
-    /// gives `force_closure == false`), and those of [`Solver::solve`] for `wrench`.
+    /// Every error of [`Facets::build_with`] but [`Error::NotForceClosure`] (which
+    /// gives `force_closure == false`), and those of [`Facets::sigma`] for `wrench`.
     pub fn of(grasp: &Grasp, wrench: Option<&Vec6>, options: &BuildOptions) -> Result<Evaluation> {
-        let table = match ForceTable::build_with(grasp, options) {
-            Ok(table) => table,
+        let facets = match Facets::build_with(grasp, options) {
+            Ok(facets) => facets,
             Err(Error::NotForceClosure { unresisted, .. }) => {
                 return Ok(Evaluation {
                     force_closure: false,
@@ -66,19 +64,11 @@ impl Evaluation {
             }
             Err(e) => return Err(e),
         };
-        let sigma = match wrench {
-            Some(w) => {
-                let mut out = Solution::new(&table);
-                Solver::new(&table).solve(w, &mut out)?;
-                Some(out.sigma)
-            }
-            None => None,
-        };
         Ok(Evaluation {
             force_closure: true,
-            quality: Some(Quality::of(&table)),
-            vertices: Some(table.vertices().len()),
-            sigma,
+            quality: Some(facets.quality()),
+            vertices: Some(facets.len()),
+            sigma: wrench.map(|w| facets.sigma(w)).transpose()?,
             unresisted: None,
         })
     }

@@ -4,6 +4,7 @@
 
 use crate::budget;
 use crate::error::{Error, Result};
+use crate::facets::Facets;
 use crate::force_map::force_maps;
 use crate::grasp::Grasp;
 use crate::linalg::{invert6, mat_vec6};
@@ -131,6 +132,16 @@ impl ForceTable {
         table.offline = start.elapsed();
         Ok(table)
     }
+}
+
+/// The quality-only path ([`Facets::build_with`]).
+pub(crate) fn facets(grasp: &Grasp, options: &BuildOptions) -> Result<Facets> {
+    let table = ForceTable::build_with(grasp, options)?;
+    Ok(Facets {
+        vertices: table.vertices().to_vec(),
+        torque_scale: crate::quality::torque_scale(grasp),
+        offline: table.offline,
+    })
 }
 
 /// Seeds for a cold start: for each of the 72 directions `±e_i` and `±e_i ± e_j` of

@@ -116,6 +116,7 @@ mod cone;
 mod csr;
 mod error;
 pub mod exact;
+mod facets;
 mod force_map;
 mod grasp;
 mod linalg;
@@ -133,6 +134,7 @@ pub use build::BuildOptions;
 pub use certificate::Certificate;
 pub use error::{Error, Result};
 pub use exact::{ExactSolution, ExactSolver};
+pub use facets::Facets;
 pub use grasp::model;
 pub use grasp::{
     ConeApproximation, Contact, ContactModel, ContactSpec, Grasp, GraspSpec, MAX_GRASP_BYTES,

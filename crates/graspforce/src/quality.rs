@@ -9,6 +9,7 @@
 //! `|(f, τ)| = sqrt(|f|² + |τ / ρ|²)` with `ρ` the largest distance of a contact from the
 //! object origin, stated with the result.
 
+use crate::grasp::Grasp;
 use crate::linalg::Vec6;
 use crate::table::ForceTable;
 
@@ -29,17 +30,16 @@ pub struct Quality {
 impl Quality {
     /// The quality of a table's grasp.
     pub fn of(table: &ForceTable) -> Quality {
-        let rho = table
-            .grasp()
-            .contacts
-            .iter()
-            .map(|c| (c.position.iter().map(|x| x * x).sum::<f64>()).sqrt())
-            .fold(0.0f64, f64::max);
-        let rho = if rho > 0.0 { rho } else { 1.0 };
+        Quality::of_vertices(table.vertices(), torque_scale(table.grasp()))
+    }
+
+    /// The quality of the hull whose facets are the polar vertices `u_l` (user units),
+    /// moments divided by `rho` in the norm.
+    pub(crate) fn of_vertices(vertices: &[Vec6], rho: f64) -> Quality {
         // In scaled coordinates w~ = (f, τ/ρ), u·w = (u_f, ρ u_τ)·w~.
         let scaled = |u: &Vec6| -> Vec6 { [u[0], u[1], u[2], rho * u[3], rho * u[4], rho * u[5]] };
         let mut best = (0u32, 0.0f64, [0.0; 6]);
-        for (l, u) in table.vertices().iter().enumerate() {
+        for (l, u) in vertices.iter().enumerate() {
             let s = scaled(u);
             let n = s.iter().map(|x| x * x).sum::<f64>().sqrt();
             if n > best.1 {
@@ -57,4 +57,14 @@ impl Quality {
             nearest_vertex: l,
         }
     }
+}
+
+/// `ρ`, the largest distance of a contact from the object origin (1 if all sit there).
+pub(crate) fn torque_scale(grasp: &Grasp) -> f64 {
+    let rho = grasp
+        .contacts
+        .iter()
+        .map(|c| (c.position.iter().map(|x| x * x).sum::<f64>()).sqrt())
+        .fold(0.0f64, f64::max);
+    if rho > 0.0 { rho } else { 1.0 }
 }
