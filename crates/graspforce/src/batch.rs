@@ -12,9 +12,9 @@
 
 use crate::build::BuildOptions;
 use crate::error::{Error, Result};
+use crate::facets::Facets;
 use crate::grasp::Grasp;
 use crate::linalg::Vec6;
-use crate::facets::Facets;
 use crate::quality::Quality;
 use rayon::prelude::*;
 

@@ -73,41 +73,26 @@ impl ForceTable {
         progress: &mut dyn FnMut(Progress),
     ) -> Result<ForceTable> {
         let start = Instant::now();
-        let limits = budget::limits(
-            grasp,
-            &options.tolerances,
-            &options.limits,
-            options.max_bytes,
-        )?;
-        let wrenches = grasp.primitive_wrenches();
-        let screened = screen::screen(grasp, &wrenches)?;
-        let weight = whitening_weights(grasp, &wrenches);
-        let refuse = || screen::diagnose(grasp, &screened.features, &screened.snapped);
+        let hull = Hull::prepare(grasp, options)?;
         let mut polytope = polytope::build_with_progress(
-            &screened.wrenches,
-            &weight,
+            &hull.screened.wrenches,
+            &hull.weight,
             &options.tolerances,
-            &limits,
-            screened.delicate,
+            &hull.limits,
+            hull.screened.delicate,
             progress,
         )
-        .map_err(|e| match e {
-            BuildError::Numerical(_) => refuse(),
-            BuildError::RankDeficient { .. } | BuildError::Unbounded { .. }
-                if !screened.snapped.is_empty() =>
-            {
-                // Not force-closure once the wrenches within round-off of each other (or
-                // of a cone's axis) coincide: within round-off of the boundary.
-                refuse()
-            }
-            e => build_error(e, grasp, &wrenches, options),
-        })?;
+        .map_err(|e| hull.error(e, options))?;
+        let Hull {
+            wrenches, screened, ..
+        } = hull;
         if !screened.snapped.is_empty() {
             // The hull is that of the snapped wrenches; the whitened copies (for the force
             // maps of eq. 11 and the checks) are of the primitive wrenches themselves.
             let phi = *polytope.whitening();
             polytope.internal = wrenches.wrench.iter().map(|w| mat_vec6(&phi, w)).collect();
         }
+        let refuse = || screen::diagnose(grasp, &screened.features, &screened.snapped);
         // A delicate grasp's table is checked before it is returned: consistent, and every
         // vertex feasible to 1e-9, so that sigma is within 1e-9 of the optimum (eq. 14).
         if screened.delicate {
@@ -134,13 +119,75 @@ impl ForceTable {
     }
 }
 
-/// The quality-only path ([`Facets::build_with`]).
+/// What the offline phase knows before the hull: the grasp's limits, its primitive
+/// wrenches (eq. 9), the screen's verdict and the whitening weights.
+struct Hull<'g> {
+    grasp: &'g Grasp,
+    limits: Limits,
+    wrenches: crate::grasp::PrimitiveWrenches,
+    screened: screen::Screen,
+    weight: Vec<f64>,
+}
+
+impl<'g> Hull<'g> {
+    fn prepare(grasp: &'g Grasp, options: &BuildOptions) -> Result<Hull<'g>> {
+        let limits = budget::limits(
+            grasp,
+            &options.tolerances,
+            &options.limits,
+            options.max_bytes,
+        )?;
+        let wrenches = grasp.primitive_wrenches();
+        let screened = screen::screen(grasp, &wrenches)?;
+        let weight = whitening_weights(grasp, &wrenches);
+        Ok(Hull {
+            grasp,
+            limits,
+            wrenches,
+            screened,
+            weight,
+        })
+    }
+
+    /// The library error for a failed hull.
+    fn error(&self, e: BuildError, options: &BuildOptions) -> Error {
+        let refuse =
+            || screen::diagnose(self.grasp, &self.screened.features, &self.screened.snapped);
+        match e {
+            BuildError::Numerical(_) => refuse(),
+            BuildError::RankDeficient { .. } | BuildError::Unbounded { .. }
+                if !self.screened.snapped.is_empty() =>
+            {
+                // Not force-closure once the wrenches within round-off of each other (or
+                // of a cone's axis) coincide: within round-off of the boundary.
+                refuse()
+            }
+            e => build_error(e, self.grasp, &self.wrenches, options),
+        }
+    }
+}
+
+/// The quality-only path ([`Facets::build_with`]): the vertices alone, by the same
+/// pivoting. A delicate grasp (one the screen flags as near a degeneracy) is built whole
+/// instead, so that its vertices pass the same validation as a table's.
 pub(crate) fn facets(grasp: &Grasp, options: &BuildOptions) -> Result<Facets> {
-    let table = ForceTable::build_with(grasp, options)?;
+    let start = Instant::now();
+    let hull = Hull::prepare(grasp, options)?;
+    let vertices = if hull.screened.delicate {
+        ForceTable::build_with(grasp, options)?.vertices().to_vec()
+    } else {
+        polytope::vertices(
+            &hull.screened.wrenches,
+            &hull.weight,
+            &options.tolerances,
+            &hull.limits,
+        )
+        .map_err(|e| hull.error(e, options))?
+    };
     Ok(Facets {
-        vertices: table.vertices().to_vec(),
+        vertices,
         torque_scale: crate::quality::torque_scale(grasp),
-        offline: table.offline,
+        offline: start.elapsed(),
     })
 }
 

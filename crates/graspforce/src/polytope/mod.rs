@@ -23,7 +23,7 @@ use crate::linalg::{Mat6, Vec6};
 
 pub use basis::{Basis, NO_NEIGHBOUR};
 pub use check::Inconsistency;
-pub(crate) use wrap::{build, build_with_progress};
+pub(crate) use wrap::{build, build_with_progress, vertices};
 
 /// Numerical tolerances of the offline phase, in the whitened wrench space (see
 /// [`Polytope::whitening`]), where the wrenches scaled to unit force bounds have unit

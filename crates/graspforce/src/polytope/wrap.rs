@@ -50,6 +50,65 @@ pub(crate) fn build_with_progress(
     careful: bool,
     progress: &mut dyn FnMut(Progress),
 ) -> Result<Polytope, BuildError> {
+    let mode = Mode {
+        careful,
+        lean: false,
+    };
+    hull(
+        wrenches,
+        weight,
+        tol,
+        limits,
+        mode,
+        progress,
+        |wrap, phi, internal| wrap.finish(phi, internal),
+    )
+}
+
+/// The vertices of the polar polytope of `wrenches` alone, in the user's units and in the
+/// order [`build`] finds them: the same pivoting, without the bases' links, the adjacency
+/// or the bases in the online walk's layout.
+pub(crate) fn vertices(
+    wrenches: &[Vec6],
+    weight: &[f64],
+    tol: &Tolerances,
+    limits: &Limits,
+) -> Result<Vec<Vec6>, BuildError> {
+    let mode = Mode {
+        careful: false,
+        lean: true,
+    };
+    hull(
+        wrenches,
+        weight,
+        tol,
+        limits,
+        mode,
+        &mut |_| {},
+        |wrap, phi, _| wrap.vertices.iter().map(|u| mat_t_vec6(&phi, u)).collect(),
+    )
+}
+
+/// What a wrap records beyond the vertices.
+#[derive(Debug, Clone, Copy)]
+struct Mode {
+    /// Check the triangulation's invariants (near-degenerate grasps).
+    careful: bool,
+    /// Vertices and incidence sets only: no links between bases, no edges.
+    lean: bool,
+}
+
+/// Whitens `wrenches`, finds a first vertex and wraps the polytope; `finish` makes the
+/// result from the finished wrap, the whitening `Φ` and the whitened wrenches.
+fn hull<T>(
+    wrenches: &[Vec6],
+    weight: &[f64],
+    tol: &Tolerances,
+    limits: &Limits,
+    mode: Mode,
+    progress: &mut dyn FnMut(Progress),
+    finish: impl FnOnce(Wrap<'_>, Mat6, Vec<Vec6>) -> T,
+) -> Result<T, BuildError> {
     let scaled: Vec<Vec6> = wrenches
         .iter()
         .zip(weight.iter().chain(std::iter::repeat(&1.0)))
@@ -105,7 +164,8 @@ pub(crate) fn build_with_progress(
         Start::Recession(d) => return Err(unbounded(d)),
     };
     let mut wrap = Wrap::new(&internal, *tol, *limits);
-    wrap.careful = careful;
+    wrap.careful = mode.careful;
+    wrap.lean = mode.lean;
     let entry = Factored::direct(first, &internal, tol.pivot)
         .ok_or_else(|| BuildError::Numerical("the first vertex is singular".into()))?;
     wrap.first_facet(entry).map_err(fix)?;
@@ -113,7 +173,8 @@ pub(crate) fn build_with_progress(
         Failure::Recession(d) => unbounded(d),
         Failure::Build(b) => fix(b),
     })?;
-    Ok(wrap.finish(phi, internal.clone()))
+    let copy = internal.clone();
+    Ok(finish(wrap, phi, copy))
 }
 
 /// For fewer than seven wrenches the origin cannot be interior; report a direction
@@ -168,6 +229,8 @@ struct Wrap<'a> {
     reach: f64,
     /// Check the triangulation's invariants.
     careful: bool,
+    /// Skip what only the online methods read (see [`Mode::lean`]).
+    lean: bool,
     /// The last tight scan left out a wrench within [`NEAR`](super::scan::NEAR) tolerances of tight.
     ambiguous: bool,
     scratch: Vec<u32>,
@@ -207,6 +270,7 @@ impl<'a> Wrap<'a> {
             ones: vec![1.0; w.len()],
             reach: 0.0,
             careful: false,
+            lean: false,
             ambiguous: false,
             scratch: Vec::new(),
             next: Factored {
@@ -317,16 +381,23 @@ impl<'a> Wrap<'a> {
                 // A simplicial vertex: its basis is stored, and each face is a ridge.
                 let base = self.facet_bases[f][0];
                 for slot in 0..6u8 {
+                    // A face linked already was wrapped from the other side, which linked
+                    // it directly and left the ridge out of the ridge map.
+                    if self.cells[base as usize].neighbour[slot as usize] != NO_NEIGHBOUR {
+                        continue;
+                    }
                     let face = face_of(&self.cells[base as usize].basis.members, slot as usize);
                     let key = set_key(&face);
-                    // A ridge the other side has wrapped is linked already (this side is
-                    // simplicial, so that side linked it directly).
+                    // A ridge the other side has wrapped without a direct link.
                     if self.ridge_map.remove(&key).is_some() {
                         continue;
                     }
                     let (g, entering) = self.across(f, base, slot as usize)?;
-                    self.link(base, slot, g, entering);
-                    self.wrapped(f, key, g);
+                    let direct = self.link_direct(base, slot, g, entering);
+                    if !direct && !self.lean {
+                        self.match_face(base, slot);
+                    }
+                    self.wrapped(f, key, g, direct);
                 }
             } else {
                 let base = self.cells.len() as u32;
@@ -369,12 +440,11 @@ impl<'a> Wrap<'a> {
                     if self.ridge_map.remove(&key).is_none() {
                         let (_, basis, slot) = ridges[i];
                         let (g, entering) = self.across(f, basis, slot as usize)?;
-                        if end - i == 1 && self.link_direct(basis, slot, g, entering) {
-                            pair_through_map = false;
-                        }
-                        self.wrapped(f, key, g);
+                        let direct = end - i == 1 && self.link_direct(basis, slot, g, entering);
+                        pair_through_map = !direct;
+                        self.wrapped(f, key, g, direct);
                     }
-                    if pair_through_map {
+                    if pair_through_map && !self.lean {
                         for &(_, basis, slot) in &ridges[i..end] {
                             self.match_face(basis, slot);
                         }
@@ -394,25 +464,24 @@ impl<'a> Wrap<'a> {
         Ok(())
     }
 
-    /// Records the edge found by wrapping ridge `key` of vertex `f` to vertex `g`.
-    fn wrapped(&mut self, f: usize, key: u128, g: u32) {
+    /// Records the edge found by wrapping ridge `key` of vertex `f` to vertex `g`. Unless
+    /// the ridge's faces were linked `direct`ly (`g` is simplicial and sees it linked), the
+    /// ridge goes to the ridge map, where `g` finds it wrapped.
+    fn wrapped(&mut self, f: usize, key: u128, g: u32, direct: bool) {
         if (g as usize) <= f {
             self.inconsistent += 1;
         }
-        self.edges.push((f as u32, g));
-        self.ridge_map.insert(key, g);
-    }
-
-    /// Links face `slot` of `basis` to the basis across it on vertex `g`, reached by
-    /// pivoting in `entering`: directly when `g` is simplicial (its one basis is stored),
-    /// otherwise through the face map, where `g`'s split will find it.
-    fn link(&mut self, basis: u32, slot: u8, g: u32, entering: u32) {
-        if !self.link_direct(basis, slot, g, entering) {
-            self.match_face(basis, slot);
+        if !self.lean {
+            self.edges.push((f as u32, g));
+        }
+        if !direct {
+            self.ridge_map.insert(key, g);
         }
     }
 
-    /// The direct case of [`Wrap::link`]; false when `g` is not simplicial.
+    /// Links face `slot` of `basis` to the basis across it on vertex `g`, reached by
+    /// pivoting in `entering`, when `g` is simplicial (its one basis is stored); false
+    /// otherwise (the face then goes through the face map, where `g`'s split finds it).
     fn link_direct(&mut self, basis: u32, slot: u8, g: u32, entering: u32) -> bool {
         let [first, count] = self.facet_bases[g as usize];
         if count != 1 || self.incidence.row(g as usize).len() != 6 {
