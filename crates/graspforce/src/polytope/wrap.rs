@@ -19,6 +19,7 @@ use super::{BuildError, Limits, Polytope, Progress, Tolerances};
 use crate::csr::Csr;
 use crate::linalg::{Mat6, Vec6, invert6, mat_t_vec6, mat_vec6, norm6};
 use rustc_hash::FxHashMap;
+use std::collections::hash_map::Entry;
 
 /// The incidence tolerance relative to `|w_k||u|` (where it exceeds the absolute one):
 /// about 1e3 times the rounding of the inner product `w_k·u` in the slack `1 − w_k·u`.
@@ -209,6 +210,9 @@ struct Wrap<'a> {
     incidence: Csr,
 
     facet_map: FxHashMap<u128, u32>,
+    /// The vertices whose incidence sets' fingerprints (sets of more than ten wrenches)
+    /// equal that of an earlier vertex in `facet_map`: told apart by their sets.
+    collisions: FxHashMap<u128, Vec<u32>>,
     ridge_map: FxHashMap<u128, u32>,
     face_map: FxHashMap<u128, (u32, u8)>,
     /// The basis that reached each degenerate vertex not yet split.
@@ -258,6 +262,7 @@ impl<'a> Wrap<'a> {
             vertices: Vec::with_capacity(guess),
             incidence: Csr::with_capacity(guess, 7 * guess),
             facet_map: FxHashMap::with_capacity_and_hasher(guess, Default::default()),
+            collisions: FxHashMap::default(),
             ridge_map: FxHashMap::with_capacity_and_hasher(guess / 2, Default::default()),
             face_map: FxHashMap::with_capacity_and_hasher(guess / 2, Default::default()),
             entry_bases: FxHashMap::default(),
@@ -304,8 +309,8 @@ impl<'a> Wrap<'a> {
     /// The vertex `u` whose incidence set is in `self.scratch`: found, or added with the
     /// basis that reached it (`self.next`).
     fn facet_found(&mut self, u: Vec6) -> Result<u32, BuildError> {
-        let key = set_key(&self.scratch);
-        if let Some(id) = self.known(key)? {
+        let key = facet_key(&self.scratch);
+        if let Some(id) = self.known(key) {
             return Ok(id);
         }
         if self.vertices.len() >= self.limits.max_vertices {
@@ -323,7 +328,12 @@ impl<'a> Wrap<'a> {
         let id = self.vertices.len() as u32;
         self.vertices.push(u);
         self.incidence.push_row(&self.scratch);
-        self.facet_map.insert(key, id);
+        match self.facet_map.entry(key) {
+            Entry::Vacant(slot) => {
+                slot.insert(id);
+            }
+            Entry::Occupied(_) => self.collisions.entry(key).or_default().push(id),
+        }
         if self.scratch.len() == 6 {
             if self.next.members[..] != self.scratch[..] {
                 return Err(BuildError::Numerical(format!(
@@ -342,16 +352,22 @@ impl<'a> Wrap<'a> {
     }
 
     /// The vertex whose incidence set is in `self.scratch` (of key `key`), if found.
-    fn known(&self, key: u128) -> Result<Option<u32>, BuildError> {
-        let Some(&id) = self.facet_map.get(&key) else {
-            return Ok(None);
-        };
-        if !key_is_exact(&self.scratch) && self.incidence.row(id as usize) != self.scratch {
-            return Err(BuildError::Numerical(
-                "two incidence sets share a fingerprint".into(),
-            ));
+    fn known(&self, key: u128) -> Option<u32> {
+        self.find(key, &self.scratch)
+    }
+
+    /// The vertex whose incidence set is `set` (ascending, of key `key`), if found. A
+    /// fingerprint that matches another set is resolved by comparing the sets.
+    fn find(&self, key: u128, set: &[u32]) -> Option<u32> {
+        let &id = self.facet_map.get(&key)?;
+        if key_is_exact(set) || self.incidence.row(id as usize) == set {
+            return Some(id);
         }
-        Ok(Some(id))
+        self.collisions
+            .get(&key)?
+            .iter()
+            .copied()
+            .find(|&other| self.incidence.row(other as usize) == set)
     }
 
     fn run(&mut self, progress: &mut dyn FnMut(Progress)) -> Result<(), Failure> {
@@ -558,7 +574,7 @@ impl<'a> Wrap<'a> {
         let mut pivoted = self.cells[basis as usize].basis.members;
         pivoted[slot] = first as u32;
         pivoted.sort_unstable();
-        if let Some(&g) = self.facet_map.get(&set_key(&pivoted)) {
+        if let Some(g) = self.find(facet_key(&pivoted), &pivoted) {
             return Ok((g, first as u32));
         }
         // The neighbour's incidence set, and the wrench that enters its first basis: the
@@ -576,7 +592,7 @@ impl<'a> Wrap<'a> {
                 BuildError::Numerical("a ratio test found no entering wrench".into()).into(),
             );
         };
-        if let Some(g) = self.known(set_key(&self.scratch))? {
+        if let Some(g) = self.known(facet_key(&self.scratch)) {
             return Ok((g, k as u32));
         }
         let b = &self.cells[basis as usize].basis;
@@ -721,6 +737,22 @@ impl<'a> Wrap<'a> {
     }
 }
 
+/// The key of an incidence set in the facet map: [`set_key`], except that tests can make
+/// every fingerprint collide ([`COLLIDE`]), to exercise the comparison of the sets.
+fn facet_key(items: &[u32]) -> u128 {
+    #[cfg(test)]
+    if !key_is_exact(items) && COLLIDE.with(std::cell::Cell::get) {
+        return 1 << 127;
+    }
+    set_key(items)
+}
+
+#[cfg(test)]
+thread_local! {
+    /// Every incidence-set fingerprint the same, on this thread.
+    pub(super) static COLLIDE: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
 /// The five members of a basis other than `members[slot]`, ascending.
 fn face_of(members: &[u32; 6], slot: usize) -> [u32; 5] {
     let mut key = [0u32; 5];
@@ -732,4 +764,39 @@ fn face_of(members: &[u32; 6], slot: usize) -> [u32; 5] {
         }
     }
     key
+}
+
+#[cfg(test)]
+mod tests {
+    use super::COLLIDE;
+    use crate::{ForceTable, Grasp};
+
+    /// With every fingerprint of a long incidence set made the same, the sets themselves
+    /// tell the vertices apart, and the table is the one built with real fingerprints.
+    #[test]
+    fn colliding_fingerprints_are_told_apart_by_their_sets() {
+        let text = include_str!("../../../../examples/teapot_a.toml");
+        let grasp = Grasp::from_toml_str(text, "teapot_a")
+            .unwrap()
+            .with_sides(16);
+        let plain = ForceTable::build(&grasp).unwrap();
+        COLLIDE.with(|c| c.set(true));
+        let collided = ForceTable::build(&grasp);
+        let facets = crate::Facets::build(&grasp);
+        COLLIDE.with(|c| c.set(false));
+        let (collided, facets) = (collided.unwrap(), facets.unwrap());
+        let p = plain.polytope();
+        let long = (0..p.len()).filter(|&l| p.incident(l).len() > 10).count();
+        assert!(long >= 2, "{long} incidence sets of more than ten wrenches");
+        let q = collided.polytope();
+        assert_eq!(p.vertices(), q.vertices());
+        assert_eq!(p.len(), q.len());
+        for l in 0..p.len() {
+            assert_eq!(p.incident(l), q.incident(l));
+            assert_eq!(p.neighbours(l), q.neighbours(l));
+        }
+        assert_eq!(p.bases().len(), q.bases().len());
+        assert_eq!(q.unmatched_faces() + q.unmatched_ridges(), 0);
+        assert_eq!(facets.vertices(), p.vertices());
+    }
 }
