@@ -11,6 +11,7 @@
 
 use super::Polytope;
 use super::basis::NO_NEIGHBOUR;
+use super::scan::Columns;
 use crate::linalg::{Vec6, dot6, mat_vec6};
 use std::fmt;
 
@@ -172,32 +173,48 @@ impl Polytope {
     /// has sigma within this (relative) of the optimum, so it bounds the error of every
     /// online answer (see [`crate::Certificate`]).
     pub(crate) fn worst_violation(&self, wrenches: &[Vec6]) -> f64 {
+        let columns = Columns::new(wrenches);
+        let mut dots = vec![0.0; wrenches.len()];
         let mut worst = 0.0f64;
         for u in &self.vertices {
-            for w in wrenches {
-                let size: f64 = u.iter().zip(w).map(|(a, x)| (a * x).abs()).sum();
-                let v = (dot6(u, w) - 1.0) / (1e-3 * size).max(1.0);
-                worst = if v > worst || v.is_nan() { v } else { worst };
+            columns.dots(u, &mut dots);
+            for (w, &d) in wrenches.iter().zip(&dots) {
+                // A satisfied constraint (d <= 1) adds nothing to a maximum that starts at 0.
+                if d > 1.0 || d.is_nan() {
+                    let v = (d - 1.0) / (1e-3 * abs_terms(u, w)).max(1.0);
+                    worst = if v > worst || v.is_nan() { v } else { worst };
+                }
             }
         }
         worst
     }
 
     fn check_vertices(&self, wrenches: &[Vec6]) -> Result<(), Inconsistency> {
+        let columns = Columns::new(wrenches);
+        let mut dots = vec![0.0; wrenches.len()];
         for (v, u) in self.vertices.iter().enumerate() {
             if !u.iter().all(|x| x.is_finite()) {
                 return fail(format!("vertex {v} is not finite"));
             }
+            columns.dots(u, &mut dots);
             let inc = self.incidence.row(v);
             let mut next = 0;
-            for (k, w) in wrenches.iter().enumerate() {
-                let size: f64 = u.iter().zip(w).map(|(a, x)| (a * x).abs()).sum();
-                let slack = 1.0 - dot6(u, w);
-                let tol = ABSOLUTE + RELATIVE * size;
+            for (k, (w, &d)) in wrenches.iter().zip(&dots).enumerate() {
+                let slack = 1.0 - d;
                 let incident = inc.get(next) == Some(&(k as u32));
                 if incident {
                     next += 1;
                 }
+                // Within the absolute allowance, the relative one need not be formed.
+                let clear = if incident {
+                    slack.abs() <= ABSOLUTE
+                } else {
+                    slack >= -ABSOLUTE
+                };
+                if clear {
+                    continue;
+                }
+                let tol = ABSOLUTE + RELATIVE * abs_terms(u, w);
                 let ok = if incident {
                     slack.abs() <= tol
                 } else {
@@ -217,6 +234,11 @@ impl Polytope {
         }
         Ok(())
     }
+}
+
+/// `Σ_i |u_i w_i|`, the size of the terms of `u·w`.
+fn abs_terms(u: &Vec6, w: &Vec6) -> f64 {
+    u.iter().zip(w).map(|(a, x)| (a * x).abs()).sum()
 }
 
 /// `|error| <= tol`, false for NaN.
