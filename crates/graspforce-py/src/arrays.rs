@@ -92,7 +92,10 @@ pub fn rows6<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<Rows<'py>> {
 
 /// `obj` as a C-contiguous float64 array, if its numbers are real (a float or integer
 /// dtype).
-fn real_array<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+pub fn real_array<'py>(
+    obj: &Bound<'py, PyAny>,
+    name: &str,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let np = obj.py().import("numpy")?;
     let a = np
         .call_method1("asarray", (obj,))

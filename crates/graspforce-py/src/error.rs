@@ -52,12 +52,17 @@ pub fn phrase(e: &Error) -> String {
 /// command prints, with the file first, and for a grasp that is not force-closure the
 /// contacts that are frictionless.
 pub fn refused(origin: Option<&str>, grasp: &Grasp, e: &Error) -> PyErr {
+    grasp_error(refusal(origin, grasp, e))
+}
+
+/// The text of [`refused`]: also the `error` of a grasp's row in a batch evaluation.
+pub fn refusal(origin: Option<&str>, grasp: &Grasp, e: &Error) -> String {
     let hint = match (e, grasp.frictionless_hint()) {
         (Error::NotForceClosure { .. }, Some(h)) => format!("; {h}"),
         _ => String::new(),
     };
     match origin {
-        Some(path) => grasp_error(format!("{path}: {}{hint}", phrase(e))),
-        None => grasp_error(format!("{}{hint}", phrase(e))),
+        Some(path) => format!("{path}: {}{hint}", phrase(e)),
+        None => format!("{}{hint}", phrase(e)),
     }
 }

@@ -62,7 +62,7 @@ fn approximation_named(name: &str) -> PyResult<ConeApproximation> {
 }
 
 /// A number of cone sides from Python: a nonnegative integer.
-fn sides(obj: &Bound<'_, PyAny>, input: &str) -> PyResult<usize> {
+pub(crate) fn sides(obj: &Bound<'_, PyAny>, input: &str) -> PyResult<usize> {
     obj.extract::<usize>().map_err(|_| {
         grasp_error(format!(
             "{input}: `friction_sides` is {}; give an integer >= 3",

@@ -1,6 +1,8 @@
 //! The Python module `graspforce.graspforce`, re-exported by the package `graspforce`:
 //! grasps in, numpy arrays out.
 //!
+//! - `batch`: `evaluate` and `evaluate_arrays`, many grasps' quality at once on a pool of
+//!   threads (the library's `batch`);
 //! - `grasp`: `Contact` and `Grasp` (contacts, contact models, grasp files), `Grasp.build`;
 //! - `table`: `Table`, the offline product (its figures, `info()`, files, pickling);
 //! - `solver`: `Solver`, the exact warm-started walk (`solve`, `solve_batch`);
@@ -14,6 +16,7 @@
 //! short-lived library solver from it.
 
 mod arrays;
+mod batch;
 mod error;
 mod grasp;
 mod info;
@@ -53,5 +56,7 @@ fn graspforce_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<solver::Solver>()?;
     m.add_class::<solution::Solution>()?;
     m.add_function(wrap_pyfunction!(teapot_trajectory, m)?)?;
+    m.add_function(wrap_pyfunction!(batch::evaluate, m)?)?;
+    m.add_function(wrap_pyfunction!(batch::evaluate_arrays, m)?)?;
     Ok(())
 }
