@@ -250,3 +250,43 @@ def hull_figures(model: Model) -> tuple[int, float]:
         if len(planes) == 0 or np.min(np.max(np.abs(planes - e), axis=1)) > 1e-7:
             planes = np.vstack([planes, e])
     return len(planes), float(np.min(-eqs[:, -1]))
+
+
+def scaled_hull(model: Model) -> ConvexHull:
+    """qhull's hull of the primitive wrenches with moments divided by rho (the norm of the
+    Ferrari-Canny epsilon), triangulated ("Qt"): one equation [n, b] (n the unit outward
+    normal, n.w + b = 0 on the facet) per simplex."""
+    scaled = model.W.copy()
+    scaled[:, 3:] /= model.rho
+    return ConvexHull(scaled, qhull_options="Qt")
+
+
+def merged_facets(equations: np.ndarray, tol: float = 1e-7) -> int:
+    """The number of facets of a triangulated hull: its simplices grouped by hyperplane,
+    two in one group when their equations differ by at most `tol` in every component (as
+    hull_figures merges them), the groups the connected components of that relation (a
+    k-d tree finds the pairs, so that hulls of many thousand simplices are counted fast)."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+    from scipy.spatial import cKDTree
+
+    n = len(equations)
+    pairs = cKDTree(equations).query_pairs(tol, p=np.inf, output_type="ndarray")
+    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
+    return int(connected_components(graph, directed=False)[0])
+
+
+def feasible(model: Model, w_ext) -> bool:
+    """Whether some lambda >= 0 has W lambda = -w_ext (eq. 8): the external wrench can be
+    balanced at all, by HiGHS."""
+    K = len(model.W)
+    res = linprog(
+        np.zeros(K),
+        A_eq=model.W.T,
+        b_eq=-np.asarray(w_ext, dtype=float),
+        bounds=(0, None),
+        method="highs",
+        options=HIGHS,
+    )
+    assert res.status in (0, 2), res.message
+    return res.status == 0

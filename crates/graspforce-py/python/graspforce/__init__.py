@@ -13,6 +13,10 @@ nanoseconds, one instant or a numpy batch at a time::
     out = solver.solve_batch(W_ext)        # dict of numpy arrays: sigma, vertex, forces, ...
     s = solver.solve(W_ext[0])             # one instant: a Solution
 
+Many candidate grasps are scored at once, on every core, without building their tables::
+
+    q = gf.evaluate(grasps, wrench=W_ext[0])   # force_closure, epsilon, vertices, sigma, ...
+
 Bad input raises gf.GraspError (a ValueError) with the message the graspforce command
 prints.
 """
@@ -25,6 +29,8 @@ from .graspforce import (
     Solver,
     Table,
     __version__,
+    evaluate,
+    evaluate_arrays,
     teapot_trajectory,
 )
 
@@ -36,5 +42,7 @@ __all__ = [
     "Solver",
     "Table",
     "__version__",
+    "evaluate",
+    "evaluate_arrays",
     "teapot_trajectory",
 ]

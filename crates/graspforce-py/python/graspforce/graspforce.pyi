@@ -242,6 +242,41 @@ class Solution:
 def teapot_trajectory() -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """The paper's teapot trajectory: t (1000,) and W_ext (1000, 6)."""
 
+class _Evaluation(TypedDict):
+    force_closure: npt.NDArray[np.bool_]
+    epsilon: npt.NDArray[np.float64]
+    vertices: npt.NDArray[np.int64]
+    sigma: npt.NDArray[np.float64]
+    hardest: npt.NDArray[np.float64]
+    torque_scale: npt.NDArray[np.float64]
+    error: list[str | None]
+
+def evaluate(
+    grasps: Sequence[Grasp],
+    wrench: npt.ArrayLike | None = None,
+    *,
+    jobs: int | None = None,
+    max_memory: int | None = None,
+) -> _Evaluation:
+    """Force closure, epsilon, vertices and (for a wrench) sigma of many grasps at once, on
+    `jobs` threads (None: one per core), the interpreter released. Columns of length G in
+    input order; a grasp the library refuses is an error in its row of `error`."""
+
+def evaluate_arrays(
+    positions: npt.ArrayLike,
+    normals: npt.ArrayLike,
+    friction: float | npt.ArrayLike,
+    max_force: float | npt.ArrayLike = 1.0,
+    *,
+    friction_sides: int = 8,
+    wrench: npt.ArrayLike | None = None,
+    jobs: int | None = None,
+    max_memory: int | None = None,
+) -> _Evaluation:
+    """evaluate() for G grasps of m point contacts given as arrays: positions and normals
+    (G, m, 3), friction and max_force numbers or (G, m). A bad contact is an error in its
+    grasp's row ("grasp 3, contact 2: ...", indices from 0)."""
+
 __all__ = [
     "Contact",
     "Grasp",
@@ -250,5 +285,7 @@ __all__ = [
     "Solver",
     "Table",
     "__version__",
+    "evaluate",
+    "evaluate_arrays",
     "teapot_trajectory",
 ]
