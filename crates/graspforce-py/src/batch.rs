@@ -137,9 +137,10 @@ fn columns<'py>(py: Python<'py>, rows: &[Row]) -> PyResult<Bound<'py, PyDict>> {
 /// max_memory: the memory budget in bytes of each grasp's build (default 4 GiB); as many
 ///     builds run at once as there are jobs.
 ///
-/// Only the facets of each wrench hull are computed (no bases or force maps): much less
-/// than Grasp.build(), with the same vertices and epsilon. The interpreter is released
-/// meanwhile.
+/// Only the facets of each wrench hull are computed (the vertices of eq. 12, none of the
+/// neighbours, bases or force maps a Solver reads), so a grasp costs less than
+/// Grasp.build(); the vertices and epsilon are those of its table. The interpreter is
+/// released meanwhile.
 ///
 /// Returns a dict of columns, row g for grasps[g]:
 ///   force_closure (G,) bool;
