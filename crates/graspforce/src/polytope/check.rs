@@ -139,9 +139,12 @@ impl Polytope {
                 let row = b.inverse_row(r);
                 for (c, &m) in b.members.iter().enumerate() {
                     let w = &wrenches[m as usize];
-                    let size: f64 = row.iter().zip(w).map(|(a, x)| (a * x).abs()).sum();
                     let want = if r == c { 1.0 } else { 0.0 };
-                    if !within(dot6(&row, w) - want, RELATIVE * size.max(1.0)) {
+                    let error = dot6(&row, w) - want;
+                    // The allowance is at least RELATIVE: form the terms' size only past it.
+                    if !within(error, RELATIVE)
+                        && !within(error, RELATIVE * abs_terms(&row, w).max(1.0))
+                    {
                         return fail(format!(
                             "basis {i}: its stored inverse does not invert its members' matrix"
                         ));
@@ -155,8 +158,9 @@ impl Polytope {
             let v = &self.vertices[b.facet as usize];
             for m in &b.members {
                 let w = &wrenches[*m as usize];
-                let size: f64 = v.iter().zip(w).map(|(a, x)| (a * x).abs()).sum();
-                if !within(dot6(&u, w) - dot6(v, w), RELATIVE * size.max(1.0)) {
+                let error = dot6(&u, w) - dot6(v, w);
+                if !within(error, RELATIVE) && !within(error, RELATIVE * abs_terms(v, w).max(1.0))
+                {
                     return fail(format!(
                         "basis {i}: its vertex M_B^-T 1 is not vertex {}",
                         b.facet
