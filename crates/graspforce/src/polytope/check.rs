@@ -159,8 +159,7 @@ impl Polytope {
             for m in &b.members {
                 let w = &wrenches[*m as usize];
                 let error = dot6(&u, w) - dot6(v, w);
-                if !within(error, RELATIVE) && !within(error, RELATIVE * abs_terms(v, w).max(1.0))
-                {
+                if !within(error, RELATIVE) && !within(error, RELATIVE * abs_terms(v, w).max(1.0)) {
                     return fail(format!(
                         "basis {i}: its vertex M_B^-T 1 is not vertex {}",
                         b.facet

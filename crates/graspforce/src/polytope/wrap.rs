@@ -571,9 +571,11 @@ impl<'a> Wrap<'a> {
         }
         // Most edges lead to a simplicial vertex found already: the basis with `first`
         // pivoted in is then that vertex's incidence set, and its point is the vertex.
-        let mut pivoted = self.cells[basis as usize].basis.members;
-        pivoted[slot] = first as u32;
-        pivoted.sort_unstable();
+        let pivoted = replaced(
+            &self.cells[basis as usize].basis.members,
+            slot,
+            first as u32,
+        );
         if let Some(g) = self.find(facet_key(&pivoted), &pivoted) {
             return Ok((g, first as u32));
         }
@@ -753,6 +755,23 @@ thread_local! {
     pub(super) static COLLIDE: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
 }
 
+/// `members` (ascending) with `members[slot]` replaced by `k`, ascending: the other
+/// members keep their order, so `k` moves to its place.
+fn replaced(members: &[u32; 6], slot: usize, k: u32) -> [u32; 6] {
+    let mut out = *members;
+    let mut at = slot;
+    while at > 0 && out[at - 1] > k {
+        out[at] = out[at - 1];
+        at -= 1;
+    }
+    while at < 5 && out[at + 1] < k {
+        out[at] = out[at + 1];
+        at += 1;
+    }
+    out[at] = k;
+    out
+}
+
 /// The five members of a basis other than `members[slot]`, ascending.
 fn face_of(members: &[u32; 6], slot: usize) -> [u32; 5] {
     let mut key = [0u32; 5];
@@ -770,6 +789,19 @@ fn face_of(members: &[u32; 6], slot: usize) -> [u32; 5] {
 mod tests {
     use super::COLLIDE;
     use crate::{ForceTable, Grasp};
+
+    #[test]
+    fn a_replaced_member_moves_to_its_place() {
+        let m = [2, 5, 7, 9, 11, 20];
+        for slot in 0..6 {
+            for k in [0, 3, 6, 8, 10, 15, 30] {
+                let mut want = m;
+                want[slot] = k;
+                want.sort_unstable();
+                assert_eq!(super::replaced(&m, slot, k), want, "slot {slot}, k {k}");
+            }
+        }
+    }
 
     /// With every fingerprint of a long incidence set made the same, the sets themselves
     /// tell the vertices apart, and the table is the one built with real fingerprints.
