@@ -5,6 +5,17 @@
 //! and at most a few rows wait for a slower one before them. A file that cannot be read,
 //! parsed or built gives its row an error, and the run goes on; the exit code then says
 //! that some failed.
+//!
+//! A row is `grasp,force_closure,epsilon,vertices,sigma,error` (the columns of the
+//! interface), then `hardest_fx,hardest_fy,hardest_fz,hardest_tx,hardest_ty,hardest_tz`:
+//! for a force-closure grasp the external wrench hardest to resist
+//! ([`Quality::hardest_external_wrench`](graspforce::Quality::hardest_external_wrench)), of unit length in the norm of epsilon,
+//! `sqrt(|f|² + |τ / ρ|²)` with `ρ` the farthest contact's distance from the object
+//! origin, so that `epsilon` times it needs `sigma = 1` (eq. 3): the hand wrench that
+//! balances it lies on the facet of the wrench hull nearest the origin. For a grasp that is
+//! not force-closure they hold an external wrench no admissible contact forces balance (of
+//! unit Euclidean length, as `info --json` gives it in `unresisted_wrench`), when the
+//! offline phase found one.
 
 use crate::Failure;
 use crate::offline::BuildArgs;
@@ -19,6 +30,15 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc;
 
 #[derive(clap::Args)]
+#[command(
+    after_help = "Columns: grasp,force_closure,epsilon,vertices,sigma,error, then \
+    hardest_fx,hardest_fy,hardest_fz,hardest_tx,hardest_ty,hardest_tz: the external wrench \
+    hardest to resist, of unit length in epsilon's norm sqrt(|f|^2 + |tau/rho|^2) (rho the \
+    farthest contact's distance from the object origin), so epsilon times it needs sigma = 1; \
+    for a grasp that is not force-closure, an external wrench it cannot resist (unit length), \
+    when one was found. JSON lines have the same keys, the six hardest_* as one array \
+    `hardest` (null where the CSV is empty)."
+)]
 pub struct Args {
     /// The grasp files (TOML, or JSON with the same fields).
     #[arg(required = true, value_name = "GRASP")]
@@ -37,8 +57,10 @@ pub struct Args {
     build: BuildArgs,
 }
 
-/// The CSV header; JSON lines have the same keys.
-const HEADER: &str = "grasp,force_closure,epsilon,vertices,sigma,error";
+/// The CSV header; JSON lines have the same keys, the six `hardest_*` columns as one
+/// array `hardest`.
+const HEADER: &str = "grasp,force_closure,epsilon,vertices,sigma,error,\
+                      hardest_fx,hardest_fy,hardest_fz,hardest_tx,hardest_ty,hardest_tz";
 
 pub fn run(args: &Args) -> Result<(), Failure> {
     let mut pool = rayon::ThreadPoolBuilder::new();
@@ -198,41 +220,62 @@ fn progress(len: usize, quiet: bool) -> ProgressBar {
     ProgressBar::with_draw_target(Some(len as u64), ProgressDrawTarget::stderr()).with_style(style)
 }
 
-/// A CSV row: `grasp,force_closure,epsilon,vertices,sigma,error`, empty where there is
-/// nothing to say.
+/// The wrench of a row's `hardest_*` columns: the hardest external wrench to resist of a
+/// force-closure grasp, or one that a grasp that is not force-closure cannot resist.
+fn hardest(e: &Evaluation) -> Option<Vec6> {
+    match e.quality {
+        Some(q) => Some(q.hardest_external_wrench),
+        None => e.unresisted,
+    }
+}
+
+/// A CSV row ([`HEADER`]), empty where there is nothing to say.
 fn csv_row(path: &Path, r: &Result<Evaluation, String>) -> String {
     let grasp = csv_field(&path.display().to_string());
     match r {
         Ok(e) => {
             let opt = |x: Option<f64>| x.map(|x| Num(x).to_string()).unwrap_or_default();
+            let hardest = match hardest(e) {
+                Some(w) => w.map(|x| Num(x).to_string()).join(","),
+                None => ",,,,,".to_owned(),
+            };
             format!(
-                "{grasp},{},{},{},{},\n",
+                "{grasp},{},{},{},{},,{hardest}\n",
                 e.force_closure,
                 Num(e.epsilon()),
                 e.vertices.map(|v| v.to_string()).unwrap_or_default(),
                 opt(e.sigma)
             )
         }
-        Err(m) => format!("{grasp},,,,,{}\n", csv_field(m)),
+        Err(m) => format!("{grasp},,,,,{},,,,,,\n", csv_field(m)),
     }
 }
 
-/// A JSON line with the CSV's keys in the CSV's order, `null` where the CSV is empty.
+/// A JSON line with the CSV's keys in the CSV's order, the six `hardest_*` as one array
+/// `hardest`, `null` where the CSV is empty.
 fn json_row(path: &Path, r: &Result<Evaluation, String>) -> String {
     let grasp = json!(path.display().to_string());
-    let (force_closure, epsilon, vertices, sigma, error) = match r {
+    let (force_closure, epsilon, vertices, sigma, error, hardest) = match r {
         Ok(e) => (
             json!(e.force_closure),
             json!(e.epsilon()),
             json!(e.vertices),
             json!(e.sigma),
             Value::Null,
+            json!(hardest(e)),
         ),
-        Err(m) => (Value::Null, Value::Null, Value::Null, Value::Null, json!(m)),
+        Err(m) => (
+            Value::Null,
+            Value::Null,
+            Value::Null,
+            Value::Null,
+            json!(m),
+            Value::Null,
+        ),
     };
     format!(
         "{{\"grasp\":{grasp},\"force_closure\":{force_closure},\"epsilon\":{epsilon},\
-         \"vertices\":{vertices},\"sigma\":{sigma},\"error\":{error}}}\n"
+         \"vertices\":{vertices},\"sigma\":{sigma},\"error\":{error},\"hardest\":{hardest}}}\n"
     )
 }
 

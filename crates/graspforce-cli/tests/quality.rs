@@ -1,7 +1,9 @@
 //! `graspforce quality` through the real binary: one row per grasp file in input order,
 //! each good row what `info --json` and `solve` say of that file, each bad file reported in
 //! its own row, exit 1 at the end with every good row written, and the same output on one
-//! worker as on every core.
+//! worker as on every core. The hardest wrench of a row is of unit length in epsilon's
+//! norm, and `solve` needs sigma = 1 for epsilon times it and at most 1 for epsilon times
+//! any other direction of that norm.
 
 mod common;
 
@@ -118,6 +120,59 @@ fn solve_sigma(path: &str, w: &str) -> f64 {
     row[k].parse().unwrap()
 }
 
+/// sigma by `solve` for each of `wrenches`, in order (`name` names the scratch file).
+fn solve_sigmas(path: &str, name: &str, wrenches: &[[f64; 6]]) -> Vec<f64> {
+    let csv = scratch(name);
+    let mut body = String::from("t,fx,fy,fz,tx,ty,tz\n");
+    for (t, w) in wrenches.iter().enumerate() {
+        let w: Vec<String> = w.iter().map(|x| format!("{x:?}")).collect();
+        body.push_str(&format!("{t},{}\n", w.join(",")));
+    }
+    std::fs::write(&csv, body).unwrap();
+    let out = run(&["solve", path, "--wrenches", csv.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    let mut lines = stdout.lines();
+    let header = fields(lines.next().unwrap());
+    let k = header.iter().position(|h| h == "sigma").unwrap();
+    let sigmas: Vec<f64> = lines.map(|l| fields(l)[k].parse().unwrap()).collect();
+    assert_eq!(sigmas.len(), wrenches.len());
+    sigmas
+}
+
+/// The length of `w` in epsilon's norm, `sqrt(|f|² + |τ / ρ|²)`.
+fn scaled_norm(w: &[f64; 6], rho: f64) -> f64 {
+    let s: f64 = (0..6)
+        .map(|i| if i < 3 { w[i] } else { w[i] / rho })
+        .map(|x| x * x)
+        .sum();
+    s.sqrt()
+}
+
+/// The six numbers of a JSON array.
+fn six(v: &Value) -> [f64; 6] {
+    let a = v.as_array().unwrap_or_else(|| panic!("an array: {v}"));
+    assert_eq!(a.len(), 6, "{v}");
+    std::array::from_fn(|i| a[i].as_f64().unwrap())
+}
+
+/// The six `hardest_*` fields of a CSV row.
+fn hardest_fields(f: &[String]) -> [f64; 6] {
+    std::array::from_fn(|i| {
+        (f[6 + i].parse()).unwrap_or_else(|e| panic!("hardest field {i} `{}`: {e}", f[6 + i]))
+    })
+}
+
+/// `|a - b|` relative to `|b|`, both of six components.
+fn distance(a: &[f64; 6], b: &[f64; 6]) -> f64 {
+    let d: f64 = (0..6).map(|i| (a[i] - b[i]).powi(2)).sum();
+    let n: f64 = b.iter().map(|x| x * x).sum();
+    (d / n).sqrt()
+}
+
+const HEADER: &str = "grasp,force_closure,epsilon,vertices,sigma,error,\
+                      hardest_fx,hardest_fy,hardest_fz,hardest_tx,hardest_ty,hardest_tz";
+
 const WRENCH: &str = "0,0,-2.94,0.5,-0.25,0";
 
 fn quality(extra: &[&str], files: &[(String, &str)]) -> std::process::Output {
@@ -144,31 +199,51 @@ fn every_bad_file_has_its_row_and_every_good_row_is_written_in_order() {
     assert!(!err.contains("panicked"), "{err}");
     let stdout = text(&out.stdout);
     let lines: Vec<&str> = stdout.lines().collect();
-    assert_eq!(lines[0], "grasp,force_closure,epsilon,vertices,sigma,error");
+    // The interface's columns, then the hardest wrench's.
+    assert_eq!(lines[0], HEADER);
+    assert!(lines[0].starts_with("grasp,force_closure,epsilon,vertices,sigma,"));
     // One line per row: multi-line messages are joined.
     assert_eq!(lines.len(), files.len() + 1, "{stdout}");
     for ((path, kind), line) in files.iter().zip(&lines[1..]) {
         let f = fields(line);
-        assert_eq!(f.len(), 6, "{line}");
+        assert_eq!(f.len(), 12, "{line}");
         assert_eq!(&f[0], path, "rows in input order");
         match *kind {
             "good" => {
                 let i = info(path);
                 assert_eq!(f[1], "true", "{line}");
-                assert_eq!(f[2].parse::<f64>().unwrap(), i["epsilon"].as_f64().unwrap());
+                let epsilon: f64 = f[2].parse().unwrap();
+                let want = i["epsilon"].as_f64().unwrap();
+                assert!((epsilon - want).abs() <= 1e-12 * want, "{epsilon} {want}");
                 assert_eq!(f[3], i["vertices"].to_string(), "{line}");
                 let sigma: f64 = f[4].parse().unwrap();
                 let want = solve_sigma(path, WRENCH);
                 assert!((sigma - want).abs() <= 1e-12 * want.abs(), "{sigma} {want}");
                 assert_eq!(f[5], "", "{line}");
+                let hardest = hardest_fields(&f);
+                let want = six(&i["hardest_external_wrench"]);
+                assert!(distance(&hardest, &want) <= 1e-12, "{hardest:?} {want:?}");
             }
-            "open" => assert_eq!(&f[1..], ["false", "0", "", "", ""], "{line}"),
+            "open" => {
+                assert_eq!(&f[1..6], ["false", "0", "", "", ""], "{line}");
+                // The wrench `info --json` says the grasp cannot resist, of unit length.
+                let out = run(&["info", path, "--json"]);
+                assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
+                let i: Value = serde_json::from_slice(&out.stdout).unwrap();
+                let want = six(&i["unresisted_wrench"]);
+                let hardest = hardest_fields(&f);
+                assert!(distance(&hardest, &want) <= 1e-12, "{hardest:?} {want:?}");
+                let len = hardest.iter().map(|x| x * x).sum::<f64>().sqrt();
+                assert!((len - 1.0).abs() <= 1e-12, "{line}");
+            }
             "missing" => {
                 assert_eq!(&f[1..5], ["", "", "", ""], "{line}");
                 assert!(f[5].contains("cannot read the grasp file"), "{line}");
+                assert_eq!(&f[6..], ["", "", "", "", "", ""], "{line}");
             }
             "malformed" => {
                 assert_eq!(&f[1..5], ["", "", "", ""], "{line}");
+                assert_eq!(&f[6..], ["", "", "", "", "", ""], "{line}");
                 assert!(f[5].contains("broken, \"quoted\".toml"), "{line}");
                 assert!(f[5].contains("line 2"), "the parser's position: {line}");
                 assert!(
@@ -196,6 +271,7 @@ fn json_lines_have_the_csv_keys_in_its_order_with_null_where_it_is_empty() {
         "vertices",
         "sigma",
         "error",
+        "hardest",
     ];
     let rows: Vec<&str> = json.lines().collect();
     assert_eq!(rows.len(), files.len(), "{json}");
@@ -213,7 +289,13 @@ fn json_lines_have_the_csv_keys_in_its_order_with_null_where_it_is_empty() {
         let f = fields(line);
         assert_eq!(v["grasp"], path.as_str());
         assert!(v["sigma"].is_null(), "no --wrench: {row}");
-        for (k, field) in keys.iter().zip(&f).skip(1) {
+        assert_eq!(f.len(), 12, "{line}");
+        // `hardest` is the six `hardest_*` columns.
+        match &v["hardest"] {
+            Value::Null => assert_eq!(&f[6..], ["", "", "", "", "", ""], "{row} / {line}"),
+            h => assert_eq!(six(h), hardest_fields(&f), "{row} / {line}"),
+        }
+        for (k, field) in keys[..6].iter().zip(&f).skip(1) {
             match &v[*k] {
                 Value::Null => assert_eq!(field, "", "{k}: {row} / {line}"),
                 Value::Bool(b) => assert_eq!(field, &b.to_string(), "{row}"),
@@ -225,10 +307,89 @@ fn json_lines_have_the_csv_keys_in_its_order_with_null_where_it_is_empty() {
             }
         }
         match *kind {
-            "good" => assert!(v["force_closure"] == true && v["error"].is_null()),
-            "open" => assert!(v["force_closure"] == false && v["vertices"].is_null()),
-            _ => assert!(v["force_closure"].is_null() && v["error"].is_string()),
+            "good" => assert!(
+                v["force_closure"] == true && v["error"].is_null() && v["hardest"].is_array()
+            ),
+            "open" => assert!(
+                v["force_closure"] == false && v["vertices"].is_null() && v["hardest"].is_array()
+            ),
+            _ => assert!(
+                v["force_closure"].is_null() && v["error"].is_string() && v["hardest"].is_null()
+            ),
         }
+    }
+}
+
+/// Directions spread over the six dimensions (a fixed sequence of a xorshift generator).
+fn directions(count: usize) -> Vec<[f64; 6]> {
+    let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+    let mut next = || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    (0..count)
+        .map(|_| std::array::from_fn(|_| next()))
+        .collect()
+}
+
+/// The hardest wrench of each force-closure row: unit in epsilon's norm (with `ρ` from
+/// `info --json`, and 1 for the prism, whose contacts are 1 from its origin); `solve`
+/// needs sigma = 1 for epsilon times it (the facet nearest the origin is epsilon away along
+/// it) and at most 1 for epsilon times each of 300 other directions of that norm (no facet
+/// is nearer), and more than 1 beyond epsilon along it.
+#[test]
+fn the_hardest_wrench_is_unit_and_the_nearest_facet_lies_epsilon_along_it() {
+    let prism = scratch("prism_hardest.toml");
+    std::fs::write(&prism, PRISM).unwrap();
+    let files = [
+        prism.display().to_string(),
+        example("teapot_a.toml").display().to_string(),
+        example("pinch_soft.toml").display().to_string(),
+    ];
+    let mut args = vec!["quality"];
+    args.extend(files.iter().map(String::as_str));
+    let out = run(&args);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    let rows: Vec<Vec<String>> = stdout.lines().skip(1).map(fields).collect();
+    assert_eq!(rows.len(), files.len());
+    for (n, (path, f)) in files.iter().zip(&rows).enumerate() {
+        assert_eq!(f[1], "true", "{path}");
+        let epsilon: f64 = f[2].parse().unwrap();
+        let hardest = hardest_fields(f);
+        let rho = info(path)["epsilon_torque_scale"].as_f64().unwrap();
+        if n == 0 {
+            assert_eq!(rho, 1.0, "the prism's contacts are 1 from its origin");
+        }
+        let len = scaled_norm(&hardest, rho);
+        assert!((len - 1.0).abs() <= 1e-12, "{path}: |hardest| = {len}");
+        let mut wrenches = vec![
+            hardest.map(|x| x * epsilon),
+            hardest.map(|x| x * epsilon * 1.01),
+        ];
+        for d in directions(300) {
+            let d = [d[0], d[1], d[2], d[3] * rho, d[4] * rho, d[5] * rho];
+            let s = epsilon / scaled_norm(&d, rho);
+            wrenches.push(d.map(|x| x * s));
+        }
+        let sigma = solve_sigmas(path, &format!("directions_{n}.csv"), &wrenches);
+        assert!(
+            (sigma[0] - 1.0).abs() <= 1e-9,
+            "{path}: sigma {} for epsilon times the hardest wrench",
+            sigma[0]
+        );
+        assert!(
+            (sigma[1] - 1.01).abs() <= 1e-9,
+            "{path}: sigma {} for 1.01 epsilon along it",
+            sigma[1]
+        );
+        let worst = sigma[2..].iter().copied().fold(0.0, f64::max);
+        assert!(
+            worst <= 1.0 + 1e-9,
+            "{path}: a direction of norm epsilon needs sigma {worst}"
+        );
     }
 }
 
