@@ -50,9 +50,10 @@ enum Command {
     /// Time every online method per instant (the paper's Table I), the cold start and the
     /// offline phase.
     Bench(bench::Args),
-    /// Score many grasps: force closure, the Ferrari-Canny epsilon, the vertex count and, with
-    /// `--wrench`, sigma for that load; one row per grasp file in input order (CSV:
-    /// `grasp,force_closure,epsilon,vertices,sigma,error`), on every core.
+    /// Score many grasps: force closure, the Ferrari-Canny epsilon, the vertex count, the
+    /// wrench hardest to resist and, with `--wrench`, sigma for that load; one row per grasp
+    /// file in input order (CSV: `grasp,force_closure,epsilon,vertices,sigma,error`, then
+    /// `hardest_fx..hardest_tz`), on every core.
     Quality(quality::Args),
 }
 
