@@ -164,9 +164,7 @@ fn hull<T>(
         }
         Start::Recession(d) => return Err(unbounded(d)),
     };
-    let mut wrap = Wrap::new(&internal, *tol, *limits);
-    wrap.careful = mode.careful;
-    wrap.lean = mode.lean;
+    let mut wrap = Wrap::new(&internal, *tol, *limits, mode);
     let entry = Factored::direct(first, &internal, tol.pivot)
         .ok_or_else(|| BuildError::Numerical("the first vertex is singular".into()))?;
     wrap.first_facet(entry).map_err(fix)?;
@@ -245,7 +243,7 @@ struct Wrap<'a> {
 }
 
 impl<'a> Wrap<'a> {
-    fn new(w: &'a [Vec6], tol: Tolerances, limits: Limits) -> Self {
+    fn new(w: &'a [Vec6], tol: Tolerances, limits: Limits, mode: Mode) -> Self {
         // Capacity for a typical polytope (fewer than K² vertices) so that the arrays rarely
         // grow; reserving touches no memory.
         let guess = (w.len() * w.len()).clamp(64, limits.max_vertices.max(64));
@@ -264,18 +262,22 @@ impl<'a> Wrap<'a> {
             facet_map: FxHashMap::with_capacity_and_hasher(guess, Default::default()),
             collisions: FxHashMap::default(),
             ridge_map: FxHashMap::with_capacity_and_hasher(guess / 2, Default::default()),
-            face_map: FxHashMap::with_capacity_and_hasher(guess / 2, Default::default()),
+            // A lean wrap links no faces and records no edges.
+            face_map: FxHashMap::with_capacity_and_hasher(
+                if mode.lean { 0 } else { guess / 2 },
+                Default::default(),
+            ),
             entry_bases: FxHashMap::default(),
             cells: Vec::with_capacity(2 * guess),
             facet_bases: Vec::with_capacity(guess),
-            edges: Vec::with_capacity(4 * guess),
+            edges: Vec::with_capacity(if mode.lean { 0 } else { 4 * guess }),
             stamp: vec![0; w.len()],
             slack: vec![0.0; w.len()],
             rate: vec![0.0; w.len()],
             ones: vec![1.0; w.len()],
             reach: 0.0,
-            careful: false,
-            lean: false,
+            careful: mode.careful,
+            lean: mode.lean,
             ambiguous: false,
             scratch: Vec::new(),
             next: Factored {
@@ -303,14 +305,15 @@ impl<'a> Wrap<'a> {
             ));
         }
         self.next = entry;
-        self.facet_found(u)
+        self.facet_found(u, false)
     }
 
     /// The vertex `u` whose incidence set is in `self.scratch`: found, or added with the
     /// basis that reached it (`self.next`).
-    fn facet_found(&mut self, u: Vec6) -> Result<u32, BuildError> {
+    /// `fresh` when the set is known not to be found yet.
+    fn facet_found(&mut self, u: Vec6, fresh: bool) -> Result<u32, BuildError> {
         let key = facet_key(&self.scratch);
-        if let Some(id) = self.known(key) {
+        if !fresh && let Some(id) = self.known(key) {
             return Ok(id);
         }
         if self.vertices.len() >= self.limits.max_vertices {
@@ -594,7 +597,11 @@ impl<'a> Wrap<'a> {
                 BuildError::Numerical("a ratio test found no entering wrench".into()).into(),
             );
         };
-        if let Some(g) = self.known(facet_key(&self.scratch)) {
+        // The pivoted set was looked up above; another set may be a vertex found already.
+        let fresh = |scratch: &[u32]| scratch == pivoted;
+        if !fresh(&self.scratch)
+            && let Some(g) = self.known(facet_key(&self.scratch))
+        {
             return Ok((g, k as u32));
         }
         let b = &self.cells[basis as usize].basis;
@@ -634,7 +641,8 @@ impl<'a> Wrap<'a> {
                 self.incidence_at(&u);
             }
         }
-        Ok((self.facet_found(u)?, k as u32))
+        let fresh = fresh(&self.scratch);
+        Ok((self.facet_found(u, fresh)?, k as u32))
     }
 
     /// Whether `self.scratch` holds every member of `self.next`.
