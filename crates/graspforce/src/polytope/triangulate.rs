@@ -120,21 +120,22 @@ impl FacetTriangulation {
                 }
                 match entering {
                     None => {
+                        // The other incident wrenches on the face, ascending as `points`
+                        // are, with the five members on it put in their places.
                         self.ridge.clear();
-                        self.ridge.extend(
-                            members
-                                .iter()
-                                .enumerate()
-                                .filter(|&(i, _)| i != slot)
-                                .map(|(_, &m)| m),
-                        );
                         self.ridge.extend(
                             self.others
                                 .iter()
                                 .filter(|(_, a, tol)| a[slot].abs() <= *tol)
                                 .map(|(k, _, _)| *k),
                         );
-                        self.ridge.sort_unstable();
+                        for (i, &m) in members.iter().enumerate() {
+                            if i != slot {
+                                let at = self.ridge.partition_point(|&x| x < m);
+                                self.ridge.insert(at, m);
+                            }
+                        }
+                        debug_assert!(self.ridge.windows(2).all(|p| p[0] < p[1]));
                         self.boundary.push(BoundaryFace {
                             basis: next as u32,
                             slot: slot as u8,
