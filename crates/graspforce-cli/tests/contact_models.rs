@@ -21,10 +21,14 @@ fn s(p: &Path) -> &str {
     p.to_str().unwrap()
 }
 
-/// Writes `text` to the scratch file `name`.
+/// Writes `text` to the scratch file `name`, whole: tests running at once write the same
+/// files, so each writes a copy of its own and renames it into place, and a reader never
+/// sees a file half written.
 fn file(name: &str, text: &str) -> PathBuf {
     let path = scratch(name);
-    std::fs::write(&path, text).unwrap();
+    let own = scratch(&format!("{name}.{:?}.part", std::thread::current().id()));
+    std::fs::write(&own, text).unwrap();
+    std::fs::rename(&own, &path).unwrap();
     path
 }
 
