@@ -33,11 +33,11 @@ mod common;
 use common::models::{MixedOptions, Model, model_wrenches, random_mixed_grasp};
 use common::subset_hull::subset_hull;
 use common::{W6, grasp_length, lp_closure_cost, lp_options, lp_sigma, oracle_scale};
-use common::{random_wrenches, rel};
-use graspforce::{ContactSpec, Error, Facets, ForceTable, Grasp, GraspSpec, Quality, Solution};
+use common::{random_candidate, random_wrenches, rel};
+use graspforce::{Error, Facets, ForceTable, Grasp, GraspSpec, Quality, Solution};
 use graspforce::{Solver, Vec6};
 use microlp::{ComparisonOp, OptimizationDirection, Problem};
-use nalgebra::{DMatrix, DVector, Vector3};
+use nalgebra::{DMatrix, DVector};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use std::collections::{BTreeSet, HashSet};
@@ -52,43 +52,6 @@ const SHARDS: [u64; 2] = [15_001, 15_002];
 const SUBSET_K: usize = 24;
 
 /// A unit vector, uniformly distributed (by rejection).
-fn unit(rng: &mut StdRng) -> Vector3<f64> {
-    loop {
-        let v = Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0));
-        let n = v.norm();
-        if n > 0.1 && n <= 1.0 {
-            return v / n;
-        }
-    }
-}
-
-/// `m` point contacts with `sides`-sided cones on a sphere-like object of a random size
-/// between 1e-2 and 1e2, inward normals tilted by up to ~30 degrees (not necessarily
-/// force-closure).
-fn point_grasp(rng: &mut StdRng, m: usize, sides: usize) -> GraspSpec {
-    let size = 10f64.powf(rng.random_range(-2.0..2.0));
-    let contacts = (0..m)
-        .map(|_| {
-            let d = unit(rng);
-            let radius = size * rng.random_range(0.5..1.5);
-            let normal = (-d + unit(rng) * 0.5).normalize();
-            ContactSpec {
-                position: (d * radius).into(),
-                normal: normal.into(),
-                friction: rng.random_range(0.2..1.0),
-                max_force: rng.random_range(1.0..20.0),
-                tangent: None,
-                ..Default::default()
-            }
-        })
-        .collect();
-    GraspSpec {
-        friction_sides: sides,
-        contacts,
-        ..Default::default()
-    }
-}
-
 /// The `i`-th grasp of a shard: `K <= 64`, or `K <= 128` one time in 25; point contacts
 /// four times in five, the models mixed otherwise.
 fn draw(rng: &mut StdRng, i: usize) -> GraspSpec {
@@ -106,7 +69,7 @@ fn draw(rng: &mut StdRng, i: usize) -> GraspSpec {
     }
     let m = rng.random_range(3..=10);
     let sides = rng.random_range(3..=(max_k / m).min(16));
-    point_grasp(rng, m, sides)
+    random_candidate(rng, m, sides)
 }
 
 /// The LPs' verdict on force closure: `Some(true)` with a margin (closure cost below 1e6),

@@ -258,35 +258,42 @@ pub fn qhull_hull(spec: &GraspSpec, wrenches: &[W6]) -> QhullHull {
     QhullHull { facets, adjacency }
 }
 
-/// A force-closure grasp drawn at random: `m` contacts on a sphere-like object of a random
-/// scale between 1e-2 and 1e2, inward normals tilted by up to ~30 degrees.
+/// A force-closure grasp drawn at random ([`random_candidate`] until an LP finds one
+/// force-closure).
 pub fn random_grasp(rng: &mut StdRng, m: usize, sides: usize) -> GraspSpec {
     loop {
-        let scale = 10f64.powf(rng.random_range(-2.0..2.0));
-        let contacts = (0..m)
-            .map(|_| {
-                let d = random_unit(rng);
-                let radius = scale * rng.random_range(0.5..1.5);
-                let tilt = random_unit(rng) * 0.5;
-                let normal = (-d + tilt).normalize();
-                ContactSpec {
-                    position: (d * radius).into(),
-                    normal: normal.into(),
-                    friction: rng.random_range(0.2..1.0),
-                    max_force: rng.random_range(1.0..20.0),
-                    tangent: None,
-                    ..Default::default()
-                }
-            })
-            .collect();
-        let spec = GraspSpec {
-            friction_sides: sides,
-            contacts,
-            ..Default::default()
-        };
+        let spec = random_candidate(rng, m, sides);
         if lp_force_closure(&spec, &independent_wrenches(&spec)) == Some(true) {
             return spec;
         }
+    }
+}
+
+/// A grasp drawn at random, force-closure or not: `m` point contacts with `sides`-sided
+/// cones on a sphere-like object of a random scale between 1e-2 and 1e2, inward normals
+/// tilted by up to ~30 degrees.
+pub fn random_candidate(rng: &mut StdRng, m: usize, sides: usize) -> GraspSpec {
+    let scale = 10f64.powf(rng.random_range(-2.0..2.0));
+    let contacts = (0..m)
+        .map(|_| {
+            let d = random_unit(rng);
+            let radius = scale * rng.random_range(0.5..1.5);
+            let tilt = random_unit(rng) * 0.5;
+            let normal = (-d + tilt).normalize();
+            ContactSpec {
+                position: (d * radius).into(),
+                normal: normal.into(),
+                friction: rng.random_range(0.2..1.0),
+                max_force: rng.random_range(1.0..20.0),
+                tangent: None,
+                ..Default::default()
+            }
+        })
+        .collect();
+    GraspSpec {
+        friction_sides: sides,
+        contacts,
+        ..Default::default()
     }
 }
 
