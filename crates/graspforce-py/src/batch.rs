@@ -86,15 +86,16 @@ fn evaluate_on(
     }
 }
 
-/// The rows as the dict of columns `evaluate` returns.
-fn columns<'py>(py: Python<'py>, rows: &[Row]) -> PyResult<Bound<'py, PyDict>> {
+/// The rows as the dict of columns `evaluate` returns; `scales` holds each grasp's torque
+/// scale (NaN where no grasp could be made).
+fn columns<'py>(py: Python<'py>, rows: &[Row], scales: &[f64]) -> PyResult<Bound<'py, PyDict>> {
     let g = rows.len();
     let mut force_closure = Vec::with_capacity(g);
     let mut epsilon = Vec::with_capacity(g);
     let mut vertices = Vec::with_capacity(g);
     let mut sigma = Vec::with_capacity(g);
     let mut hardest = Vec::with_capacity(g * 6);
-    let mut torque_scale = Vec::with_capacity(g);
+    let torque_scale = scales.to_vec();
     let errors = PyList::empty(py);
     for row in rows {
         let (e, message) = match row {
@@ -111,7 +112,6 @@ fn columns<'py>(py: Python<'py>, rows: &[Row]) -> PyResult<Bound<'py, PyDict>> {
             .or(e.and_then(|e| e.unresisted))
             .unwrap_or([f64::NAN; 6]);
         hardest.extend(w);
-        torque_scale.push(quality.map_or(f64::NAN, |q| q.torque_scale));
         errors.append(message)?;
     }
     let d = PyDict::new(py);
@@ -150,7 +150,8 @@ fn columns<'py>(py: Python<'py>, rows: &[Row]) -> PyResult<Bound<'py, PyDict>> {
 ///   hardest (G, 6) float64: the external wrench hardest to resist (of unit scaled norm);
 ///       when not force-closure, one that cannot be resisted, if found; else NaN;
 ///   torque_scale (G,) float64: rho, the length that divides moments in epsilon's norm
-///       (the farthest contact's distance from the origin); NaN when not force-closure;
+///       (the farthest contact's distance from the origin), for every grasp (NaN only
+///       for a grasp of `evaluate_arrays` whose contacts could not be made);
 ///   error: a list of G entries, None, or the message of a grasp the library refused
 ///       (degenerate, over the memory budget), whose other columns are 0, False or NaN.
 ///
@@ -196,7 +197,8 @@ pub fn evaluate<'py>(
     let rows: Vec<Row> = (answers.into_iter().zip(list.iter().zip(&origins)))
         .map(|(a, (g, origin))| a.map_err(|e| error::refusal(origin.as_deref(), g, &e)))
         .collect();
-    columns(py, &rows)
+    let scales: Vec<f64> = list.iter().map(graspforce::Grasp::torque_scale).collect();
+    columns(py, &rows, &scales)
 }
 
 /// `obj` as the contacts' vectors of G grasps, shape (G, m, 3), m >= 1.
@@ -355,7 +357,7 @@ pub fn evaluate_arrays<'py>(
         mu.as_slice()?,
         f_max.as_slice()?,
     );
-    let rows = py.detach(|| {
+    let (rows, scales) = py.detach(|| {
         let built: Vec<Result<graspforce::Grasp, String>> =
             (0..g).map(|i| grasp_of_rows(i, m, slices, sides)).collect();
         let valid: Vec<graspforce::Grasp> = built
@@ -366,7 +368,7 @@ pub fn evaluate_arrays<'py>(
         let mut answers = evaluate_on(pool.as_ref(), &valid, wrench.as_ref(), &options)
             .into_iter()
             .zip(&valid);
-        built
+        let rows = built
             .iter()
             .map(|b| match b {
                 Ok(_) => {
@@ -375,7 +377,12 @@ pub fn evaluate_arrays<'py>(
                 }
                 Err(message) => Err(message.clone()),
             })
-            .collect::<Vec<Row>>()
+            .collect::<Vec<Row>>();
+        let scales: Vec<f64> = built
+            .iter()
+            .map(|b| b.as_ref().map_or(f64::NAN, graspforce::Grasp::torque_scale))
+            .collect();
+        (rows, scales)
     });
-    columns(py, &rows)
+    columns(py, &rows, &scales)
 }

@@ -163,7 +163,8 @@ def test_not_force_closure_rows(batch):
         if out["force_closure"][i]:
             continue
         assert out["epsilon"][i] == 0.0 and out["vertices"][i] == 0, i
-        assert np.isnan(out["sigma"][i]) and np.isnan(out["torque_scale"][i]), i
+        assert np.isnan(out["sigma"][i]), i
+        assert abs(out["torque_scale"][i] - model.rho) <= 1e-14 * model.rho, i
         h = out["hardest"][i]
         if np.isnan(h).all():
             continue

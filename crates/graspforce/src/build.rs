@@ -186,7 +186,7 @@ pub(crate) fn facets(grasp: &Grasp, options: &BuildOptions) -> Result<Facets> {
     };
     Ok(Facets {
         vertices,
-        torque_scale: crate::quality::torque_scale(grasp),
+        torque_scale: grasp.torque_scale(),
         offline: start.elapsed(),
     })
 }

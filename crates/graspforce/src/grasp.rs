@@ -225,6 +225,18 @@ impl Grasp {
         }
     }
 
+    /// `ρ`, the largest distance of a contact from the object origin (1 when every contact
+    /// sits there): the length that divides moments in the Ferrari–Canny norm of
+    /// [`Quality`](crate::Quality).
+    pub fn torque_scale(&self) -> f64 {
+        let rho = self
+            .contacts
+            .iter()
+            .map(|c| (c.position.iter().map(|x| x * x).sum::<f64>()).sqrt())
+            .fold(0.0f64, f64::max);
+        if rho > 0.0 { rho } else { 1.0 }
+    }
+
     /// The same grasp with `friction_sides` cone sides at every contact (each contact's own
     /// number dropped).
     pub fn with_sides(&self, friction_sides: usize) -> Grasp {

@@ -9,7 +9,6 @@
 //! `|(f, τ)| = sqrt(|f|² + |τ / ρ|²)` with `ρ` the largest distance of a contact from the
 //! object origin, stated with the result.
 
-use crate::grasp::Grasp;
 use crate::linalg::Vec6;
 use crate::table::ForceTable;
 
@@ -30,7 +29,7 @@ pub struct Quality {
 impl Quality {
     /// The quality of a table's grasp.
     pub fn of(table: &ForceTable) -> Quality {
-        Quality::of_vertices(table.vertices(), torque_scale(table.grasp()))
+        Quality::of_vertices(table.vertices(), table.grasp().torque_scale())
     }
 
     /// The quality of the hull whose facets are the polar vertices `u_l` (user units),
@@ -57,14 +56,4 @@ impl Quality {
             nearest_vertex: l,
         }
     }
-}
-
-/// `ρ`, the largest distance of a contact from the object origin (1 if all sit there).
-pub(crate) fn torque_scale(grasp: &Grasp) -> f64 {
-    let rho = grasp
-        .contacts
-        .iter()
-        .map(|c| (c.position.iter().map(|x| x * x).sum::<f64>()).sqrt())
-        .fold(0.0f64, f64::max);
-    if rho > 0.0 { rho } else { 1.0 }
 }
