@@ -10,7 +10,8 @@ one thread, the best of three rounds of 20 calls of:
 - `scipy.spatial.ConvexHull(W, qhull_options="Qt")` on the same primitive wrenches `W`
   (qhull's hull alone: no epsilon, no merged facets).
 It prints, per K, the median time per grasp of each and the median over grasps of
-qhull's time over ours, with the machine.
+qhull's time over ours, with the machine; then the time of scipy's call on the smallest
+hull of R^6 (seven points, a simplex), its cost before any real work.
 
     python crates/graspforce-py/bench_hull.py
 
@@ -111,6 +112,9 @@ def main() -> None:
         print(f"| {m * sides} | {m} x {sides} | {statistics.median(vertices):.0f} | {us(quality)} "
               f"| {us(full)} | {us(qhull)} | {statistics.median(over_q):.1f}x "
               f"| {statistics.median(over_f):.1f}x |")
+    simplex = np.vstack([np.eye(6), -np.ones((1, 6))])
+    t = per_call(lambda: ConvexHull(simplex, qhull_options="Qt"), 2000)
+    print(f"\nqhull on a 7-point simplex of R^6: {t * 1e6:.1f} µs per call")
 
 
 if __name__ == "__main__":

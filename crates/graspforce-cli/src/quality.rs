@@ -220,22 +220,13 @@ fn progress(len: usize, quiet: bool) -> ProgressBar {
     ProgressBar::with_draw_target(Some(len as u64), ProgressDrawTarget::stderr()).with_style(style)
 }
 
-/// The wrench of a row's `hardest_*` columns: the hardest external wrench to resist of a
-/// force-closure grasp, or one that a grasp that is not force-closure cannot resist.
-fn hardest(e: &Evaluation) -> Option<Vec6> {
-    match e.quality {
-        Some(q) => Some(q.hardest_external_wrench),
-        None => e.unresisted,
-    }
-}
-
 /// A CSV row ([`HEADER`]), empty where there is nothing to say.
 fn csv_row(path: &Path, r: &Result<Evaluation, String>) -> String {
     let grasp = csv_field(&path.display().to_string());
     match r {
         Ok(e) => {
             let opt = |x: Option<f64>| x.map(|x| Num(x).to_string()).unwrap_or_default();
-            let hardest = match hardest(e) {
+            let hardest = match e.weakest_wrench() {
                 Some(w) => w.map(|x| Num(x).to_string()).join(","),
                 None => ",,,,,".to_owned(),
             };
@@ -262,7 +253,7 @@ fn json_row(path: &Path, r: &Result<Evaluation, String>) -> String {
             json!(e.vertices),
             json!(e.sigma),
             Value::Null,
-            json!(hardest(e)),
+            json!(e.weakest_wrench()),
         ),
         Err(m) => (
             Value::Null,

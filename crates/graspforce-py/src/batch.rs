@@ -102,16 +102,14 @@ fn columns<'py>(py: Python<'py>, rows: &[Row], scales: &[f64]) -> PyResult<Bound
             Ok(e) => (Some(e), None),
             Err(m) => (None, Some(m.as_str())),
         };
-        let quality = e.and_then(|e| e.quality);
         force_closure.push(e.is_some_and(|e| e.force_closure));
         epsilon.push(e.map_or(0.0, Evaluation::epsilon));
         vertices.push(e.and_then(|e| e.vertices).map_or(0, |l| l as i64));
         sigma.push(e.and_then(|e| e.sigma).unwrap_or(f64::NAN));
-        let w = quality
-            .map(|q| q.hardest_external_wrench)
-            .or(e.and_then(|e| e.unresisted))
-            .unwrap_or([f64::NAN; 6]);
-        hardest.extend(w);
+        hardest.extend(
+            e.and_then(Evaluation::weakest_wrench)
+                .unwrap_or([f64::NAN; 6]),
+        );
         errors.append(message)?;
     }
     let d = PyDict::new(py);

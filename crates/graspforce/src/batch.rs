@@ -38,6 +38,17 @@ pub struct Evaluation {
 }
 
 impl Evaluation {
+    /// The external wrench a grasp is weakest against: for a force-closure grasp the
+    /// hardest to resist ([`Quality::hardest_external_wrench`], unit in epsilon's norm),
+    /// otherwise one it cannot resist at all ([`Evaluation::unresisted`], unit length),
+    /// when one was found.
+    pub fn weakest_wrench(&self) -> Option<Vec6> {
+        match self.quality {
+            Some(q) => Some(q.hardest_external_wrench),
+            None => self.unresisted,
+        }
+    }
+
     /// The Ferrari–Canny epsilon: the radius of the largest ball about the origin inside
     /// the wrench hull, so 0 for a grasp that is not force-closure.
     pub fn epsilon(&self) -> f64 {

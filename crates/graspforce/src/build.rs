@@ -74,49 +74,60 @@ impl ForceTable {
     ) -> Result<ForceTable> {
         let start = Instant::now();
         let hull = Hull::prepare(grasp, options)?;
-        let mut polytope = polytope::build_with_progress(
-            &hull.screened.wrenches,
-            &hull.weight,
-            &options.tolerances,
-            &hull.limits,
-            hull.screened.delicate,
-            progress,
-        )
-        .map_err(|e| hull.error(e, options))?;
-        let Hull {
-            wrenches, screened, ..
-        } = hull;
-        if !screened.snapped.is_empty() {
-            // The hull is that of the snapped wrenches; the whitened copies (for the force
-            // maps of eq. 11 and the checks) are of the primitive wrenches themselves.
-            let phi = *polytope.whitening();
-            polytope.internal = wrenches.wrench.iter().map(|w| mat_vec6(&phi, w)).collect();
-        }
-        let refuse = || screen::diagnose(grasp, &screened.features, &screened.snapped);
-        // A delicate grasp's table is checked before it is returned: consistent, and every
-        // vertex feasible to 1e-9, so that sigma is within 1e-9 of the optimum (eq. 14).
-        if screened.delicate {
-            let worst = polytope.worst_violation(&screened.wrenches);
-            if polytope.validate(&wrenches.wrench).is_err() || worst.is_nan() || worst > STRICT {
-                return Err(refuse());
-            }
-        }
-        let maps = force_maps(grasp.len(), &wrenches, &polytope).map_err(|e| match e {
-            Error::Numerical(_) => refuse(),
-            e => e,
-        })?;
-        let mut table = ForceTable::assemble(
-            grasp.clone(),
-            wrenches,
-            polytope,
-            maps,
-            Vec::new(),
-            Duration::ZERO,
-        );
-        table.seeds = seeds(&table);
-        table.offline = start.elapsed();
-        Ok(table)
+        table(hull, options, progress, start)
     }
+}
+
+/// The table of a prepared hull; `start` is when the build began.
+fn table(
+    hull: Hull<'_>,
+    options: &BuildOptions,
+    progress: &mut dyn FnMut(Progress),
+    start: Instant,
+) -> Result<ForceTable> {
+    let grasp = hull.grasp;
+    let mut polytope = polytope::build_with_progress(
+        &hull.screened.wrenches,
+        &hull.weight,
+        &options.tolerances,
+        &hull.limits,
+        hull.screened.delicate,
+        progress,
+    )
+    .map_err(|e| hull.error(e, options))?;
+    let Hull {
+        wrenches, screened, ..
+    } = hull;
+    if !screened.snapped.is_empty() {
+        // The hull is that of the snapped wrenches; the whitened copies (for the force
+        // maps of eq. 11 and the checks) are of the primitive wrenches themselves.
+        let phi = *polytope.whitening();
+        polytope.internal = wrenches.wrench.iter().map(|w| mat_vec6(&phi, w)).collect();
+    }
+    let refuse = || screen::diagnose(grasp, &screened.features, &screened.snapped);
+    // A delicate grasp's table is checked before it is returned: consistent, and every
+    // vertex feasible to 1e-9, so that sigma is within 1e-9 of the optimum (eq. 14).
+    if screened.delicate {
+        let worst = polytope.worst_violation(&screened.wrenches);
+        if polytope.validate(&wrenches.wrench).is_err() || worst.is_nan() || worst > STRICT {
+            return Err(refuse());
+        }
+    }
+    let maps = force_maps(grasp.len(), &wrenches, &polytope).map_err(|e| match e {
+        Error::Numerical(_) => refuse(),
+        e => e,
+    })?;
+    let mut table = ForceTable::assemble(
+        grasp.clone(),
+        wrenches,
+        polytope,
+        maps,
+        Vec::new(),
+        Duration::ZERO,
+    );
+    table.seeds = seeds(&table);
+    table.offline = start.elapsed();
+    Ok(table)
 }
 
 /// What the offline phase knows before the hull: the grasp's limits, its primitive
@@ -174,7 +185,9 @@ pub(crate) fn facets(grasp: &Grasp, options: &BuildOptions) -> Result<Facets> {
     let start = Instant::now();
     let hull = Hull::prepare(grasp, options)?;
     let vertices = if hull.screened.delicate {
-        ForceTable::build_with(grasp, options)?.vertices().to_vec()
+        table(hull, options, &mut |_| {}, start)?
+            .vertices()
+            .to_vec()
     } else {
         polytope::vertices(
             &hull.screened.wrenches,
