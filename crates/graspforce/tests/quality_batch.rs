@@ -5,13 +5,12 @@
 
 mod common;
 
-use common::subset_hull::subset_hull;
+use common::subset_hull::{facet_point, subset_hull};
 use common::{
     W6, independent_wrenches, lp_force_closure, lp_sigma, random_grasp, random_wrenches, rel,
 };
 use graspforce::batch::{evaluate, evaluate_with};
 use graspforce::{BuildOptions, ContactSpec, Error, ForceTable, Grasp, GraspSpec, Quality};
-use nalgebra::{DMatrix, DVector};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 
@@ -161,12 +160,9 @@ fn oracle_epsilon(spec: &GraspSpec) -> f64 {
     hull.facets
         .iter()
         .map(|set| {
-            let a = DMatrix::from_fn(set.len(), 6, |r, c| scaled[set[r] as usize][c]);
-            let u = a
-                .svd(true, true)
-                .solve(&DVector::from_element(set.len(), 1.0), 1e-12)
-                .unwrap();
-            1.0 / u.norm()
+            let rows: Vec<W6> = set.iter().map(|&k| scaled[k as usize]).collect();
+            let u = facet_point(&rows).expect("a facet of the subset search spans R⁶");
+            1.0 / u.iter().map(|x| x * x).sum::<f64>().sqrt()
         })
         .fold(f64::INFINITY, f64::min)
 }

@@ -31,13 +31,12 @@
 mod common;
 
 use common::models::{MixedOptions, Model, model_wrenches, random_mixed_grasp};
-use common::subset_hull::subset_hull;
+use common::subset_hull::{facet_point, subset_hull};
 use common::{W6, grasp_length, lp_closure_cost, lp_options, lp_sigma, oracle_scale};
 use common::{random_candidate, random_wrenches, rel};
 use graspforce::{Error, Facets, ForceTable, Grasp, GraspSpec, Quality, Solution};
 use graspforce::{Solver, Vec6};
 use microlp::{ComparisonOp, OptimizationDirection, Problem};
-use nalgebra::{DMatrix, DVector};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use std::collections::{BTreeSet, HashSet};
@@ -205,25 +204,6 @@ fn facet_sets(name: &str, prim: &[W6], vertices: &[Vec6], s: &W6) -> Vec<Vec<u32
         "{name}: two vertices have the same incident wrenches"
     );
     sets
-}
-
-/// The `u` with `w·u = 1` for every row `w` (least squares, by Householder QR of the rows
-/// after a column-pivoted QR found their rank): `None` unless the rows span R⁶, the
-/// smallest pivot of the pivoted QR at least 1e-9 of the largest.
-fn facet_point(rows: &[W6]) -> Option<W6> {
-    if rows.len() < 6 {
-        return None;
-    }
-    let a = DMatrix::from_fn(rows.len(), 6, |r, c| rows[r][c]);
-    let pivoted = a.clone().col_piv_qr().r();
-    let d: Vec<f64> = (0..6).map(|i| pivoted[(i, i)].abs()).collect();
-    if d[5] < 1e-9 * d[0] {
-        return None;
-    }
-    let qr = a.qr();
-    let rhs = qr.q().transpose() * DVector::from_element(rows.len(), 1.0);
-    let x = qr.r().solve_upper_triangular(&rhs)?;
-    Some(std::array::from_fn(|i| x[i]))
 }
 
 /// epsilon from the facets the 6-subset search finds: the least distance from the origin

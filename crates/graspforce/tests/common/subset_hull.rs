@@ -420,3 +420,22 @@ fn intersect(a: &[u32], b: &[u32]) -> Vec<u32> {
     }
     out
 }
+
+/// The `u` with `w·u = 1` for every row `w` (least squares, by Householder QR of the rows
+/// after a column-pivoted QR found their rank): `None` unless the rows span R⁶, the
+/// smallest pivot of the pivoted QR at least 1e-9 of the largest.
+pub fn facet_point(rows: &[W6]) -> Option<W6> {
+    if rows.len() < 6 {
+        return None;
+    }
+    let a = DMatrix::from_fn(rows.len(), 6, |r, c| rows[r][c]);
+    let pivoted = a.clone().col_piv_qr().r();
+    let d: Vec<f64> = (0..6).map(|i| pivoted[(i, i)].abs()).collect();
+    if d[5] < 1e-9 * d[0] {
+        return None;
+    }
+    let qr = a.qr();
+    let rhs = qr.q().transpose() * DVector::from_element(rows.len(), 1.0);
+    let x = qr.r().solve_upper_triangular(&rhs)?;
+    Some(std::array::from_fn(|i| x[i]))
+}
