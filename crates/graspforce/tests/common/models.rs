@@ -526,8 +526,11 @@ pub fn model_force_closure(spec: &GraspSpec) -> Option<bool> {
 }
 
 /// Whether the hand wrench `target` is a nonnegative combination of `wrenches` (the cone of
-/// the primitive wrenches, eq. 6–9), by microlp in the oracle's scaled units: `Some(false)`
-/// when the LP is infeasible, `None` when the LP solver fails otherwise.
+/// the primitive wrenches, eq. 6–9), by microlp in the oracle's scaled units: `Some(true)`
+/// when it is, with multipliers summing to less than 1e6 for the unit target (the bound
+/// [`model_force_closure`] uses), `Some(false)` when the LP is infeasible, and `None` when
+/// the LP solver fails otherwise or needs larger multipliers: a target within round-off of
+/// the cone's boundary, which the LP can call producible with multipliers near 1e17.
 pub fn lp_produces(spec: &GraspSpec, wrenches: &[W6], target: &W6) -> Option<bool> {
     use microlp::{ComparisonOp, OptimizationDirection, Problem};
     let s = super::oracle_scale(spec);
@@ -548,7 +551,10 @@ pub fn lp_produces(spec: &GraspSpec, wrenches: &[W6], target: &W6) -> Option<boo
         );
     }
     match lp.solve_with(super::lp_options()) {
-        Ok(_) => Some(true),
+        Ok(outcome) => match outcome.into_solution() {
+            Ok(solution) if solution.objective() < 1e6 => Some(true),
+            _ => None,
+        },
         Err(microlp::Error::Infeasible) => Some(false),
         Err(_) => None,
     }
