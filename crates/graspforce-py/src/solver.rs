@@ -10,8 +10,10 @@ use crate::arrays::{self, fixed, rows6};
 use crate::error::{self, grasp_error};
 use crate::solution::Solution;
 use crate::table::Table;
+use graspforce::budget::human_bytes;
 use graspforce::{ForceTable, Vec6};
 use numpy::PyArray1;
+use pyo3::exceptions::PyMemoryError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple, PyType};
 use std::sync::{Arc, Mutex, MutexGuard, TryLockError};
@@ -66,9 +68,46 @@ struct Batch {
     torsion: Vec<f64>,
 }
 
+impl Batch {
+    /// Empty arrays with room for `n` instants of `m` contacts, or a `MemoryError` that
+    /// names `W_ext` and the bytes the answers need (an allocation that fails would
+    /// otherwise end the process).
+    fn reserve(n: usize, m: usize) -> PyResult<Batch> {
+        fn room<T>(len: usize) -> Option<Vec<T>> {
+            let mut v = Vec::new();
+            v.try_reserve_exact(len).ok()?;
+            Some(v)
+        }
+        let refused = || {
+            // sigma, vertex, forces, local_forces and torsion: 7 m + 2 numbers an instant.
+            let bytes = (7 * m + 2).saturating_mul(8).saturating_mul(n);
+            PyMemoryError::new_err(format!(
+                "W_ext: the answers of its {n} instants need {}, more memory than is free; \
+                 solve it in slices of fewer rows",
+                human_bytes(bytes)
+            ))
+        };
+        let (nm3, nm) = (n.checked_mul(3 * m), n.checked_mul(m));
+        let (Some(nm3), Some(nm)) = (nm3, nm) else {
+            return Err(refused());
+        };
+        match (room(n), room(n), room(nm3), room(nm3), room(nm)) {
+            (Some(sigma), Some(vertex), Some(forces), Some(local), Some(torsion)) => Ok(Batch {
+                sigma,
+                vertex,
+                forces,
+                local,
+                torsion,
+            }),
+            _ => Err(refused()),
+        }
+    }
+}
+
 /// Solves every row of `w_ext` (six numbers a row) in order from the warm start `warm`,
-/// which follows the walk; an error names the first row that failed (the warm start is
-/// where the rows before it left it).
+/// which follows the walk, into `b` (empty, with room for every row: [`Batch::reserve`]);
+/// an error names the first row that failed (the warm start is where the rows before it
+/// left it).
 ///
 /// Each answer is written straight into the arrays' reserved memory, one store a number:
 /// pushing onto five vectors instant by instant costs a third as much again as the walk.
@@ -76,15 +115,9 @@ fn solve_rows(
     table: &ForceTable,
     warm: &mut Option<u32>,
     w_ext: &[f64],
+    mut b: Batch,
 ) -> Result<Batch, (usize, graspforce::Error)> {
     let (n, m) = (w_ext.len() / 6, table.contacts());
-    let mut b = Batch {
-        sigma: Vec::with_capacity(n),
-        vertex: Vec::with_capacity(n),
-        forces: Vec::with_capacity(n * m * 3),
-        local: Vec::with_capacity(n * m * 3),
-        torsion: Vec::with_capacity(n * m),
-    };
     let mut solver = graspforce::Solver::new(table);
     solver.set_warm_start(*warm);
     let mut out = graspforce::Solution::new(table);
@@ -118,7 +151,7 @@ fn solve_rows(
     // SAFETY: every row was solved (an error returned above, with the vectors still
     // empty), and for each the loop wrote its entry of every column: `n` numbers of sigma
     // and vertex, `n m 3` of forces and local, `n m` of torsion, all within the capacity
-    // reserved for them.
+    // `Batch::reserve` made for them (the slices of spare capacity above are that long).
     unsafe {
         b.sigma.set_len(n);
         b.vertex.set_len(n);
@@ -161,7 +194,8 @@ impl Solver {
     /// Returns a dict of numpy arrays: sigma (N,), vertex (N,) (int64), forces (N, m, 3)
     /// (object frame), local_forces (N, m, 3) (in each contact's (n, o, t) frame) and
     /// torsion (N, m) (a soft contact's torsion about its normal; 0 for the others).
-    /// A non-finite row raises GraspError naming the row.
+    /// A non-finite row raises GraspError naming the row; answers too large for the free
+    /// memory raise MemoryError before any row is solved.
     #[allow(non_snake_case)]
     fn solve_batch<'py>(
         &self,
@@ -171,8 +205,9 @@ impl Solver {
         let rows = rows6(W_ext, "W_ext")?;
         let flat = rows.flat();
         let table = &*self.table;
+        let room = Batch::reserve(flat.len() / 6, table.contacts())?;
         let batch = py
-            .detach(|| solve_rows(table, &mut self.lock(), flat))
+            .detach(|| solve_rows(table, &mut self.lock(), flat, room))
             .map_err(|(row, e)| error::about(&format!("W_ext[{row}]"), &e))?;
         let (n, m) = (flat.len() / 6, table.contacts());
         let d = PyDict::new(py);
