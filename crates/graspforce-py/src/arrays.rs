@@ -2,8 +2,9 @@
 //!
 //! Anything `numpy.asarray` turns into real numbers (float64 or another float or integer
 //! dtype, a list, a tuple) is taken; a float64 array of the right shape is read without
-//! numpy's help (the fast path of `Solver.solve`). Every refusal is a `GraspError` that
-//! names the argument, the shape or dtype it has, and the one it needs.
+//! numpy's help (the fast path of `Solver.solve`). A masked array (`numpy.ma`) is taken
+//! when nothing in it is masked. Every refusal is a `GraspError` that names the argument,
+//! the shape or dtype it has, and the one it needs.
 
 use crate::error::grasp_error;
 use numpy::ndarray::{Array2, Array3};
@@ -12,12 +13,14 @@ use numpy::{
     PyReadonlyArrayDyn, PyUntypedArrayMethods,
 };
 use pyo3::prelude::*;
-use pyo3::types::{PyList, PyTuple};
+use pyo3::types::{PyBool, PyList, PyTuple};
 
 /// `obj` as `N` numbers: `name` is the argument in messages, `what` the numbers' meaning
 /// (`[x, y, z]`).
 pub fn fixed<const N: usize>(obj: &Bound<'_, PyAny>, name: &str, what: &str) -> PyResult<[f64; N]> {
-    if let Ok(a) = obj.cast::<PyArray1<f64>>() {
+    // Only a plain ndarray is read in place: a subclass (a masked array) goes through
+    // `real_array`, which looks at what it hides.
+    if let Ok(a) = obj.cast_exact::<PyArray1<f64>>() {
         // A contiguous 1-D array is in order whichever way round numpy calls it.
         if let Ok(r) = a.try_readonly()
             && let Ok(s) = r.as_slice()
@@ -66,7 +69,7 @@ impl Rows<'_> {
 
 /// `obj` as rows of six numbers, shape `(N, 6)` (`N` may be 0).
 pub fn rows6<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<Rows<'py>> {
-    if let Ok(a) = obj.cast::<PyArray2<f64>>()
+    if let Ok(a) = obj.cast_exact::<PyArray2<f64>>()
         && a.shape()[1] == 6
         && a.is_c_contiguous()
         && let Ok(r) = a.try_readonly()
@@ -91,12 +94,26 @@ pub fn rows6<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<Rows<'py>> {
 }
 
 /// `obj` as a C-contiguous float64 array, if its numbers are real (a float or integer
-/// dtype).
+/// dtype) and none is masked (`numpy.asarray` would read a masked entry's hidden value).
 pub fn real_array<'py>(
     obj: &Bound<'py, PyAny>,
     name: &str,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let np = obj.py().import("numpy")?;
+    if obj.is_instance_of::<numpy::PyUntypedArray>()
+        && !obj.is_exact_instance_of::<numpy::PyUntypedArray>()
+    {
+        let ma = np.getattr("ma")?;
+        if ma.call_method1("is_masked", (obj,))?.is_truthy()? {
+            let masked: usize = ma.call_method1("count_masked", (obj,))?.extract()?;
+            let size: usize = obj.getattr("size")?.extract()?;
+            return Err(grasp_error(format!(
+                "{name} is a masked array with masked entries ({masked} of {size}); give every \
+                 number (fill them, as numpy.ma.filled(a, value) does, or leave out what they \
+                 belong to)"
+            )));
+        }
+    }
     let a = np
         .call_method1("asarray", (obj,))
         .map_err(|e| grasp_error(format!("{name} is not an array of numbers: {e}")))?;
@@ -116,6 +133,33 @@ pub fn real_array<'py>(
     }
     let a = np.call_method1("ascontiguousarray", (a, "float64"))?;
     Ok(a.cast_into::<PyArrayDyn<f64>>()?)
+}
+
+/// A memory budget in bytes from Python (`max_memory`): None for the default, else an
+/// integer from 0 to the largest `usize`.
+pub fn bytes_arg(obj: Option<&Bound<'_, PyAny>>, name: &str) -> PyResult<Option<usize>> {
+    let Some(obj) = obj.filter(|b| !b.is_none()) else {
+        return Ok(None);
+    };
+    match obj.extract::<usize>() {
+        Ok(bytes) if !is_bool(obj) => Ok(Some(bytes)),
+        _ => Err(grasp_error(format!(
+            "`{name}` is {}; give a memory budget in bytes, an integer from 0 to {}, or None \
+             for the default (4 GiB)",
+            short_repr(obj),
+            usize::MAX
+        ))),
+    }
+}
+
+/// Whether `obj` is a bool, Python's or numpy's: both convert to numbers, but `True` is
+/// not a friction coefficient, a count or a budget.
+pub fn is_bool(obj: &Bound<'_, PyAny>) -> bool {
+    obj.is_instance_of::<PyBool>()
+        || obj
+            .get_type()
+            .name()
+            .is_ok_and(|n| n == "bool" || n == "bool_")
 }
 
 /// A shape as Python writes it: `(5,)`, `(3, 4)`, `()`.

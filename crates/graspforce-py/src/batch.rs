@@ -7,7 +7,7 @@
 //! goes on. Bad arguments (a wrench of the wrong shape, arrays of the wrong shape or dtype)
 //! raise `GraspError` before anything runs.
 
-use crate::arrays::{self, fixed, real_array, shape_text, short_repr};
+use crate::arrays::{self, bytes_arg, fixed, is_bool, real_array, shape_text, short_repr};
 use crate::error::{self, grasp_error};
 use crate::grasp::{Grasp, sides};
 use graspforce::batch::evaluate_with;
@@ -17,7 +17,7 @@ use graspforce::{
 use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::{PyBytes, PyDict, PyList, PyString};
 
 /// The most worker threads `jobs` may ask for (as `graspforce quality --jobs`).
 const MAX_JOBS: usize = 1024;
@@ -44,7 +44,7 @@ fn jobs_arg(jobs: Option<&Bound<'_, PyAny>>) -> PyResult<Option<usize>> {
         return Ok(None);
     };
     match obj.extract::<i64>() {
-        Ok(n) if (1..=MAX_JOBS as i64).contains(&n) => Ok(Some(n as usize)),
+        Ok(n) if (1..=MAX_JOBS as i64).contains(&n) && !is_bool(obj) => Ok(Some(n as usize)),
         _ => Err(grasp_error(format!(
             "`jobs` is {}; give a number of threads from 1 to {MAX_JOBS}, or None for one \
              per core",
@@ -53,13 +53,13 @@ fn jobs_arg(jobs: Option<&Bound<'_, PyAny>>) -> PyResult<Option<usize>> {
     }
 }
 
-/// The offline phase's options: the memory budget of each build.
-fn options(max_memory: Option<usize>) -> BuildOptions {
+/// The offline phase's options: the memory budget of each build (`max_memory`).
+fn options(max_memory: Option<&Bound<'_, PyAny>>) -> PyResult<BuildOptions> {
     let mut options = BuildOptions::default();
-    if let Some(bytes) = max_memory {
+    if let Some(bytes) = bytes_arg(max_memory, "max_memory")? {
         options.max_bytes = bytes;
     }
-    options
+    Ok(options)
 }
 
 /// The pool of `jobs` threads, or None for rayon's global pool.
@@ -132,8 +132,8 @@ fn columns<'py>(py: Python<'py>, rows: &[Row], scales: &[f64]) -> PyResult<Bound
 /// grasps: a sequence of graspforce.Grasp (any contact models).
 /// wrench: an external wrench [fx, fy, fz, tx, ty, tz] (6 finite numbers), or None.
 /// jobs: grasps evaluated at once, each on its own thread; None for one per core.
-/// max_memory: the memory budget in bytes of each grasp's build (default 4 GiB); as many
-///     builds run at once as there are jobs.
+/// max_memory: the memory budget in bytes of each grasp's build (an integer >= 0; None for
+///     the default, 4 GiB); as many builds run at once as there are jobs.
 ///
 /// Only the facets of each wrench hull are computed (the vertices of eq. 12, none of the
 /// neighbours, bases or force maps a Solver reads), so a grasp costs less than
@@ -161,7 +161,7 @@ pub fn evaluate<'py>(
     grasps: &Bound<'py, PyAny>,
     wrench: Option<&Bound<'py, PyAny>>,
     jobs: Option<&Bound<'py, PyAny>>,
-    max_memory: Option<usize>,
+    max_memory: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let not_grasps = |obj: &Bound<'_, PyAny>| {
         let hint = if obj.cast::<Grasp>().is_ok() {
@@ -174,6 +174,10 @@ pub fn evaluate<'py>(
             short_repr(obj)
         ))
     };
+    // A string iterates, but over characters.
+    if grasps.is_instance_of::<PyString>() || grasps.is_instance_of::<PyBytes>() {
+        return Err(not_grasps(grasps));
+    }
     let items = grasps.try_iter().map_err(|_| not_grasps(grasps))?;
     let mut list = Vec::new();
     let mut origins = Vec::new();
@@ -190,7 +194,7 @@ pub fn evaluate<'py>(
     }
     let wrench = wrench_arg(wrench)?;
     let pool = pool(jobs_arg(jobs)?)?;
-    let options = options(max_memory);
+    let options = options(max_memory)?;
     let answers = py.detach(|| evaluate_on(pool.as_ref(), &list, wrench.as_ref(), &options));
     let rows: Vec<Row> = (answers.into_iter().zip(list.iter().zip(&origins)))
         .map(|(a, (g, origin))| a.map_err(|e| error::refusal(origin.as_deref(), g, &e)))
@@ -297,7 +301,7 @@ fn grasp_of_rows(
 /// normals: (G, m, 3), the inward normals n_i (any nonzero length).
 /// friction: mu_i >= 0, a number or (G, m) (or a shape that broadcasts to it).
 /// max_force: f_i^U > 0, a number or (G, m) (or a shape that broadcasts to it).
-/// friction_sides: n >= 3, the sides of every cone.
+/// friction_sides: n, 3 to 4096, the sides of every cone.
 /// wrench, jobs, max_memory: as evaluate().
 ///
 /// Returns evaluate()'s dict of columns. A contact the library refuses (a zero or
@@ -320,7 +324,7 @@ pub fn evaluate_arrays<'py>(
     friction_sides: Option<&Bound<'py, PyAny>>,
     wrench: Option<&Bound<'py, PyAny>>,
     jobs: Option<&Bound<'py, PyAny>>,
-    max_memory: Option<usize>,
+    max_memory: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let p = contact_vectors(positions, "positions", "points")?;
     let n = contact_vectors(normals, "normals", "inward normals")?;
@@ -347,7 +351,7 @@ pub fn evaluate_arrays<'py>(
     }
     let wrench = wrench_arg(wrench)?;
     let pool = pool(jobs_arg(jobs)?)?;
-    let options = options(max_memory);
+    let options = options(max_memory)?;
     let (p, n, mu, f_max) = (p.readonly(), n.readonly(), mu.readonly(), f_max.readonly());
     let slices = (
         p.as_slice()?,

@@ -1,15 +1,16 @@
 //! `Contact` and `Grasp`: a grasp from Python values or from a grasp file, validated by the
 //! library (paper Section II, eq. 1–9, and the contact models), and its offline phase.
 
-use crate::arrays::{self, fixed, short_repr};
+use crate::arrays::{self, fixed, is_bool, short_repr};
 use crate::error::{self, grasp_error};
 use crate::table::Table;
+use graspforce::budget::MAX_WRENCHES;
 use graspforce::{
-    BuildOptions, ConeApproximation, ContactModel, ContactSpec, ForceTable, GraspSpec,
+    BuildOptions, ConeApproximation, ContactModel, ContactSpec, Error, ForceTable, GraspSpec,
 };
 use numpy::{PyArray1, PyArray3};
 use pyo3::prelude::*;
-use pyo3::types::{PyTuple, PyType};
+use pyo3::types::{PyString, PyTuple, PyType};
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -22,20 +23,39 @@ use std::sync::Arc;
 /// normal: n_i, the inward normal (3 numbers, any nonzero length).
 /// friction: mu_i >= 0, Coulomb friction (0 for a frictionless contact).
 /// max_force: f_i^U > 0, the normal force that counts as one unit of sigma (eq. 3).
-/// model: "point" (point contact with friction, eq. 2), "frictionless" (a push along n)
-///     or "soft" (friction and a torsion about n under an elliptic limit surface).
+/// model: "point" (point contact with friction, eq. 2; also for None), "frictionless" (a
+///     push along n) or "soft" (friction and a torsion about n under an elliptic limit
+///     surface).
 /// torsional_friction: mu_tau >= 0 of a soft contact, the largest torsion about n per
 ///     unit normal force (a length); only soft contacts have it.
-/// friction_sides: this contact's own number of cone sides (>= 3), overriding the grasp's.
+/// friction_sides: this contact's own number of cone sides (3 to 4096), overriding the
+///     grasp's.
 /// tangent: the first tangent o_i (3 numbers); by default normalize(z x n), or x when n is
 ///     along z.
 ///
 /// Each field is checked as the library checks a grasp file, and a bad one raises
-/// GraspError naming the field and what would be valid.
+/// GraspError naming the field and what would be valid. Numbers are real numbers (a bool
+/// is not one).
 #[pyclass(module = "graspforce", frozen)]
 #[derive(Clone)]
 pub struct Contact {
     pub(crate) spec: ContactSpec,
+}
+
+/// The most cone sides a contact may have: a cone of `n` sides has at least `n` generators
+/// (a soft one more), and the offline phase takes at most `MAX_WRENCHES` primitive wrenches
+/// in all. The bound also keeps every generator count far from overflowing.
+pub(crate) const MAX_SIDES: usize = MAX_WRENCHES;
+
+/// The model named by a Python value: None for "point", else a name a grasp file gives.
+fn model_of(obj: Option<&Bound<'_, PyAny>>, input: &str) -> PyResult<ContactModel> {
+    match obj.filter(|m| !m.is_none()) {
+        None => Ok(ContactModel::Point),
+        Some(m) => match m.cast::<PyString>() {
+            Ok(name) => model_named(name.to_str()?, input),
+            Err(_) => Err(model_refused(&short_repr(m), input)),
+        },
+    }
 }
 
 /// The name a grasp file gives a model, or a `GraspError` listing the valid names.
@@ -43,48 +63,110 @@ fn model_named(name: &str, input: &str) -> PyResult<ContactModel> {
     ContactModel::ALL
         .into_iter()
         .find(|m| m.name() == name)
-        .ok_or_else(|| {
-            grasp_error(format!(
-                "{input}: `model` is {name:?}; choose \"point\", \"frictionless\" or \"soft\""
-            ))
-        })
+        .ok_or_else(|| model_refused(&format!("{name:?}"), input))
+}
+
+fn model_refused(shown: &str, input: &str) -> PyErr {
+    grasp_error(format!(
+        "{input}: `model` is {shown}; choose \"point\", \"frictionless\" or \"soft\""
+    ))
 }
 
 fn approximation_named(name: &str) -> PyResult<ConeApproximation> {
     match name {
         "inscribed" => Ok(ConeApproximation::Inscribed),
         "circumscribed" => Ok(ConeApproximation::Circumscribed),
-        other => Err(grasp_error(format!(
-            "Grasp: `cone_approximation` is {other:?}; choose \"inscribed\" (generators on the \
-             exact cones, the default) or \"circumscribed\" (around them)"
+        other => Err(approximation_refused(&format!("{other:?}"))),
+    }
+}
+
+fn approximation_refused(shown: &str) -> PyErr {
+    grasp_error(format!(
+        "Grasp: `cone_approximation` is {shown}; choose \"inscribed\" (generators on the exact \
+         cones, the default) or \"circumscribed\" (around them)"
+    ))
+}
+
+/// The cone approximation named by a Python value: None for "inscribed".
+fn approximation_of(obj: Option<&Bound<'_, PyAny>>) -> PyResult<ConeApproximation> {
+    match obj.filter(|a| !a.is_none()) {
+        None => Ok(ConeApproximation::Inscribed),
+        Some(a) => match a.cast::<PyString>() {
+            Ok(name) => approximation_named(name.to_str()?),
+            Err(_) => Err(approximation_refused(&short_repr(a))),
+        },
+    }
+}
+
+/// The words of a refused number of cone sides: what is valid, and why.
+fn sides_problem(shown: &str) -> String {
+    format!(
+        "is {shown}; give an integer from 3 to {MAX_SIDES} (a cone of n sides has n primitive \
+         wrenches or more, and the offline phase takes at most {MAX_WRENCHES})"
+    )
+}
+
+/// A number of cone sides from Python: an integer from 0 to [`MAX_SIDES`] (the library
+/// refuses fewer than 3 in its own words).
+pub(crate) fn sides(obj: &Bound<'_, PyAny>, input: &str) -> PyResult<usize> {
+    match obj.extract::<usize>() {
+        Ok(n) if n <= MAX_SIDES && !is_bool(obj) => Ok(n),
+        _ => Err(grasp_error(format!(
+            "{input}: `friction_sides` {}",
+            sides_problem(&short_repr(obj))
         ))),
     }
 }
 
-/// A number of cone sides from Python: a nonnegative integer.
-pub(crate) fn sides(obj: &Bound<'_, PyAny>, input: &str) -> PyResult<usize> {
-    obj.extract::<usize>().map_err(|_| {
-        grasp_error(format!(
-            "{input}: `friction_sides` is {}; give an integer >= 3",
-            short_repr(obj)
-        ))
-    })
+/// Refuses a grasp (from a file, a pickle or a specification) with more than [`MAX_SIDES`]
+/// cone sides, top-level or at a contact, as the library words a bad field.
+pub(crate) fn sides_within(grasp: &graspforce::Grasp, origin: &str) -> PyResult<()> {
+    if grasp.friction_sides > MAX_SIDES {
+        return Err(error::library(&Error::Field {
+            origin: origin.to_owned(),
+            field: "friction_sides",
+            problem: sides_problem(&grasp.friction_sides.to_string()),
+        }));
+    }
+    for (i, c) in grasp.contacts.iter().enumerate() {
+        if let Some(n) = c.friction_sides.filter(|&n| n > MAX_SIDES) {
+            return Err(error::library(&Error::Contact {
+                origin: origin.to_owned(),
+                contact: i + 1,
+                field: "friction_sides",
+                problem: sides_problem(&n.to_string()),
+            }));
+        }
+    }
+    Ok(())
 }
 
-/// A real number from Python.
+/// A real number from Python (a bool is refused: `friction=True` is not a coefficient).
 fn number(obj: &Bound<'_, PyAny>, input: &str, field: &str) -> PyResult<f64> {
-    obj.extract::<f64>().map_err(|_| {
-        grasp_error(format!(
-            "{input}: `{field}` is {}; give a number",
+    let not_one = if is_bool(obj) {
+        " (a bool is not one)"
+    } else {
+        ""
+    };
+    match obj.extract::<f64>() {
+        Ok(x) if not_one.is_empty() => Ok(x),
+        _ => Err(grasp_error(format!(
+            "{input}: `{field}` is {}; give a number{not_one}",
             short_repr(obj)
-        ))
-    })
+        ))),
+    }
 }
 
 impl Contact {
     /// Checks one contact as the library checks it in a grasp (its own fields only; the
     /// grasp's cone sides do not change them), in `Contact(...)`'s words.
     fn checked(spec: ContactSpec) -> PyResult<Contact> {
+        if let Some(n) = spec.friction_sides.filter(|&n| n > MAX_SIDES) {
+            return Err(grasp_error(format!(
+                "Contact: `friction_sides` {}",
+                sides_problem(&n.to_string())
+            )));
+        }
         let one = GraspSpec {
             friction_sides: 3,
             cone_approximation: ConeApproximation::Inscribed,
@@ -109,21 +191,24 @@ impl Contact {
 #[pymethods]
 impl Contact {
     #[new]
-    #[pyo3(signature = (position, normal, *, friction = None, max_force, model = "point", torsional_friction = None, friction_sides = None, tangent = None))]
+    #[pyo3(
+        signature = (position, normal, *, friction = None, max_force, model = None, torsional_friction = None, friction_sides = None, tangent = None),
+        text_signature = "(position, normal, *, friction=None, max_force, model=\"point\", torsional_friction=None, friction_sides=None, tangent=None)"
+    )]
     #[allow(clippy::too_many_arguments)]
     fn new(
         position: &Bound<'_, PyAny>,
         normal: &Bound<'_, PyAny>,
         friction: Option<&Bound<'_, PyAny>>,
         max_force: &Bound<'_, PyAny>,
-        model: &str,
+        model: Option<&Bound<'_, PyAny>>,
         torsional_friction: Option<&Bound<'_, PyAny>>,
         friction_sides: Option<&Bound<'_, PyAny>>,
         tangent: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Contact> {
         let input = "Contact";
         let spec = ContactSpec {
-            model: model_named(model, input)?,
+            model: model_of(model, input)?,
             position: fixed::<3>(position, "Contact: `position`", "[x, y, z]")?,
             normal: fixed::<3>(normal, "Contact: `normal`", "[x, y, z]")?,
             friction: friction
@@ -281,9 +366,11 @@ impl Contact {
 /// Grasp(contacts, friction_sides, cone_approximation="inscribed")
 ///
 /// contacts: a sequence of Contact.
-/// friction_sides: n >= 3, for every contact without its own.
+/// friction_sides: n, 3 to 4096, for every contact without its own.
+/// cone_approximation: "inscribed" (also for None) or "circumscribed".
 ///
-/// Grasp.load(path) reads a grasp file (TOML, or JSON when the name ends in .json).
+/// Grasp.load(path) reads a grasp file (TOML, or JSON when the name ends in .json); a file
+/// with more than 4096 cone sides anywhere is refused as Grasp(...) refuses them.
 /// Normals are normalized and tangent frames completed as the library does; a bad field
 /// raises GraspError naming the contact (from 1) and the field.
 #[pyclass(module = "graspforce", frozen)]
@@ -295,18 +382,23 @@ pub struct Grasp {
 
 impl Grasp {
     fn from_spec(spec: &GraspSpec, origin: &str) -> PyResult<graspforce::Grasp> {
-        graspforce::Grasp::from_spec(spec, origin).map_err(|e| error::library(&e))
+        let grasp = graspforce::Grasp::from_spec(spec, origin).map_err(|e| error::library(&e))?;
+        sides_within(&grasp, origin)?;
+        Ok(grasp)
     }
 }
 
 #[pymethods]
 impl Grasp {
     #[new]
-    #[pyo3(signature = (contacts, friction_sides, cone_approximation = "inscribed"))]
+    #[pyo3(
+        signature = (contacts, friction_sides, cone_approximation = None),
+        text_signature = "(contacts, friction_sides, cone_approximation=\"inscribed\")"
+    )]
     fn new(
         contacts: &Bound<'_, PyAny>,
         friction_sides: &Bound<'_, PyAny>,
-        cone_approximation: &str,
+        cone_approximation: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Grasp> {
         let mut specs = Vec::new();
         let items = contacts.try_iter().map_err(|_| {
@@ -333,7 +425,7 @@ impl Grasp {
         }
         let spec = GraspSpec {
             friction_sides: sides(friction_sides, "Grasp")?,
-            cone_approximation: approximation_named(cone_approximation)?,
+            cone_approximation: approximation_of(cone_approximation)?,
             contacts: specs,
         };
         Ok(Grasp {
@@ -348,6 +440,7 @@ impl Grasp {
     #[classmethod]
     fn load(_cls: &Bound<'_, PyType>, path: PathBuf) -> PyResult<Grasp> {
         let grasp = graspforce::Grasp::load(&path).map_err(|e| error::library(&e))?;
+        sides_within(&grasp, &path.display().to_string())?;
         Ok(Grasp {
             grasp,
             origin: Some(path.display().to_string()),
@@ -359,6 +452,7 @@ impl Grasp {
     fn from_toml(_cls: &Bound<'_, PyType>, text: &str) -> PyResult<Grasp> {
         let grasp =
             graspforce::Grasp::from_toml_str(text, "<toml>").map_err(|e| error::library(&e))?;
+        sides_within(&grasp, "<toml>")?;
         Ok(Grasp {
             grasp,
             origin: None,
@@ -368,11 +462,12 @@ impl Grasp {
     /// Runs the offline phase (the polar polytope, its bases and force maps) and returns the
     /// Table. Raises GraspError when the grasp is not force-closure (with a wrench it cannot
     /// resist), is too degenerate for double precision, or its table would exceed
-    /// max_memory bytes (default 4 GiB). Other Python threads run meanwhile.
+    /// max_memory bytes (an integer >= 0; None for the default, 4 GiB). Other Python threads
+    /// run meanwhile.
     #[pyo3(signature = (max_memory = None))]
-    fn build(&self, py: Python<'_>, max_memory: Option<usize>) -> PyResult<Table> {
+    fn build(&self, py: Python<'_>, max_memory: Option<&Bound<'_, PyAny>>) -> PyResult<Table> {
         let mut options = BuildOptions::default();
-        if let Some(bytes) = max_memory {
+        if let Some(bytes) = arrays::bytes_arg(max_memory, "max_memory")? {
             options.max_bytes = bytes;
         }
         let grasp = &self.grasp;
@@ -432,8 +527,17 @@ impl Grasp {
 
     /// The primitive wrenches w_k = [R s; r x R s + tau n] (eq. 9 with the torsion), contact
     /// by contact: a dict of numpy arrays `wrench` (K, 6), `contact` (K,) (0-based),
-    /// `local` (K, 3) (s_k in (n, o, t)), `object` (K, 3), `torsion` (K,).
+    /// `local` (K, 3) (s_k in (n, o, t)), `object` (K, 3), `torsion` (K,). A grasp of more
+    /// than 4096 (the most the offline phase takes) raises GraspError.
     fn primitive_wrenches<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let k = self.grasp.wrench_count();
+        if k > MAX_WRENCHES {
+            return Err(grasp_error(format!(
+                "the grasp has {k} primitive wrenches, more than the {MAX_WRENCHES} the offline \
+                 phase takes, and primitive_wrenches() lists only those of a grasp it takes; use \
+                 fewer friction cone sides (`friction_sides`) or fewer contacts"
+            )));
+        }
         let pw = self.grasp.primitive_wrenches();
         let k = pw.len();
         let d = pyo3::types::PyDict::new(py);

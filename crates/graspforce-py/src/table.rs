@@ -1,6 +1,7 @@
 //! `Table`: the offline product of a grasp (the polar polytope of eq. 12 with its bases and
 //! force maps), its figures, its file, and the solvers that read it.
 
+use crate::arrays;
 use crate::error;
 use crate::grasp::{self, Grasp};
 use crate::info;
@@ -105,17 +106,18 @@ impl Table {
             .map_err(|e| error::library(&e))
     }
 
-    /// Reads a table file, refusing one larger than max_memory bytes (default 4 GiB). Every
-    /// number is checked against its grasp; the table answers bit for bit as the one saved.
+    /// Reads a table file, refusing one larger than max_memory bytes (an integer >= 0; None
+    /// for the default, 4 GiB). Every number is checked against its grasp; the table answers
+    /// bit for bit as the one saved.
     #[classmethod]
     #[pyo3(signature = (path, max_memory = None))]
     fn load(
         _cls: &Bound<'_, PyType>,
         py: Python<'_>,
         path: PathBuf,
-        max_memory: Option<usize>,
+        max_memory: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Table> {
-        let budget = max_memory.unwrap_or(DEFAULT_MAX_MEMORY);
+        let budget = arrays::bytes_arg(max_memory, "max_memory")?.unwrap_or(DEFAULT_MAX_MEMORY);
         let table = py
             .detach(|| ForceTable::load(&path, budget))
             .map_err(|e| error::library(&e))?;

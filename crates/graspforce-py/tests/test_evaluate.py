@@ -377,7 +377,7 @@ P = np.tile(np.eye(3)[None], (2, 1, 1))
         ({"max_force": np.ones((3, 3))}, r"max_force must be a number or have shape \(G, m\) = \(2, 3\).*got shape \(3, 3\)"),
         ({"friction": "x"}, r"friction has dtype <U1"),
         ({"friction_sides": 2}, r"`friction_sides` is 2; a linearized friction cone needs at least 3 sides"),
-        ({"friction_sides": 4.5}, r"`friction_sides` is 4.5; give an integer >= 3"),
+        ({"friction_sides": 4.5}, r"`friction_sides` is 4.5; give an integer from 3 to 4096"),
         ({"wrench": np.ones(5)}, r"wrench must have shape \(6,\).*got shape \(5,\)"),
         ({"wrench": [0, 0, np.inf, 0, 0, 0]}, r"wrench: the external wrench .* has a non-finite component"),
         ({"jobs": 0}, r"`jobs` is 0; give a number of threads from 1 to 1024"),

@@ -15,6 +15,10 @@ _Model = Literal["point", "frictionless", "soft"]
 class GraspError(ValueError):
     """Bad input: the message says what is wrong, where, and what would be valid."""
 
+# Where a number goes, a bool is refused; a masked array (numpy.ma) is taken only when
+# nothing in it is masked. Cone sides are 3 to 4096 everywhere (the offline phase takes at
+# most 4096 primitive wrenches); a memory budget is an integer number of bytes >= 0.
+
 @final
 class Contact:
     """One contact of a grasp, as a grasp file's [[contacts]] table writes it."""
@@ -26,11 +30,12 @@ class Contact:
         *,
         friction: float | None = None,
         max_force: float,
-        model: _Model = "point",
+        model: _Model | None = "point",
         torsional_friction: float | None = None,
         friction_sides: int | None = None,
         tangent: _Vec3 | None = None,
-    ) -> Contact: ...
+    ) -> Contact:
+        """model None is "point"; friction_sides, when given, is 3 to 4096."""
     @property
     def position(self) -> list[float]:
         """r_i, the contact point in the object frame."""
@@ -72,16 +77,19 @@ class Grasp:
         cls,
         contacts: Sequence[Contact],
         friction_sides: int,
-        cone_approximation: Literal["inscribed", "circumscribed"] = "inscribed",
-    ) -> Grasp: ...
+        cone_approximation: Literal["inscribed", "circumscribed"] | None = "inscribed",
+    ) -> Grasp:
+        """friction_sides 3 to 4096; cone_approximation None is "inscribed"."""
     @classmethod
     def load(cls, path: _Path) -> Grasp:
-        """Reads a grasp file (TOML, or JSON when the name ends in .json)."""
+        """Reads a grasp file (TOML, or JSON when the name ends in .json); more than 4096
+        cone sides anywhere in it raise GraspError."""
     @classmethod
     def from_toml(cls, text: str) -> Grasp:
         """Parses a grasp file's text (TOML)."""
     def build(self, max_memory: int | None = None) -> Table:
-        """Runs the offline phase and returns the Table."""
+        """Runs the offline phase and returns the Table (max_memory in bytes, None for
+        4 GiB)."""
     @property
     def contacts(self) -> list[Contact]:
         """The contacts, validated: unit normals, and each tangent explicit."""
@@ -100,7 +108,8 @@ class Grasp:
     def generators(self) -> list[int]:
         """The number of generators of each contact."""
     def primitive_wrenches(self) -> _PrimitiveWrenches:
-        """The primitive wrenches (eq. 9 with the torsion), contact by contact."""
+        """The primitive wrenches (eq. 9 with the torsion), contact by contact; a grasp of
+        more than 4096 raises GraspError."""
     def __len__(self) -> int: ...
     def __eq__(self, other: object, /) -> bool: ...
 
@@ -178,7 +187,8 @@ class Solver:
     def solve(self, w_ext: npt.ArrayLike) -> Solution:
         """Solves one instant: w_ext = [fx, fy, fz, tx, ty, tz]."""
     def solve_batch(self, W_ext: npt.ArrayLike) -> _Batch:
-        """Solves the rows of W_ext (N, 6) in order, the interpreter released."""
+        """Solves the rows of W_ext (N, 6) in order, the interpreter released; answers too
+        large for the free memory raise MemoryError before any row is solved."""
     @property
     def warm_start(self) -> int | None:
         """The basis the next instant starts from, or None."""
