@@ -219,9 +219,16 @@ fn invalid_contact_fields() {
 fn sizes_too_big_to_build_are_refused_before_work_starts() {
     grasp(
         "huge.toml",
+        &GOOD.replace("friction_sides = 6", "friction_sides = 2000"),
+        1,
+        &["8000 primitive wrenches", "nothing was built"],
+    );
+    // A contact with more sides than a build takes is refused by its field.
+    grasp(
+        "huger.toml",
         &GOOD.replace("friction_sides = 6", "friction_sides = 100000"),
         1,
-        &["400000 primitive wrenches", "nothing was built"],
+        &["`friction_sides` is 100000", "from 3 to 4096"],
     );
 }
 

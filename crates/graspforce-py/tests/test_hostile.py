@@ -131,12 +131,14 @@ def test_a_bool_is_not_a_number(field, value):
 
 
 def test_signed_zero_and_tiny_numbers():
-    """-0.0 is 0 where 0 is valid; subnormal lengths and coefficients are numbers like any."""
+    """-0.0 is 0 where 0 is valid; a subnormal coordinate is a number like any, a force
+    bound below 1e-50 too small to square."""
     assert contact(friction=-0.0).friction == 0.0
     assert contact(position=[-0.0, 0.0, -1.0]).position == [0.0, 0.0, -1.0]
     raises(lambda: contact(normal=[0.0, 0.0, -0.0]), "`normal`", "zero", "nonzero")
     raises(lambda: contact(max_force=-0.0), "`max_force`", "> 0")
-    assert contact(max_force=5e-324).max_force == 5e-324
+    raises(lambda: contact(max_force=5e-324), "`max_force`", "is 5e-324", "too small for f64")
+    assert contact(position=[5e-324, 0.0, -1.0]).position == [5e-324, 0.0, -1.0]
     # A subnormal normal is still a direction.
     g = gf.Grasp([contact(normal=[0.0, 0.0, 5e-324])], 4)
     np.testing.assert_array_equal(g.frames[0, 0], [0.0, 0.0, 1.0])
@@ -698,40 +700,47 @@ def test_a_solve_batch_too_large_for_memory_is_a_memory_error():
     assert "(10,)" in out, out
 
 
-# --- What the library gets wrong (left to it; these flip when it is fixed) --------------------
+# --- Scales: answers within the range the library takes, clear refusals outside it --------
 
 
-@pytest.mark.xfail(strict=True, reason="library: the quality path loses force closure for lengths past about 1e153")
-def test_library_force_closure_of_a_large_grasp():
-    """All lengths times 1e160: the same grasp in other units, force-closure by the LP, its
-    epsilon unchanged (moments divided by rho); graspforce answers not force-closure and
-    torque_scale inf (Grasp::torque_scale squares the coordinates)."""
-    spec = cube_spec(positions=POSITIONS * 1e160)
-    assert ref.force_closure_margin(ref.model_of(cube_spec())) > 0
-    out = gf.evaluate([grasp_of(spec)])
-    assert out["torque_scale"][0] == pytest.approx(1e160)
-    assert out["force_closure"][0]
-    assert out["epsilon"][0] == pytest.approx(CUBE_EPSILON, rel=1e-6)
+@pytest.mark.parametrize("length, force", [(1e-45, 1.0), (1e45, 1e-45), (1e-20, 1e45), (1e40, 1e40)])
+def test_answers_follow_the_units(length, force):
+    """The cube in other units (lengths times `length`, force bounds times `force`): force
+    closure and the vertex count do not change, epsilon (moments divided by rho) scales
+    with the force unit, and sigma for the load in those units is linprog's in the cube's
+    own."""
+    spec = cube_spec(positions=POSITIONS * length, max_force=force)
+    w = np.asarray(WRENCH, dtype=float) * np.array([force] * 3 + [force * length] * 3)
+    out = gf.evaluate([grasp_of(spec)], wrench=w)
+    assert out["error"][0] is None and out["force_closure"][0]
+    assert out["vertices"][0] == CUBE_VERTICES
+    assert out["torque_scale"][0] == pytest.approx(length, rel=1e-12)
+    assert out["epsilon"][0] == pytest.approx(CUBE_EPSILON * force, rel=1e-9)
+    assert out["sigma"][0] == pytest.approx(ref.lp_sigma(CUBE_MODEL, WRENCH), rel=1e-9)
 
 
-@pytest.mark.xfail(strict=True, reason="library: force closure lost for force bounds below about 1e-155")
-def test_library_force_closure_with_tiny_force_bounds():
-    """max_force 1e-200 at every contact scales every primitive wrench by 1e-200: the
-    grasp stays force-closure and epsilon scales by 1e-200."""
-    out = gf.evaluate([grasp_of(cube_spec(max_force=1e-200))])
-    assert out["force_closure"][0]
-    assert out["epsilon"][0] == pytest.approx(CUBE_EPSILON * 1e-200, rel=1e-6)
+@pytest.mark.parametrize(
+    "kw, field, words",
+    [
+        ({"positions": POSITIONS * 1e160}, "`position`", "too large for f64"),
+        ({"max_force": 1e-200}, "`max_force`", "too small for f64"),
+        ({"max_force": 1e290}, "`max_force`", "too large for f64"),
+        ({"positions": POSITIONS * 1e-60}, "`contacts`", "too small for f64"),
+    ],
+)
+def test_scales_past_the_range_are_refused(kw, field, words):
+    """Lengths past 1e150 or force bounds below 1e-155 once gave wrong answers (squares
+    left f64's range); outside the range the library takes they are refused by field."""
+    raises(lambda: grasp_of(cube_spec(**kw)), field, words, "other units")
 
 
-@pytest.mark.xfail(strict=True, reason="library: PilotOverBudget reports the pilot of a build that never ran")
-def test_library_words_of_a_tiny_budget():
+def test_words_of_a_budget_that_holds_no_vertex():
     e = raises(lambda: gf.Grasp.load(example("teapot_a")).build(max_memory=0), "max_memory")
-    assert "0-sided" not in e and "more than 0 vertices" not in e
+    assert "holds no vertex" in e and "0-sided" not in e and "more than 0 vertices" not in e
 
 
-@pytest.mark.xfail(strict=True, reason="library: field messages print numbers with {} (hundreds of digits) and a run of spaces")
-def test_library_words_of_huge_numbers():
+def test_words_of_huge_numbers():
     e = raises(lambda: contact(friction=-1e308), "`friction`")
-    assert len(e) < 200, e
+    assert "-1e308" in e and len(e) < 200, e
     e = raises(lambda: contact(model="frictionless", friction=None, friction_sides=4), "`friction_sides`")
     assert "  " not in e, e

@@ -131,6 +131,15 @@ pub(crate) fn limits(
             .max_vertices
             .min(vertex_budget(grasp.len(), max_bytes)),
     };
+    if limits.max_vertices == 0 {
+        // Not one vertex fits: nothing to estimate.
+        return Err(Error::PilotOverBudget {
+            pilot_vertices: 0,
+            pilot_sides: PILOT_SIDES,
+            budget: max_bytes,
+            contacts: grasp.len(),
+        });
+    }
     let wrenches = grasp.wrench_count();
     if wrenches > MAX_WRENCHES {
         return Err(Error::TooManyWrenches {

@@ -233,13 +233,9 @@ pub enum Error {
     },
 
     /// Even the pilot build of [`crate::budget::estimate`], with few cone sides, outgrew the
-    /// memory budget; nothing was built.
-    #[error(
-        "even a pilot build with {pilot_sides}-sided cones has more than {pilot_vertices} \
-         vertices, the most that fit in the memory budget of {} for {contacts} contacts; \
-         nothing was built. Use fewer contacts, or raise the memory budget",
-        human_bytes(*budget)
-    )]
+    /// memory budget (or the budget holds no vertex at all: `pilot_vertices` 0); nothing
+    /// was built.
+    #[error("{}", pilot_over_budget(*pilot_vertices, *pilot_sides, *budget, *contacts))]
     PilotOverBudget {
         /// The vertex limit the pilot reached.
         pilot_vertices: usize,
@@ -332,6 +328,23 @@ fn unresisted_text(w: &Option<[f64; 6]>) -> String {
 
 /// Shorthand for results of this crate.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// The message of [`Error::PilotOverBudget`].
+fn pilot_over_budget(vertices: usize, sides: usize, budget: usize, contacts: usize) -> String {
+    if vertices == 0 {
+        return format!(
+            "the memory budget of {budget} bytes holds no vertex of a table for {contacts} \
+             contacts (one takes {} bytes); nothing was built. Raise the memory budget",
+            crate::budget::bytes_per_vertex(contacts)
+        );
+    }
+    format!(
+        "even a pilot build with {sides}-sided cones has more than {vertices} vertices, the \
+         most that fit in the memory budget of {} for {contacts} contacts; nothing was built. \
+         Use fewer contacts, or raise the memory budget",
+        human_bytes(budget)
+    )
+}
 
 /// `1.5 GiB`, `310 MiB`, `12 KiB`.
 pub fn human_bytes(bytes: usize) -> String {

@@ -184,16 +184,15 @@ pub fn default_tangent(normal: &[f64; 3]) -> [f64; 3] {
 
 impl Grasp {
     /// Validates a specification: finite numbers, nonzero normals, `mu >= 0`, `f^U > 0`,
-    /// `n >= 3`, tangents not parallel to their normals, each model's own fields.
+    /// `3 <= n <= 4096`, tangents not parallel to their normals, each model's own fields,
+    /// and scales whose squares stay in `f64`'s range ([`LARGEST_WRENCH`],
+    /// [`SMALLEST_SCALE`]).
     pub fn from_spec(spec: &GraspSpec, origin: &str) -> Result<Grasp> {
-        if spec.friction_sides < 3 {
+        if let Some(problem) = sides_problem(spec.friction_sides) {
             return Err(Error::Field {
                 origin: origin.to_owned(),
                 field: "friction_sides",
-                problem: format!(
-                    "is {}; a linearized friction cone needs at least 3 sides",
-                    spec.friction_sides
-                ),
+                problem,
             });
         }
         if spec.contacts.is_empty() {
@@ -209,6 +208,23 @@ impl Grasp {
             .enumerate()
             .map(|(i, c)| validate_contact(c, i + 1, origin))
             .collect::<Result<Vec<_>>>()?;
+        let reach = contacts
+            .iter()
+            .flat_map(|c| c.position)
+            .fold(0.0f64, |m, x| m.max(x.abs()));
+        if reach > 0.0 && reach < SMALLEST_SCALE {
+            return Err(Error::Field {
+                origin: origin.to_owned(),
+                field: "contacts",
+                problem: format!(
+                    "all lie within {} of the origin, too small for f64 arithmetic: graspforce \
+                     takes a farthest contact from {SMALLEST_SCALE:e}, so that squared moments \
+                     stay in range; express the grasp in other units (for example metres as \
+                     micrometres)",
+                    short_number(reach)
+                ),
+            });
+        }
         Ok(Grasp {
             contacts,
             friction_sides: spec.friction_sides,
@@ -232,7 +248,7 @@ impl Grasp {
         let rho = self
             .contacts
             .iter()
-            .map(|c| (c.position.iter().map(|x| x * x).sum::<f64>()).sqrt())
+            .map(|c| norm3(&c.position))
             .fold(0.0f64, f64::max);
         if rho > 0.0 { rho } else { 1.0 }
     }
@@ -407,7 +423,7 @@ pub(crate) fn validate_contact(c: &ContactSpec, number: usize, origin: &str) -> 
             "friction",
             format!(
                 "is {}; the friction coefficient must be a finite number >= 0",
-                c.friction
+                short_number(c.friction)
             ),
         ));
     }
@@ -416,7 +432,7 @@ pub(crate) fn validate_contact(c: &ContactSpec, number: usize, origin: &str) -> 
             "max_force",
             format!(
                 "is {}; the force bound must be a finite number > 0",
-                c.max_force
+                short_number(c.max_force)
             ),
         ));
     }
@@ -467,7 +483,7 @@ pub(crate) fn validate_contact(c: &ContactSpec, number: usize, origin: &str) -> 
         torsional_friction,
         friction_sides: c.friction_sides,
     };
-    check_wrenches_finite(&contact, &err)?;
+    check_wrench_scale(&contact, &err)?;
     Ok(contact)
 }
 
@@ -488,6 +504,25 @@ impl Contact {
     }
 }
 
+/// What is wrong with `n` cone sides: fewer than 3, or more than
+/// [`MAX_WRENCHES`](crate::budget::MAX_WRENCHES), the most primitive wrenches a build
+/// takes (a contact with more could never be built).
+fn sides_problem(n: usize) -> Option<String> {
+    let max = crate::budget::MAX_WRENCHES;
+    if n < 3 {
+        Some(format!(
+            "is {n}; a linearized friction cone needs at least 3 sides (give from 3 to {max})"
+        ))
+    } else if n > max {
+        Some(format!(
+            "is {n}; a contact with more than {max} sides has more primitive wrenches than \
+             the offline phase takes (give from 3 to {max})"
+        ))
+    } else {
+        None
+    }
+}
+
 /// The fields each model has: `torsional_friction` for soft contacts alone (required, a
 /// finite number >= 0), no friction and no cone sides for a frictionless one, at least 3
 /// sides wherever a contact gives its own. Returns `mu_tau` (0 unless soft).
@@ -497,15 +532,13 @@ fn validate_model(c: &ContactSpec, err: &dyn Fn(&'static str, String) -> Error) 
             return Err(err(
                 "friction_sides",
                 format!(
-                    "is {n}, but a frictionless contact has no friction cone (one force along                      its normal); remove it, or use model = \"point\" with friction"
+                    "is {n}, but a frictionless contact has no friction cone (one force along \
+                     its normal); remove it, or use model = \"point\" with friction"
                 ),
             ));
         }
-        if n < 3 {
-            return Err(err(
-                "friction_sides",
-                format!("is {n}; a linearized friction cone needs at least 3 sides"),
-            ));
+        if let Some(problem) = sides_problem(n) {
+            return Err(err("friction_sides", problem));
         }
     }
     match c.model {
@@ -522,7 +555,10 @@ fn validate_model(c: &ContactSpec, err: &dyn Fn(&'static str, String) -> Error) 
             if !mu_tau.is_finite() || mu_tau < 0.0 {
                 return Err(err(
                     "torsional_friction",
-                    format!("is {mu_tau}; it must be a finite number >= 0"),
+                    format!(
+                        "is {}; it must be a finite number >= 0",
+                        short_number(mu_tau)
+                    ),
                 ));
             }
             Ok(mu_tau)
@@ -553,15 +589,35 @@ fn validate_model(c: &ContactSpec, err: &dyn Fn(&'static str, String) -> Error) 
     }
 }
 
-/// Refuses a contact whose primitive wrenches (eq. 9) would not be finite in `f64`: a cone
-/// edge `f^U (n + mu (cos o + sin t))` of length `f^U sqrt(1 + mu^2)`, or its moment
-/// `r × f`, past `f64::MAX`. Every later sum (the force of a contact, the wrench of a
-/// basis) stays below this bound times a few, so the limit is kept 1e6 below `f64::MAX`.
-fn check_wrenches_finite(c: &Contact, err: &dyn Fn(&'static str, String) -> Error) -> Result<()> {
-    const HEADROOM: f64 = 1e-6;
+/// The largest cone edge `f^U (1 + mu)` and moment `|r| f^U (1 + mu)` of a primitive wrench
+/// (eq. 9) that the offline phase takes: its norms and the whitening's covariance square
+/// wrench components, which stay within `f64`'s normal range (below 1e200) this way.
+pub const LARGEST_WRENCH: f64 = 1e100;
+
+/// The smallest force bound `f^U`, and the smallest distance of the farthest contact from
+/// the origin (unless every contact sits there), that the offline phase takes: the squares
+/// of forces and moments stay above 1e-200, far from `f64`'s underflow.
+pub const SMALLEST_SCALE: f64 = 1e-50;
+
+/// Refuses a contact whose primitive wrenches (eq. 9) have components whose squares leave
+/// `f64`'s normal range: a cone edge `f^U (n + mu (cos o + sin t))` of length up to
+/// `f^U (1 + mu)`, or its moment `r × f`, past [`LARGEST_WRENCH`]; a force bound below
+/// [`SMALLEST_SCALE`].
+fn check_wrench_scale(c: &Contact, err: &dyn Fn(&'static str, String) -> Error) -> Result<()> {
+    if c.max_force < SMALLEST_SCALE {
+        return Err(err(
+            "max_force",
+            format!(
+                "is {}, too small for f64 arithmetic: graspforce takes force bounds from \
+                 {SMALLEST_SCALE:e}, so that squared forces stay in range; express the grasp \
+                 in other units (for example newtons as micronewtons)",
+                short_number(c.max_force)
+            ),
+        ));
+    }
     let edge = c.max_force * (1.0 + c.friction);
     // Written so that NaN is refused too.
-    if edge.is_nan() || edge > HEADROOM * f64::MAX {
+    if edge.is_nan() || edge > LARGEST_WRENCH {
         let field = if c.friction > c.max_force {
             "friction"
         } else {
@@ -570,31 +626,42 @@ fn check_wrenches_finite(c: &Contact, err: &dyn Fn(&'static str, String) -> Erro
         return Err(err(
             field,
             format!(
-                "makes cone edges of length f^U (1 + mu) = {edge:e} (friction {:e}, max_force \
-                 {:e}), too large for f64 arithmetic (at most {:e}); express the grasp in \
-                 other units",
-                c.friction,
-                c.max_force,
-                HEADROOM * f64::MAX
+                "makes cone edges of length f^U (1 + mu) = {edge:e} (friction {}, max_force \
+                 {}), too large for f64 arithmetic: graspforce takes at most \
+                 {LARGEST_WRENCH:e}, so that squared wrenches stay in range; express the grasp \
+                 in other units",
+                short_number(c.friction),
+                short_number(c.max_force),
             ),
         ));
     }
     let r = c.position.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     let moment = r * edge + c.torsional_friction * c.max_force;
-    if moment.is_nan() || moment > HEADROOM * f64::MAX {
+    if moment.is_nan() || moment > LARGEST_WRENCH {
         return Err(err(
             "position",
             format!(
-                "is {:?}: with max_force {:e} its moments r × f reach {moment:e}, too large \
-                 for f64 arithmetic (at most {:e}); express the grasp in other units (for \
-                 example millimetres as metres, or newtons as kilonewtons)",
+                "is {:?}: with max_force {} its moments r × f reach {moment:e}, too large for \
+                 f64 arithmetic: graspforce takes at most {LARGEST_WRENCH:e}, so that squared \
+                 wrenches stay in range; express the grasp in other units (for example \
+                 millimetres as metres, or newtons as kilonewtons)",
                 c.position,
-                c.max_force,
-                HEADROOM * f64::MAX
+                short_number(c.max_force),
             ),
         ));
     }
     Ok(())
+}
+
+/// A number for a message: plain where that is short, in exponent form otherwise (a
+/// number near `f64::MAX` printed plainly has over 300 digits).
+pub(crate) fn short_number(x: f64) -> String {
+    let plain = format!("{x}");
+    if plain.len() <= 16 {
+        plain
+    } else {
+        format!("{x:e}")
+    }
 }
 
 #[cfg(test)]
@@ -690,5 +757,31 @@ tangent = [0.0, 0.0, 3.0]
         );
         let e = refused("max_force = 10.0", "max_force = nan");
         assert!(e.contains("`max_force`") && e.contains("finite"), "{e}");
+        // More sides than a build takes, at the grasp and at a contact, and a soft contact's
+        // generator count past usize (it saturates, never wraps to a small number).
+        let e = refused("friction_sides = 4", "friction_sides = 4097");
+        assert!(
+            e.contains("g.toml: `friction_sides` is 4097") && e.contains("from 3 to 4096"),
+            "{e}"
+        );
+        let e = refused(
+            "friction = 0.5",
+            "friction = 0.5\nfriction_sides = 9223372036854775806",
+        );
+        assert!(
+            e.contains("contact 1: `friction_sides`") && e.contains("from 3 to 4096"),
+            "{e}"
+        );
+        let n = usize::MAX / 2 - 1;
+        assert_eq!(
+            model::generator_count(ContactModel::Soft, 0.5, 0.1, n),
+            usize::MAX
+        );
+        let e = refused(
+            "friction = 0.5\nmax_force = 10.0",
+            "model = \"frictionless\"\nfriction_sides = 4\nmax_force = 10.0",
+        );
+        assert!(e.contains("contact 1: `friction_sides`"), "{e}");
+        assert!(!e.contains("  "), "{e}");
     }
 }

@@ -192,26 +192,46 @@ max_force = 10
 }
 
 #[test]
-fn primitive_wrenches_that_would_overflow_are_refused_by_field() {
-    // The moment r × f: 1e10 m times 1e300 N.
-    let e = refused_toml(&pair("[1e10, 0, 0]", "0.5", "1e300"));
+fn wrenches_whose_squares_leave_f64_are_refused_by_field() {
+    // The moment r × f: 1e10 m times 1e95 N.
+    let e = refused_toml(&pair("[1e10, 0, 0]", "0.5", "1e95"));
     assert!(
         e.starts_with("g.toml: contact 1: `position`") && e.contains("too large"),
         "{e}"
     );
     // The cone edge f^U (1 + mu).
-    let e = refused_toml(&pair("[0, 0, -1]", "0.5", "1.7e308"));
-    assert!(
-        e.starts_with("g.toml: contact 1: `max_force`") && e.contains("too large"),
-        "{e}"
-    );
+    for max_force in ["1.7e308", "1e101"] {
+        let e = refused_toml(&pair("[0, 0, -1]", "0.5", max_force));
+        assert!(
+            e.starts_with("g.toml: contact 1: `max_force`") && e.contains("too large"),
+            "{e}"
+        );
+    }
     let e = refused_toml(&pair("[0, 0, -1]", "1e308", "10"));
     assert!(
         e.starts_with("g.toml: contact 1: `friction`") && e.contains("too large"),
         "{e}"
     );
-    // Below the limit the primitive wrenches are finite.
-    let g = Grasp::from_toml_str(&pair("[1e10, 0, 0]", "0.5", "1e280"), "g").unwrap();
+    // Force bounds and lengths too small to square.
+    let e = refused_toml(&pair("[0, 0, -1]", "0.5", "1e-51"));
+    assert!(
+        e.starts_with("g.toml: contact 1: `max_force`") && e.contains("too small"),
+        "{e}"
+    );
+    let tiny = pair("[0, 0, -1e-60]", "0.5", "10").replace(
+        "[0, 0, 1]\nnormal = [0, 0, -1]",
+        "[0, 0, 1e-60]\nnormal = [0, 0, -1]",
+    );
+    let e = refused_toml(&tiny);
+    assert!(
+        e.starts_with("g.toml: `contacts`") && e.contains("too small"),
+        "{e}"
+    );
+    // Long numbers are written short.
+    let e = refused_toml(&pair("[0, 0, -1]", "-1e308", "10"));
+    assert!(e.contains("is -1e308;") && e.len() < 200, "{e}");
+    // At the limits the primitive wrenches are finite.
+    let g = Grasp::from_toml_str(&pair("[1e10, 0, 0]", "0.5", "1e89"), "g").unwrap();
     assert!(
         g.primitive_wrenches()
             .wrench
@@ -219,6 +239,71 @@ fn primitive_wrenches_that_would_overflow_are_refused_by_field() {
             .flatten()
             .all(|x| x.is_finite())
     );
+}
+
+/// The grasp `spec` in other units: lengths times `length`, forces times `force`.
+fn in_units(spec: &GraspSpec, length: f64, force: f64) -> GraspSpec {
+    let mut out = spec.clone();
+    for c in &mut out.contacts {
+        c.position = c.position.map(|x| x * length);
+        c.max_force *= force;
+    }
+    out
+}
+
+#[test]
+fn answers_follow_the_units_across_the_range_taken() {
+    // The same grasp in units from 1e-45 to 1e45 of length and force: force closure, the
+    // vertex count and the multipliers of eq. 9 do not change; epsilon, in the
+    // Ferrari–Canny norm (f, τ / ρ), scales with the force unit. Sigma for the scaled load
+    // is the LP's for the grasp in its own units.
+    let base = Grasp::from_toml_str(&four("[0, 0, 1]", ""), "g")
+        .unwrap()
+        .to_spec();
+    let table = ForceTable::build(&Grasp::from_spec(&base, "g").unwrap()).unwrap();
+    let (vertices, epsilon) = (
+        table.vertices().len(),
+        graspforce::Quality::of(&table).epsilon,
+    );
+    let w_ext = [3.0, -2.0, 15.0, 40.0, -25.0, 10.0];
+    let prim = independent_wrenches(&base);
+    let want = lp_sigma(&base, &prim, &w_ext.map(|x| -x));
+    for (length, force) in [
+        (1e-45, 1.0),
+        (1e45, 1e-45),
+        (1.0, 1e-45),
+        (1e-20, 1e45),
+        (1e40, 1e40),
+    ] {
+        let name = format!("lengths x {length:e}, forces x {force:e}");
+        let g = Grasp::from_spec(&in_units(&base, length, force), &name).unwrap();
+        let t = ForceTable::build(&g).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(t.vertices().len(), vertices, "{name}");
+        let q = graspforce::Quality::of(&t);
+        assert!(
+            rel(q.epsilon, epsilon * force) <= 1e-9,
+            "{name}: epsilon {}",
+            q.epsilon
+        );
+        let facets = graspforce::Facets::build(&g).unwrap();
+        assert_eq!(facets.len(), vertices, "{name}");
+        assert!(rel(facets.quality().epsilon, q.epsilon) <= 1e-12, "{name}");
+        let scaled =
+            [0, 1, 2, 3, 4, 5].map(|i| w_ext[i] * force * if i < 3 { 1.0 } else { length });
+        let mut solver = MethodKind::Walk.solver(&t);
+        let mut s = Solution::new(&t);
+        solver.solve(&scaled, &mut s).unwrap();
+        assert!(
+            rel(s.sigma, want) <= 1e-9,
+            "{name}: sigma {} but the LP's {want}",
+            s.sigma
+        );
+        let sigma = facets.sigma(&scaled).unwrap();
+        assert!(
+            rel(sigma, want) <= 1e-9,
+            "{name}: eq. 17 gives {sigma}, the LP {want}"
+        );
+    }
 }
 
 fn elapsed_under(limit: Duration, f: impl FnOnce()) {

@@ -206,19 +206,27 @@ fn failures_are_per_grasp_errors_and_the_rest_go_on() {
         }
         other => panic!("the thin cone: {other:?}"),
     }
-    // A memory budget too small for any table: every build refused, each with its message.
-    let options = BuildOptions {
-        max_bytes: 1000,
-        ..Default::default()
-    };
-    let answers = evaluate_with(&grasps(&[good.clone(), good]), None, &options);
-    for a in &answers {
-        let e = a.as_ref().unwrap_err();
-        assert!(
-            matches!(e, Error::OverBudget { .. } | Error::BudgetReached { .. }),
-            "{e}"
-        );
-        assert!(e.to_string().contains("memory budget"), "{e}");
+    // A memory budget too small for any table: every build refused, each with its message,
+    // for a budget that holds no vertex at all and for one that holds a few.
+    for (max_bytes, words) in [(1000, "holds no vertex"), (20_000, "memory budget")] {
+        let options = BuildOptions {
+            max_bytes,
+            ..Default::default()
+        };
+        let answers = evaluate_with(&grasps(&[good.clone(), good.clone()]), None, &options);
+        for a in &answers {
+            let e = a.as_ref().unwrap_err();
+            assert!(
+                matches!(
+                    e,
+                    Error::OverBudget { .. }
+                        | Error::BudgetReached { .. }
+                        | Error::PilotOverBudget { .. }
+                ),
+                "{e}"
+            );
+            assert!(e.to_string().contains(words), "{e}");
+        }
     }
 }
 

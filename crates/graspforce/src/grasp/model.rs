@@ -91,7 +91,11 @@ pub fn generator_count(model: ContactModel, friction: f64, torsion: f64, sides: 
         ContactModel::Frictionless => 1,
         ContactModel::Soft if torsion == 0.0 => sides,
         ContactModel::Soft if friction == 0.0 => 2,
-        ContactModel::Soft => (2 * torsion_levels(sides) + 1) * sides + 2,
+        // Saturating: a count past usize is refused as too many wrenches, never wrapped.
+        ContactModel::Soft => (2 * torsion_levels(sides))
+            .saturating_add(1)
+            .saturating_mul(sides)
+            .saturating_add(2),
     }
 }
 
