@@ -6,7 +6,8 @@ use crate::output;
 use crate::timing::{self, Budget, Replay, Timing, Workload};
 use crate::{Failure, WrenchSource};
 use graspforce::{
-    AllVertices, ForceTable, Grasp, MethodKind, PaperWalk, Simplex, Solution, Solver, Vec6,
+    AllVertices, BuildOptions, ForceTable, Grasp, MethodKind, PaperWalk, Simplex, Solution, Solver,
+    Vec6,
 };
 use indicatif::{ProgressBar, ProgressStyle};
 use rand::rngs::StdRng;
@@ -30,8 +31,8 @@ pub struct Args {
     json: bool,
     /// Repeat for each of these cone sizes (comma-separated, each 3 to 1000), one row each
     /// (with --gap, default 4,6,8,12,16,32).
-    #[arg(long, value_delimiter = ',', value_name = "N,N,...",
-          value_parser = clap::value_parser!(u16).range(3..=MAX_SIDES))]
+    #[arg(long, value_delimiter = ',', value_name = "N,N,...", allow_negative_numbers = true,
+          value_parser = |s: &str| crate::whole_number(s, 3, MAX_SIDES as u64).map(|n| n as u16))]
     sides: Option<Vec<u16>>,
     /// Measure the linearization gap instead of time: per cone size, sigma with inscribed
     /// generators, the exact sigma (circular cones and elliptic limit surfaces, by a conic
@@ -40,17 +41,51 @@ pub struct Args {
     /// where circumscribed <= exact <= inscribed fails is an error.
     #[arg(long, conflicts_with_all = ["time", "cold"])]
     gap: bool,
-    /// Measuring time for all methods together, in milliseconds (at least three rounds).
-    #[arg(long, default_value_t = 1500, value_name = "MS")]
+    /// Measuring time for all methods together, in milliseconds (at least three rounds;
+    /// the stream may have at most 100000 instants).
+    #[arg(long, default_value_t = 1500, value_name = "MS", value_parser = parse_ms,
+          allow_negative_numbers = true)]
     time: u64,
     /// Random wrenches for the cold-start measurement (1 to 1000000).
-    #[arg(long, default_value_t = 1000, value_name = "N",
-          value_parser = clap::value_parser!(u32).range(1..=MAX_COLD))]
+    #[arg(long, default_value_t = 1000, value_name = "N", allow_negative_numbers = true,
+          value_parser = |s: &str| crate::whole_number(s, 1, MAX_COLD as u64).map(|n| n as u32))]
     cold: u32,
+    /// Memory budget of each offline build, e.g. `4G`, `512M`, `64k` (default 4G, at least
+    /// 1000 bytes): a build estimated to need more is refused before it starts (with --gap,
+    /// answered by an LP instead).
+    #[arg(long, value_name = "SIZE", value_parser = crate::offline::parse_size)]
+    max_memory: Option<usize>,
     /// No progress indicator.
     #[arg(long, short)]
     quiet: bool,
 }
+
+impl Args {
+    /// The library's build options: the memory budget.
+    fn options(&self) -> BuildOptions {
+        let mut o = BuildOptions::default();
+        if let Some(b) = self.max_memory {
+            o.max_bytes = b;
+        }
+        o
+    }
+}
+
+/// `--time`: a whole number of milliseconds.
+fn parse_ms(s: &str) -> Result<u64, String> {
+    let valid = "give a whole number of milliseconds, 0 or more, such as 1500";
+    s.trim()
+        .parse()
+        .map_err(|e: std::num::ParseIntError| match e.kind() {
+            std::num::IntErrorKind::PosOverflow => format!("{} is too long; {valid}", s.trim()),
+            _ => format!("`{s}` is not a time; {valid}"),
+        })
+}
+
+/// The most instants `bench` times (without `--gap`): each is timed at least three rounds
+/// by every method, the simplex method taking tens of microseconds per solve, so a longer
+/// stream would run far past `--time`.
+const MAX_TIMED: usize = 100_000;
 
 /// Where `bench` reads its wrench stream: as [`WrenchSource`], but optional, since `--gap`
 /// has a default (the teapot trajectory).
@@ -77,6 +112,16 @@ impl Source {
              --gap the teapot trajectory is the default)"
                 .to_owned(),
         ))
+    }
+
+    /// What the stream is, for messages: its file, or the trajectory's name.
+    fn origin(&self) -> String {
+        match (&self.trajectory, &self.wrenches) {
+            (_, Some(w)) if output::is_dash(w) => "standard input".to_owned(),
+            (_, Some(w)) => w.display().to_string(),
+            (Some(t), None) => format!("trajectory {t}"),
+            (None, None) => "trajectory teapot".to_owned(),
+        }
     }
 
     /// The stream, or the teapot trajectory when none was given and `default_teapot`.
@@ -164,27 +209,31 @@ fn label(kind: MethodKind) -> &'static str {
 
 pub fn run(args: &Args) -> Result<(), Failure> {
     args.source.check(args.gap)?;
-    let grasp = Grasp::load(&args.grasp)?;
+    let grasp = crate::offline::load_grasp(&args.grasp)?;
     let samples = args.source.load(args.gap)?;
     let wrenches: Vec<Vec6> = samples.iter().map(|s| s.w_ext).collect();
+    let origin = args.source.origin();
     if wrenches.is_empty() {
         return Err(Failure::Bad(format!(
-            "the wrench stream has no instants to {}",
+            "{origin}: the wrench stream has no instants to {} (a header alone); give at \
+             least one row `t,fx,fy,fz,tx,ty,tz`",
             if args.gap { "solve" } else { "time" }
+        )));
+    }
+    if !args.gap && wrenches.len() > MAX_TIMED {
+        return Err(Failure::Bad(format!(
+            "{origin}: the wrench stream has {} instants; bench times each one at least three \
+             rounds by every method (the simplex method alone takes tens of microseconds per \
+             instant), so it takes at most {MAX_TIMED}: time the first ones (`head -n {} \
+             FILE`)",
+            wrenches.len(),
+            MAX_TIMED + 1
         )));
     }
     if args.gap {
         let times: Vec<f64> = samples.iter().map(|s| s.t).collect();
         let sides = args.sides.as_deref().unwrap_or(&gap::DEFAULT_SIDES);
-        return gap::run(
-            &args.grasp,
-            &grasp,
-            &times,
-            &wrenches,
-            sides,
-            args.json,
-            args.quiet,
-        );
+        return gap::run(args, &grasp, &times, &wrenches, sides);
     }
     let budget = Budget {
         time: Duration::from_millis(args.time),
@@ -203,7 +252,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
             g.friction_sides
         ));
         rows.push(
-            measure(g, &wrenches, args.cold as usize, &budget)
+            measure(g, &wrenches, args.cold as usize, &budget, &args.options())
                 .map_err(|e| Failure::about(&args.grasp, e))?,
         );
         bar.inc(1);
@@ -235,14 +284,20 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     }
 }
 
-fn measure(g: &Grasp, wrenches: &[Vec6], cold: usize, budget: &Budget) -> graspforce::Result<Row> {
-    let table = ForceTable::build(g)?;
+fn measure(
+    g: &Grasp,
+    wrenches: &[Vec6],
+    cold: usize,
+    budget: &Budget,
+    options: &BuildOptions,
+) -> graspforce::Result<Row> {
+    let table = ForceTable::build_with(g, options)?;
     let offline_budget = Budget {
         time: budget.time.max(Duration::from_millis(500)),
         min_passes: 3,
         max_passes: 21,
     };
-    let (offline_ms, qhull_ms) = offline_medians(g, &offline_budget);
+    let (offline_ms, qhull_ms) = offline_medians(g, &offline_budget, options);
     let mut out = Solution::new(&table);
     let random = random_wrenches(wrenches, cold);
     let mut methods: Vec<Box<dyn Replay + '_>> = MethodKind::ALL
@@ -278,7 +333,7 @@ fn measure(g: &Grasp, wrenches: &[Vec6], cold: usize, budget: &Budget) -> graspf
 
 /// Median build times of the offline phase and, with the `qhull-compare` feature, of
 /// qhull's triangulated hull of the same primitive wrenches, measured alternately.
-fn offline_medians(g: &Grasp, budget: &Budget) -> (f64, Option<f64>) {
+fn offline_medians(g: &Grasp, budget: &Budget, options: &BuildOptions) -> (f64, Option<f64>) {
     let wrenches = g.primitive_wrenches().wrench;
     let mut ours = Vec::new();
     let mut theirs = Vec::new();
@@ -290,7 +345,11 @@ fn offline_medians(g: &Grasp, budget: &Budget) -> (f64, Option<f64>) {
             theirs.push(q);
         }
         let a = std::time::Instant::now();
-        std::hint::black_box(ForceTable::build(g).map(|t| t.vertices().len()).ok());
+        std::hint::black_box(
+            ForceTable::build_with(g, options)
+                .map(|t| t.vertices().len())
+                .ok(),
+        );
         ours.push(a.elapsed().as_secs_f64() * 1e3);
     }
     let q = (!theirs.is_empty()).then(|| timing::median(&mut theirs));
@@ -402,8 +461,9 @@ fn table_text(args: &Args, machine: &Value, instants: usize, r: &Row) -> String 
     let mut out = String::new();
     let _ = writeln!(
         out,
-        "graspforce bench: {}, {instants} instants",
-        args.grasp.display()
+        "graspforce bench: {}, {}",
+        args.grasp.display(),
+        crate::count(instants, "instant", "instants")
     );
     let _ = writeln!(
         out,
@@ -462,8 +522,9 @@ fn sizes_text(args: &Args, machine: &Value, instants: usize, rows: &[Row]) -> St
     let mut out = String::new();
     let _ = writeln!(
         out,
-        "graspforce bench: {}, {instants} instants, per cone size",
-        args.grasp.display()
+        "graspforce bench: {}, {}, per cone size",
+        args.grasp.display(),
+        crate::count(instants, "instant", "instants")
     );
     let _ = writeln!(
         out,

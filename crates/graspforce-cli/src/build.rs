@@ -3,7 +3,6 @@
 use crate::offline::BuildArgs;
 use crate::output::{self, Output};
 use crate::{Failure, note};
-use graspforce::Grasp;
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -29,16 +28,19 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         ));
     }
     Output::check(&args.out, "the table file")?;
-    let grasp = Grasp::load(&args.grasp)?;
+    let grasp = crate::offline::load_grasp(&args.grasp)?;
     let table = args
         .build
         .build(&grasp)
         .map_err(|e| Failure::about(&args.grasp, e))?;
     let bytes = table.to_bytes();
     output::write_file(&args.out, &bytes, "the table file")?;
+    let place = match output::is_dash(&args.out) {
+        true => "the table to standard output".to_owned(),
+        false => args.out.display().to_string(),
+    };
     note!(
-        "wrote {}: {} vertices, {} bases, {} bytes; offline phase {:.2} ms",
-        args.out.display(),
+        "wrote {place}: {} vertices, {} bases, {} bytes; offline phase {:.2} ms",
         table.vertices().len(),
         table.bases().len(),
         bytes.len(),

@@ -21,7 +21,7 @@ pub struct Args {
 }
 
 pub fn run(args: &Args) -> Result<(), Failure> {
-    let grasp = Grasp::load(&args.grasp)?;
+    let grasp = crate::offline::load_grasp(&args.grasp)?;
     let contacts = Contacts::of(&grasp);
     let table = match args.build.build(&grasp) {
         Ok(t) => t,

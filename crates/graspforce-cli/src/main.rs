@@ -108,6 +108,25 @@ impl Failure {
     }
 }
 
+/// A numeric flag's value: a whole number from `lo` to `hi`, or a message that says what
+/// would be valid (clap's own says only `invalid digit found in string`).
+pub fn whole_number(s: &str, lo: u64, hi: u64) -> Result<u64, String> {
+    let valid = format!("give a whole number from {lo} to {hi}");
+    match s.trim().parse::<u64>() {
+        Ok(n) if (lo..=hi).contains(&n) => Ok(n),
+        Ok(n) => Err(format!("{n} is out of range; {valid}")),
+        Err(e) if *e.kind() == std::num::IntErrorKind::PosOverflow => {
+            Err(format!("{} is out of range; {valid}", s.trim()))
+        }
+        Err(_) => Err(format!("`{s}` is not a whole number; {valid}")),
+    }
+}
+
+/// `n` with the singular or the plural words after it: "1 instant", "3 instants".
+pub fn count(n: usize, one: &str, many: &str) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
+}
+
 /// A library error in the command line's words: the flag or command that changes it.
 fn phrase(e: &graspforce::Error) -> String {
     use graspforce::Error;
@@ -145,6 +164,35 @@ fn main() -> ExitCode {
         Err(Failure::Usage(message)) => {
             note!("error: {message}\n\nFor more information, try '--help'.");
             ExitCode::from(2)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::whole_number;
+
+    #[test]
+    fn whole_numbers_in_range_parse_and_others_say_what_is_valid() {
+        assert_eq!(whole_number(" 7 ", 3, 1000), Ok(7));
+        assert_eq!(whole_number("1000", 3, 1000), Ok(1000));
+        for (bad, why) in [
+            ("2", "2 is out of range"),
+            ("1001", "1001 is out of range"),
+            (
+                "99999999999999999999",
+                "99999999999999999999 is out of range",
+            ),
+            ("-3", "`-3` is not a whole number"),
+            ("3.5", "`3.5` is not a whole number"),
+            ("", "`` is not a whole number"),
+        ] {
+            let e = whole_number(bad, 3, 1000).unwrap_err();
+            assert!(e.starts_with(why), "{bad}: {e}");
+            assert!(
+                e.ends_with("give a whole number from 3 to 1000"),
+                "{bad}: {e}"
+            );
         }
     }
 }

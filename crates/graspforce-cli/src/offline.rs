@@ -6,6 +6,7 @@ use graspforce::polytope::Progress;
 use graspforce::{BuildOptions, Contact, Error, ForceTable, Grasp};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
+use std::path::Path;
 use std::time::{Duration, Instant};
 
 /// Options of every command that builds a table.
@@ -62,6 +63,44 @@ impl BuildArgs {
     }
 }
 
+/// Reads the grasp file `path`, in the command line's words: `-` is refused (a grasp is
+/// read from a file), and a table file written by `graspforce build` is named as one.
+pub fn load_grasp(path: &Path) -> Result<Grasp, Failure> {
+    not_stdin("GRASP", path, "a grasp")?;
+    Grasp::load(path).map_err(|e| match e {
+        Error::Parse { .. } if is_table_file(path) => Failure::Bad(format!(
+            "{}: this is a table file written by `graspforce build`, not a grasp file; \
+             `graspforce solve --table {}` reads it, every other command reads the grasp \
+             file it was built from",
+            path.display(),
+            path.display()
+        )),
+        e => Failure::from(e),
+    })
+}
+
+/// Refuses `-` for an input that is read from a file (only `--wrenches` reads standard
+/// input): it would otherwise be a file named `-` that does not exist.
+pub fn not_stdin(name: &str, path: &Path, what: &str) -> Result<(), Failure> {
+    match crate::output::is_dash(path) {
+        false => Ok(()),
+        true => Err(Failure::Usage(format!(
+            "{name} is `-`, but {what} is read from a file, not from standard input; give its \
+             path (`./-` for a file named `-`, /dev/stdin to read standard input)"
+        ))),
+    }
+}
+
+/// True when `path` is a regular file that starts as a table file does.
+fn is_table_file(path: &Path) -> bool {
+    use std::io::Read;
+    let mut magic = [0u8; 8];
+    std::fs::metadata(path).is_ok_and(|m| m.is_file())
+        && std::fs::File::open(path).is_ok_and(|mut f| {
+            f.read_exact(&mut magic).is_ok() && magic == graspforce::table_file::MAGIC
+        })
+}
+
 /// True for a soft contact (`model = "soft"`), whose force carries a torsion about its
 /// normal (0 when its `torsional_friction` is).
 pub fn is_soft(c: &Contact) -> bool {
@@ -95,7 +134,7 @@ pub fn refused(path: &std::path::Path, grasp: &Grasp, e: Error) -> Failure {
 
 /// `4G`, `512M`, `64k` (powers of 1024; `4GB`, `4GiB` too), or a number of bytes; at
 /// least 1000 bytes.
-fn parse_size(s: &str) -> Result<usize, String> {
+pub fn parse_size(s: &str) -> Result<usize, String> {
     let valid = "write e.g. 4G, 512M, 64k or 1000000 (bytes), at least 1000 bytes";
     let t = s.trim();
     let t = t

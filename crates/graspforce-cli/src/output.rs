@@ -227,7 +227,27 @@ fn plan(path: &Path, what: &str) -> Result<Plan, Failure> {
                 path.display()
             )));
         }
-        _ => {}
+        // `x.csv/` names a folder: the rename at the end would fail, after all the work.
+        _ if ends_in_slash(path) => {
+            return Err(Failure::Usage(format!(
+                "`{}` ends in `/`, so it names a folder, not a file to write {what} to; give a \
+                 file name",
+                path.display()
+            )));
+        }
+        // A read-only file is not replaced behind its owner's back (a shell's `>` would
+        // refuse it too); opening it for writing, without truncating, changes nothing.
+        Some(_) => {
+            let opened = std::fs::OpenOptions::new().write(true).open(path);
+            if opened.is_err_and(|e| e.kind() == io::ErrorKind::PermissionDenied) {
+                return Err(Failure::Bad(format!(
+                    "{}: cannot write {what}: the file is read-only for you; make it writable \
+                     (chmod u+w) or give another file name",
+                    path.display()
+                )));
+            }
+        }
+        None => {}
     }
     let target = match existing {
         Some(_) => std::fs::canonicalize(path).unwrap_or_else(|_| path.to_owned()),
@@ -242,6 +262,12 @@ fn plan(path: &Path, what: &str) -> Result<Plan, Failure> {
         )));
     }
     Ok(Plan::File { target, existing })
+}
+
+/// True when `path` as written ends in `/` (`out/`, `t.table/`).
+fn ends_in_slash(path: &Path) -> bool {
+    use std::os::unix::ffi::OsStrExt;
+    path.as_os_str().as_bytes().ends_with(b"/")
 }
 
 /// The folder of `path` (`.` for a bare name).

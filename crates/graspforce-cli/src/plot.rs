@@ -4,7 +4,7 @@ use crate::figure::{self, Format, Instant, Units};
 use crate::offline::{BuildArgs, is_soft, refused};
 use crate::output::{self, Num, Output};
 use crate::{Failure, WrenchSource, note};
-use graspforce::{Grasp, MethodKind, Solution, WrenchSample};
+use graspforce::{MethodKind, Solution, WrenchSample};
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -24,7 +24,8 @@ pub struct Args {
     #[arg(long)]
     view: bool,
     /// With --view: also draw the contact forces at the instant nearest this time.
-    #[arg(long, value_name = "T", requires = "view", value_parser = parse_time)]
+    #[arg(long, value_name = "T", requires = "view", value_parser = parse_time,
+          allow_negative_numbers = true)]
     at: Option<f64>,
     /// The online method that computes the forces.
     #[arg(long, default_value = "walk")]
@@ -101,20 +102,22 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     }
     output::distinct(&inputs, &[("--out", &args.out)])?;
     Output::check(&args.out, "the figure")?;
-    let grasp = Grasp::load(&args.grasp)?;
+    let grasp = crate::offline::load_grasp(&args.grasp)?;
     let units = Units {
-        force: args.force_unit.clone(),
-        length: args.length_unit.clone(),
-        time: args.time_unit.clone(),
+        force: drawable(&args.force_unit),
+        length: drawable(&args.length_unit),
+        time: drawable(&args.time_unit),
     };
     // `--view` without `--at` draws the grasp alone: a stream given with it is not solved.
     let series = match &source {
         Some(s) if !args.view || args.at.is_some() => {
             let mut samples = s.load()?;
             if samples.is_empty() {
-                return Err(Failure::Bad(
-                    "the wrench stream has no instants to plot".to_owned(),
-                ));
+                return Err(Failure::Bad(format!(
+                    "{}: the wrench stream has no instants to plot (a header alone); give at \
+                     least one row `t,fx,fy,fz,tx,ty,tz`",
+                    what_of(args)
+                )));
             }
             if let Some((k, t, before)) = sort_by_time(&mut samples) {
                 note!(
@@ -162,8 +165,8 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         }
         _ => Vec::new(),
     };
-    let name = args.grasp.display().to_string();
-    let what = what_of(args);
+    let name = drawable(&args.grasp.display().to_string());
+    let what = drawable(&what_of(args));
     let written = if args.view {
         let at = args.at.map(|t| {
             series
@@ -224,16 +227,25 @@ pub fn run(args: &Args) -> Result<(), Failure> {
             |a| figure::forces(a, &title, &grasp, &series, &units),
             |a| figure::forces(a, &title, &grasp, &series, &units),
         )?;
-        format!("{} instants", series.len())
+        crate::count(series.len(), "instant", "instants")
     };
     note!("wrote {}: {written}", args.out.display());
     Ok(())
+}
+
+/// Text as a figure can hold it: control characters (which no SVG file may contain)
+/// replaced by `\u{fffd}`.
+fn drawable(s: &str) -> String {
+    s.chars()
+        .map(|c| if c.is_control() { '\u{fffd}' } else { c })
+        .collect()
 }
 
 /// What the stream is, for titles and notes.
 fn what_of(args: &Args) -> String {
     match (&args.trajectory, &args.wrenches) {
         (Some(t), _) => format!("trajectory {t}"),
+        (None, Some(w)) if output::is_dash(w) => "standard input".to_owned(),
         (None, Some(w)) => w.display().to_string(),
         (None, None) => String::new(),
     }

@@ -20,7 +20,7 @@
 use crate::Failure;
 use crate::offline::BuildArgs;
 use crate::output::{Num, Output};
-use graspforce::{BuildOptions, Evaluation, Grasp, Vec6};
+use graspforce::{BuildOptions, Evaluation, Vec6};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde_json::{Value, json};
 use std::collections::BTreeMap;
@@ -51,7 +51,8 @@ pub struct Args {
     #[arg(long)]
     json: bool,
     /// Grasps evaluated at once (default: one per core; 1 evaluates them one after another).
-    #[arg(long, short, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=1024))]
+    #[arg(long, short, value_name = "N", allow_negative_numbers = true,
+          value_parser = |s: &str| crate::whole_number(s, 1, 1024).map(|n| n as u16))]
     jobs: Option<u16>,
     #[command(flatten)]
     build: BuildArgs,
@@ -63,6 +64,9 @@ const HEADER: &str = "grasp,force_closure,epsilon,vertices,sigma,error,\
                       hardest_fx,hardest_fy,hardest_fz,hardest_tx,hardest_ty,hardest_tz";
 
 pub fn run(args: &Args) -> Result<(), Failure> {
+    for g in &args.grasps {
+        crate::offline::not_stdin("GRASP", g, "a grasp")?;
+    }
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(n) = args.jobs {
         pool = pool.num_threads(n as usize);
@@ -180,7 +184,10 @@ fn evaluate(
     wrench: Option<&Vec6>,
     options: &BuildOptions,
 ) -> Result<Evaluation, String> {
-    let grasp = Grasp::load(path).map_err(|e| one_line(&crate::phrase(&e)))?;
+    let grasp = crate::offline::load_grasp(path).map_err(|f| match f {
+        Failure::Bad(m) | Failure::Usage(m) => one_line(&m),
+        Failure::ReaderGone => String::new(),
+    })?;
     Evaluation::of(&grasp, wrench, options).map_err(|e| one_line(&crate::phrase(&e)))
 }
 
@@ -283,8 +290,12 @@ fn csv_field(s: &str) -> String {
 fn parse_wrench(s: &str) -> Result<Vec6, String> {
     let valid = "write six finite numbers fx,fy,fz,tx,ty,tz, e.g. 0,0,-2.94,0,0,0";
     let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    if s.trim().is_empty() {
+        return Err(format!("the wrench is empty; {valid}"));
+    }
     if parts.len() != 6 {
-        return Err(format!("`{s}` has {} components; {valid}", parts.len()));
+        let n = crate::count(parts.len(), "component", "components");
+        return Err(format!("`{s}` has {n}; {valid}"));
     }
     let mut w = [0.0; 6];
     for (k, (x, p)) in w.iter_mut().zip(&parts).enumerate() {

@@ -14,17 +14,18 @@
 mod rows;
 mod summary;
 
+use crate::count;
 use crate::offline::{BuildArgs, refused};
 use crate::output::{self, Num, Output, is_dash};
 use crate::{Failure, WrenchSource, note};
 use graspforce::trajectory::{self, Reader};
-use graspforce::{Error, ExactSolver, ForceTable, Grasp, MethodKind, Solution, WrenchSample};
+use graspforce::{Error, ExactSolver, ForceTable, MethodKind, Solution, WrenchSample};
 use rows::{Columns, certificate_line, finite};
 use std::fs::File;
 use std::io::{BufReader, Stdin};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-use summary::{Stats, count};
+use summary::Stats;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -96,12 +97,22 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         outputs.push(("--certificate", p));
     }
     output::distinct(&inputs, &outputs)?;
+    // A folder that does not exist, or a read-only file, is refused before any work.
+    if let Some(p) = &args.out {
+        Output::check(p, "the CSV")?;
+    }
+    if let Some(p) = &args.certificate {
+        Output::check(p, "the certificates")?;
+    }
 
     let mut samples = args.source.open()?;
     let table = match (&args.grasp, &args.table) {
-        (_, Some(path)) => ForceTable::load(path, args.build.options().max_bytes)?,
+        (_, Some(path)) => {
+            crate::offline::not_stdin("--table", path, "a table")?;
+            ForceTable::load(path, args.build.options().max_bytes)?
+        }
         (Some(path), None) => {
-            let grasp = Grasp::load(path)?;
+            let grasp = crate::offline::load_grasp(path)?;
             args.build
                 .build(&grasp)
                 .map_err(|e| refused(path, &grasp, e))?

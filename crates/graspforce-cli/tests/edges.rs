@@ -410,12 +410,12 @@ fn numeric_flags_out_of_range_are_usage_errors_that_say_what_is_valid() {
     let g = s(&g);
     let bench = ["bench", g, "--trajectory", "teapot"];
     for (extra, words) in [
-        (&["--sides", "2"][..], "3..=1000"),
-        (&["--sides", "0"], "3..=1000"),
-        (&["--sides", "4,2"], "3..=1000"),
-        (&["--sides", "1001"], "3..=1000"),
+        (&["--sides", "2"][..], "from 3 to 1000"),
+        (&["--sides", "0"], "from 3 to 1000"),
+        (&["--sides", "4,2"], "from 3 to 1000"),
+        (&["--sides", "1001"], "from 3 to 1000"),
         (&["--sides=-3"], "--sides"),
-        (&["--cold", "0"], "1..=1000000"),
+        (&["--cold", "0"], "from 1 to 1000000"),
     ] {
         let args = [&bench[..], extra].concat();
         let d = run(&args);

@@ -9,7 +9,7 @@ use super::{machine, progress};
 use crate::{Failure, output};
 use graspforce::ConeApproximation;
 use graspforce::exact::{ExactSolver, LinearizedSolver};
-use graspforce::{Error, ForceTable, Grasp, Solution, Solver, Vec6};
+use graspforce::{BuildOptions, Error, ForceTable, Grasp, Solution, Solver, Vec6};
 use serde_json::{Value, json};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -98,9 +98,13 @@ fn too_large(e: &Error) -> bool {
 
 /// sigma of `grasp`'s linearized problem on every instant: the walk on its table, or the LP
 /// when the table is too large.
-fn linearized(grasp: &Grasp, wrenches: &[Vec6]) -> graspforce::Result<Linearized> {
+fn linearized(
+    grasp: &Grasp,
+    wrenches: &[Vec6],
+    options: &BuildOptions,
+) -> graspforce::Result<Linearized> {
     let start = Instant::now();
-    match ForceTable::build(grasp) {
+    match ForceTable::build_with(grasp, options) {
         Ok(table) => {
             let build_ms = start.elapsed().as_secs_f64() * 1e3;
             let mut solver = Solver::new(&table);
@@ -174,14 +178,14 @@ fn gaps(exact: &[f64], linearized: &[f64], inscribed: bool) -> Vec<f64> {
 /// Runs the gap table for `grasp` on `wrenches` (times `times`) with the cone sides
 /// `sides`, and prints it (JSON with `json`).
 pub fn run(
-    path: &Path,
+    args: &super::Args,
     grasp: &Grasp,
     times: &[f64],
     wrenches: &[Vec6],
     sides: &[u16],
-    json: bool,
-    quiet: bool,
 ) -> Result<(), Failure> {
+    let (path, json, quiet) = (args.grasp.as_path(), args.json, args.quiet);
+    let options = args.options();
     let about = |e: Error| Failure::about(path, e);
     let bar = progress(sides.len() + 1, quiet);
     bar.set_message("exact sigma (Clarabel)".to_owned());
@@ -199,11 +203,13 @@ pub fn run(
         let inscribed = linearized(
             &g.with_approximation(ConeApproximation::Inscribed),
             wrenches,
+            &options,
         )
         .map_err(about)?;
         let circumscribed = linearized(
             &g.with_approximation(ConeApproximation::Circumscribed),
             wrenches,
+            &options,
         )
         .map_err(about)?;
         let violations = violations(times, &exact, &inscribed.sigma, &circumscribed.sigma);
@@ -317,12 +323,13 @@ fn sci(x: f64) -> String {
     }
 }
 
-/// `0.8123`, or `-` for no number.
+/// `0.8123`, `1.553e99` or `5.000e-11` (four decimals would hide a sigma outside 0.001 to
+/// 100000, or spell it with hundreds of digits), or `-` for no number.
 fn fixed(x: f64) -> String {
-    if x.is_finite() {
-        format!("{x:.4}")
-    } else {
-        "-".to_owned()
+    match x.abs() {
+        a if !a.is_finite() => "-".to_owned(),
+        a if a == 0.0 || (1e-3..1e5).contains(&a) => format!("{x:.4}"),
+        _ => format!("{x:.3e}"),
     }
 }
 
@@ -330,8 +337,9 @@ fn gap_text(path: &Path, instants: usize, machine: &Value, exact: &[f64], rows: 
     let mut out = String::new();
     let _ = writeln!(
         out,
-        "graspforce bench --gap: {}, {instants} instants",
-        path.display()
+        "graspforce bench --gap: {}, {}",
+        path.display(),
+        crate::count(instants, "instant", "instants")
     );
     let _ = writeln!(
         out,

@@ -1,9 +1,9 @@
 //! The summary `solve` reports on standard error: how many instants, sigma's range, the
 //! vertex changes, and how well the answers balance the wrench and keep to their cones.
 
-use crate::note;
 use crate::offline::is_soft;
 use crate::output::Num;
+use crate::{count, note};
 use graspforce::{ForceTable, MethodKind, Solution, Status, Vec6, WrenchSample};
 use std::collections::BTreeMap;
 use std::time::Duration;
@@ -284,9 +284,4 @@ impl Stats {
             );
         }
     }
-}
-
-/// `n` with the singular or the plural words after it: "1 instant", "3 instants".
-pub(super) fn count(n: usize, one: &str, many: &str) -> String {
-    format!("{n} {}", if n == 1 { one } else { many })
 }
