@@ -306,6 +306,8 @@ fn others(dir: &Path, keep: &str) -> Vec<String> {
 fn a_run_that_fails_leaves_the_old_output_as_it_was() {
     let grasp = example("teapot_a.toml");
     let dir = scratch("failing");
+    // A clean folder: an earlier run killed before its end leaves its temporary here.
+    let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let old = dir.join("old.csv");
     std::fs::write(&old, "the old answers\n").unwrap();
@@ -354,7 +356,8 @@ fn a_run_that_fails_leaves_the_old_output_as_it_was() {
             .filter(|e| e.file_name() != "old.csv")
             .map(|e| e.metadata().unwrap().len())
             .collect();
-        if tmp.iter().any(|&n| n > 0) {
+        // Past the first 64 KiB buffer: several flushes of rows.
+        if tmp.iter().any(|&n| n > 100_000) {
             break tmp;
         }
         assert!(start.elapsed() < Duration::from_secs(60), "no rows written");
