@@ -608,7 +608,7 @@ fn info_prints_numbers_that_read_back_exactly() {
 
 #[test]
 fn plot_view_draws_any_valid_grasp_even_huge_or_not_force_closure() {
-    // Positions of 1e290 mm (as large as a grasp file may go: moments up to about 1e302),
+    // Positions of 1e95 mm (about as large as a grasp file may go: moments up to 1e100),
     // and a grasp that cannot resist a pull: drawing the grasp needs no table, and the axes
     // scale to the numbers.
     let text = std::fs::read_to_string(grasp()).unwrap();
@@ -619,7 +619,7 @@ fn plot_view_draws_any_valid_grasp_even_huge_or_not_force_closure() {
                 let inner = &rest[..rest.find(']').unwrap()];
                 let scaled: Vec<String> = inner
                     .split(',')
-                    .map(|x| format!("{:e}", x.trim().parse::<f64>().unwrap() * 1e290))
+                    .map(|x| format!("{:e}", x.trim().parse::<f64>().unwrap() * 1e95))
                     .collect();
                 format!("position = [{}]\n", scaled.join(", "))
             }
@@ -629,7 +629,7 @@ fn plot_view_draws_any_valid_grasp_even_huge_or_not_force_closure() {
     let huge_path = scratch("huge_grasp.toml");
     std::fs::write(&huge_path, huge).unwrap();
     for (g, label) in [
-        (huge_path, Some("×1e291")),
+        (huge_path, Some("×1e96")),
         (not_force_closure("up_view.toml"), None),
     ] {
         let out = scratch(&format!("{}.svg", g.file_stem().unwrap().to_str().unwrap()));

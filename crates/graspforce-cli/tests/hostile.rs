@@ -642,7 +642,7 @@ fn grasp_files_with_bad_values_name_the_field_and_what_is_valid() {
                 "friction_sides = 10",
                 "friction_sides = 18446744073709551615",
             ),
-            &["more than the 4096"],
+            &["`friction_sides` is 18446744073709551615", "from 3 to 4096"],
         ),
         (
             "duplicate.toml",

@@ -273,25 +273,21 @@ fn devices_are_read_only_up_to_a_bound() {
     assert_eq!(out.status.code(), Some(1));
     let e = text(&out.stderr);
     assert!(e.contains("/dev/zero") && e.contains("larger than"), "{e}");
-    let out = run_within(
-        &[
-            "solve",
-            "--table",
-            "/dev/zero",
-            "--max-memory",
-            "1M",
-            "--trajectory",
-            "teapot",
-        ],
-        limit,
-    );
-    assert_eq!(out.status.code(), Some(1));
-    let e = text(&out.stderr);
-    assert!(
-        e.contains("/dev/zero") && e.contains("larger than 1 MiB"),
-        "{e}"
-    );
-    assert!(out.stdout.is_empty());
+    // As a table, whatever the budget: refused after its header, not read to the budget.
+    for budget in [&["--max-memory", "1M"][..], &[]] {
+        let args = [
+            &["solve", "--table", "/dev/zero", "--trajectory", "teapot"][..],
+            budget,
+        ];
+        let out = run_within(&args.concat(), Duration::from_secs(5));
+        assert_eq!(out.status.code(), Some(1));
+        let e = text(&out.stderr);
+        assert!(
+            e.contains("/dev/zero") && e.contains("not a graspforce table file"),
+            "{e}"
+        );
+        assert!(out.stdout.is_empty());
+    }
 }
 
 /// CRC-32 (IEEE), as the table file's header stores it.

@@ -12,7 +12,6 @@ mod file;
 pub mod model;
 
 pub use file::MAX_GRASP_BYTES;
-pub(crate) use file::read_bounded_bytes;
 pub use model::{ConeApproximation, ContactModel};
 
 /// One contact as written in a grasp file (TOML or JSON).

@@ -18,6 +18,7 @@ use crate::polytope::Basis;
 use crate::table::{ForceMap, ForceTable, Seed};
 use serde::{Deserialize, Serialize};
 use std::borrow::Cow;
+use std::io::Read;
 use std::path::Path;
 
 #[cfg(test)]
@@ -172,31 +173,66 @@ impl ForceTable {
         })
     }
 
-    /// Reads a table file, refusing one larger than `max_bytes`. At most `max_bytes + 1`
-    /// bytes are read whatever the path is (a regular file larger than the budget is refused
-    /// from its size without reading it; a device or a pipe is read only up to the budget).
+    /// Reads a table file, refusing one larger than `max_bytes`. A regular file larger than
+    /// the budget is refused from its size without reading it. The 24-byte header is read
+    /// first, and then at most the size it declares and one byte more, whatever the path is:
+    /// a device or a pipe that is no table file is refused after its header, and one whose
+    /// header declares more than the budget before its data is read.
     pub fn load(path: &Path, max_bytes: usize) -> Result<ForceTable> {
         let origin = path.display().to_string();
-        let len = std::fs::metadata(path)
-            .map_err(|source| Error::Io {
-                path: path.to_owned(),
-                action: "cannot read the table file",
-                source,
-            })?
-            .len();
-        if len > max_bytes as u64 {
+        let io = |source| Error::Io {
+            path: path.to_owned(),
+            action: "cannot read the table file",
+            source,
+        };
+        let meta = std::fs::metadata(path).map_err(io)?;
+        if meta.len() > max_bytes as u64 {
             return Err(Error::TableTooLarge {
                 origin,
-                bytes: len,
+                bytes: meta.len(),
                 budget: max_bytes,
             });
         }
-        let bytes = crate::grasp::read_bounded_bytes(path, max_bytes as u64, "table file")?;
+        let mut file = std::fs::File::open(path).map_err(io)?;
+        let mut bytes = Vec::with_capacity(meta.len() as usize + 1);
+        (&mut file)
+            .take(HEADER as u64)
+            .read_to_end(&mut bytes)
+            .map_err(io)?;
+        if bytes.len() == HEADER && bytes[..8] == MAGIC {
+            let declared = u64::from_le_bytes(bytes[12..20].try_into().expect("8 bytes"));
+            let total = declared.saturating_add(HEADER as u64);
+            if !meta.is_file() && total > max_bytes as u64 {
+                return Err(Error::TableTooLarge {
+                    origin,
+                    bytes: total,
+                    budget: max_bytes,
+                });
+            }
+            // One byte past what is declared tells a padded file; a regular file is at most
+            // the budget.
+            file.take(declared.saturating_add(1).min(max_bytes as u64))
+                .read_to_end(&mut bytes)
+                .map_err(io)?;
+        }
         ForceTable::from_bytes(&bytes, &origin)
     }
 
     /// Decodes the bytes of a table file; `origin` names them in messages.
     pub fn from_bytes(bytes: &[u8], origin: &str) -> Result<ForceTable> {
+        if bytes.len() < HEADER
+            && !bytes.is_empty()
+            && MAGIC.starts_with(&bytes[..bytes.len().min(8)])
+        {
+            return Err(bad(
+                origin,
+                format!(
+                    "is truncated: {} bytes, shorter than the {HEADER}-byte header of a table \
+                     file; rebuild it from its grasp",
+                    bytes.len()
+                ),
+            ));
+        }
         if bytes.len() < HEADER || bytes[..8] != MAGIC {
             return Err(bad(
                 origin,

@@ -257,7 +257,8 @@ impl<R: BufRead> Reader<R> {
         let time = fields[0].parse::<f64>().ok().filter(|t| t.is_finite());
         if count != CSV_HEADER.len() {
             let problem = format!(
-                "has {count} fields; expected {} ({})",
+                "has {count} field{}; expected {} ({})",
+                if count == 1 { "" } else { "s" },
                 CSV_HEADER.len(),
                 CSV_HEADER.join(",")
             );

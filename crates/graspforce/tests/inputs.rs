@@ -326,19 +326,18 @@ fn devices_and_large_files_are_read_only_up_to_a_bound() {
                 .starts_with("/dev/zero: the grasp file is larger than 64 MiB"),
             "{e}"
         );
-        let e = ForceTable::load(std::path::Path::new("/dev/zero"), 1 << 20).unwrap_err();
-        assert!(
-            matches!(
-                e,
-                Error::InputTooLarge {
-                    what: "table file",
-                    limit: 1048576,
-                    ..
-                }
-            ),
-            "{e}"
-        );
-        assert!(e.to_string().contains("larger than 1 MiB"), "{e}");
+    });
+    // A device that is no table file is refused after its 24-byte header, whatever the
+    // budget (the default is 4 GiB, which it once read whole).
+    elapsed_under(Duration::from_secs(2), || {
+        for budget in [1 << 20, graspforce::BuildOptions::default().max_bytes] {
+            let e = ForceTable::load(std::path::Path::new("/dev/zero"), budget).unwrap_err();
+            assert!(
+                e.to_string()
+                    .contains("is not a graspforce table file (it does not start with GRSPFTAB)"),
+                "{e}"
+            );
+        }
     });
     // A regular file over the budget is refused from its size.
     let table = ForceTable::build(&paper_a()).unwrap();
@@ -349,6 +348,36 @@ fn devices_and_large_files_are_read_only_up_to_a_bound() {
     let e = ForceTable::load(&path, len - 1).unwrap_err();
     assert!(matches!(e, Error::TableTooLarge { .. }), "{e}");
     ForceTable::load(&path, len).unwrap();
+    // Cut inside its header, a table file is told truncated, not foreign.
+    let bytes = std::fs::read(&path).unwrap();
+    let cut = dir.join("cut.gft");
+    std::fs::write(&cut, &bytes[..12]).unwrap();
+    let e = ForceTable::load(&cut, len).unwrap_err().to_string();
+    assert!(
+        e.contains("is truncated: 12 bytes, shorter than the 24-byte header"),
+        "{e}"
+    );
+    // Through a pipe, a header that declares more than the budget is refused unread.
+    let fifo = dir.join("a.fifo");
+    let _ = std::fs::remove_file(&fifo);
+    let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+    if made.is_ok_and(|s| s.success()) {
+        let writer = {
+            let (fifo, bytes) = (fifo.clone(), bytes.clone());
+            std::thread::spawn(move || {
+                use std::io::Write;
+                // The reader stops after the header: the rest may not be taken.
+                let _ = std::fs::File::create(&fifo).and_then(|mut f| f.write_all(&bytes));
+            })
+        };
+        let e = ForceTable::load(&fifo, 1000).unwrap_err();
+        assert!(
+            matches!(e, Error::TableTooLarge { bytes, .. } if bytes == len as u64),
+            "{e}"
+        );
+        drop(e);
+        writer.join().unwrap();
+    }
 }
 
 fn tempdir(name: &str) -> std::path::PathBuf {
@@ -556,4 +585,14 @@ fn simplex_is_exact_or_flagged_on_wide_random_grasps() {
         flagged += simplex_exact_or_flagged(&format!("wide grasp {i}"), spec, &ws);
     }
     assert_eq!(flagged, 0);
+}
+
+#[test]
+fn a_byte_order_mark_is_taken_in_toml_and_json() {
+    let toml = four("[0, 0, 1]", "");
+    let g = Grasp::from_toml_str(&toml, "g").unwrap();
+    let json = serde_json::to_string(&g.to_spec()).unwrap();
+    let with_mark = |text: &str| format!("\u{feff}{text}");
+    assert_eq!(Grasp::from_json_str(&with_mark(&json), "j").unwrap(), g);
+    assert_eq!(Grasp::from_toml_str(&with_mark(&toml), "t").unwrap(), g);
 }

@@ -41,6 +41,9 @@ impl Grasp {
 
     /// Parses and validates JSON text with the same fields as the TOML form.
     pub fn from_json_str(text: &str, origin: &str) -> Result<Grasp> {
+        // A byte order mark, as some editors write, is no JSON but means no harm (TOML takes
+        // it).
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         if text.trim().is_empty() {
             return Err(empty(origin));
         }
@@ -59,14 +62,11 @@ pub const MAX_GRASP_BYTES: u64 = 64 << 20;
 
 /// Reads at most `limit + 1` bytes of `path` (never more, whatever the file is: a device,
 /// a pipe), and refuses the file if there were more than `limit`.
-pub(crate) fn read_bounded_bytes(path: &Path, limit: u64, what: &'static str) -> Result<Vec<u8>> {
+fn read_bounded_bytes(path: &Path, limit: u64, what: &'static str) -> Result<Vec<u8>> {
     use std::io::Read;
     let io = |source| Error::Io {
         path: path.to_owned(),
-        action: match what {
-            "table file" => "cannot read the table file",
-            _ => "cannot read the grasp file",
-        },
+        action: "cannot read the grasp file",
         source,
     };
     let file = std::fs::File::open(path).map_err(io)?;
