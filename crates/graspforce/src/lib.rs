@@ -137,8 +137,8 @@ pub use exact::{ExactSolution, ExactSolver};
 pub use facets::Facets;
 pub use grasp::model;
 pub use grasp::{
-    ConeApproximation, Contact, ContactModel, ContactSpec, Grasp, GraspSpec, MAX_GRASP_BYTES,
-    PrimitiveWrenches, default_tangent,
+    ConeApproximation, Contact, ContactModel, ContactSpec, Grasp, GraspSpec, LARGEST_WRENCH,
+    MAX_GRASP_BYTES, PrimitiveWrenches, SMALLEST_SCALE, default_tangent,
 };
 pub use linalg::{Mat6, Vec6};
 pub use methods::{AllVertices, Method, MethodKind, PaperWalk, Simplex, Solver};
