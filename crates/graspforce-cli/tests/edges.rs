@@ -11,7 +11,7 @@ use common::{bin, example, text};
 use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, ExitStatus, Stdio};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 fn scratch(name: &str) -> PathBuf {
     common::scratch_in("edges", name)
@@ -71,36 +71,13 @@ struct Done {
     stderr: String,
 }
 
-/// Waits for `child` at most `limit`, reading its piped streams meanwhile; a child still
-/// running then is killed and the test fails (a hang is a failure, not a slow test).
-fn finish(mut child: Child, limit: Duration, what: &str) -> Done {
-    let reader = |r: Option<Box<dyn Read + Send>>| {
-        std::thread::spawn(move || {
-            let mut buf = Vec::new();
-            if let Some(mut r) = r {
-                let _ = r.read_to_end(&mut buf);
-            }
-            buf
-        })
-    };
-    let out = reader(child.stdout.take().map(|r| Box::new(r) as _));
-    let err = reader(child.stderr.take().map(|r| Box::new(r) as _));
-    let start = Instant::now();
-    let status = loop {
-        if let Some(status) = child.try_wait().unwrap() {
-            break status;
-        }
-        if start.elapsed() > limit {
-            let _ = child.kill();
-            let _ = child.wait();
-            panic!("{what}: still running after {limit:?}");
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    };
+/// Waits for `child` at most `limit` ([`common::finish`]), its streams as text.
+fn finish(child: Child, limit: Duration, what: &str) -> Done {
+    let o = common::finish(child, limit, what);
     Done {
-        status,
-        stdout: text(&out.join().unwrap()),
-        stderr: text(&err.join().unwrap()),
+        status: o.status,
+        stdout: text(&o.stdout),
+        stderr: text(&o.stderr),
     }
 }
 

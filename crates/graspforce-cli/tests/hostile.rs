@@ -52,39 +52,12 @@ fn wrenches(name: &str, rows: &[&str]) -> PathBuf {
 
 /// Runs `cmd` to its end, killing it after a minute (a hang fails the test).
 fn finish(mut cmd: Command, what: &str) -> Output {
-    let mut child = cmd
+    let child = cmd
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
         .expect("the binary runs");
-    let (limit, start) = (Duration::from_secs(60), Instant::now());
-    // Both streams are drained while waiting, so a large output cannot stall the child.
-    let out = child.stdout.take().unwrap();
-    let err = child.stderr.take().unwrap();
-    let drain = |mut r: Box<dyn std::io::Read + Send>| {
-        std::thread::spawn(move || {
-            let mut b = Vec::new();
-            let _ = r.read_to_end(&mut b);
-            b
-        })
-    };
-    let (out, err) = (drain(Box::new(out)), drain(Box::new(err)));
-    let status = loop {
-        if let Some(status) = child.try_wait().unwrap() {
-            break status;
-        }
-        if start.elapsed() > limit {
-            let _ = child.kill();
-            let _ = child.wait();
-            panic!("{what}: still running after {limit:?}");
-        }
-        std::thread::sleep(Duration::from_millis(10));
-    };
-    Output {
-        status,
-        stdout: out.join().unwrap(),
-        stderr: err.join().unwrap(),
-    }
+    common::finish(child, Duration::from_secs(60), what)
 }
 
 /// Runs the binary with `args` and no standard input.

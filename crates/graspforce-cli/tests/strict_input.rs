@@ -8,7 +8,7 @@ mod common;
 use common::{bin, example, run, text};
 use std::path::{Path, PathBuf};
 use std::process::{Output, Stdio};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 fn scratch(name: &str) -> PathBuf {
     common::scratch_in("strict_input", name)
@@ -20,25 +20,14 @@ fn path_str(p: &Path) -> &str {
 
 /// Runs the binary, killing it after `limit` (a failure of the test).
 fn run_within(args: &[&str], limit: Duration) -> Output {
-    let mut child = bin()
+    let child = bin()
         .args(args)
         .stdin(Stdio::null())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
         .expect("the binary runs");
-    let start = Instant::now();
-    loop {
-        if child.try_wait().unwrap().is_some() {
-            return child.wait_with_output().unwrap();
-        }
-        if start.elapsed() > limit {
-            child.kill().unwrap();
-            let _ = child.wait();
-            panic!("graspforce {args:?} still ran after {limit:?}");
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    }
+    common::finish(child, limit, &format!("graspforce {args:?}"))
 }
 
 /// The paper's grasp (a) with its first contact's `normal` line replaced.
