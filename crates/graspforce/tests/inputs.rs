@@ -596,3 +596,30 @@ fn a_byte_order_mark_is_taken_in_toml_and_json() {
     assert_eq!(Grasp::from_json_str(&with_mark(&json), "j").unwrap(), g);
     assert_eq!(Grasp::from_toml_str(&with_mark(&toml), "t").unwrap(), g);
 }
+
+#[test]
+fn cone_sides_that_are_no_whole_number_say_what_a_count_is() {
+    let text = four("[0, 0, 1]", "");
+    for bad in ["10.0", "-3", "\"six\""] {
+        let e = refused_toml(&text.replacen(
+            "friction_sides = 8",
+            &format!("friction_sides = {bad}"),
+            1,
+        ));
+        assert!(
+            e.contains("expected a whole number of cone sides, from 3 to 4096")
+                && !e.contains("usize"),
+            "{e}"
+        );
+    }
+    let json = serde_json::to_string(&Grasp::from_toml_str(&text, "g").unwrap().to_spec())
+        .unwrap()
+        .replacen("\"friction_sides\":8", "\"friction_sides\":4.5", 1);
+    let e = Grasp::from_json_str(&json, "g.json")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("floating point `4.5`, expected a whole number of cone sides"),
+        "{e}"
+    );
+}

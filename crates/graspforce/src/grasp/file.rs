@@ -104,7 +104,7 @@ fn read_bounded(path: &Path, limit: u64, what: &'static str) -> Result<String> {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawGraspSpec {
-    friction_sides: usize,
+    friction_sides: Sides,
     #[serde(default)]
     cone_approximation: ConeApproximation,
     contacts: Vec<RawContactSpec>,
@@ -125,7 +125,35 @@ struct RawContactSpec {
     #[serde(default)]
     torsional_friction: Option<f64>,
     #[serde(default)]
-    friction_sides: Option<usize>,
+    friction_sides: Option<Sides>,
+}
+
+/// A count of cone sides as written: any whole number (the range is checked with the
+/// grasp, naming the field); anything else is refused saying what a count is, not in
+/// Rust's words (`expected usize`).
+#[derive(Clone, Copy)]
+struct Sides(usize);
+
+impl<'de> Deserialize<'de> for Sides {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Sides, D::Error> {
+        struct Count;
+        impl serde::de::Visitor<'_> for Count {
+            type Value = Sides;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("a whole number of cone sides, from 3 to 4096")
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> std::result::Result<Sides, E> {
+                // Past usize only on 32-bit targets: as many as fit, refused by the range.
+                Ok(Sides(usize::try_from(v).unwrap_or(usize::MAX)))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> std::result::Result<Sides, E> {
+                u64::try_from(v)
+                    .map_err(|_| E::invalid_value(serde::de::Unexpected::Signed(v), &self))
+                    .and_then(|v| self.visit_u64(v))
+            }
+        }
+        d.deserialize_u64(Count)
+    }
 }
 
 impl RawGraspSpec {
@@ -185,12 +213,12 @@ impl RawGraspSpec {
                     max_force: c.max_force,
                     tangent: c.tangent.as_ref().map(|t| vec3("tangent", t)).transpose()?,
                     torsional_friction: c.torsional_friction,
-                    friction_sides: c.friction_sides,
+                    friction_sides: c.friction_sides.map(|n| n.0),
                 })
             })
             .collect::<Result<Vec<_>>>()?;
         Ok(GraspSpec {
-            friction_sides: self.friction_sides,
+            friction_sides: self.friction_sides.0,
             cone_approximation: self.cone_approximation,
             contacts,
         })
