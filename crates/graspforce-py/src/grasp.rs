@@ -6,7 +6,7 @@ use crate::error::{self, grasp_error};
 use crate::table::Table;
 use graspforce::budget::MAX_WRENCHES;
 use graspforce::{
-    BuildOptions, ConeApproximation, ContactModel, ContactSpec, Error, ForceTable, GraspSpec,
+    BuildOptions, ConeApproximation, ContactModel, ContactSpec, ForceTable, GraspSpec,
 };
 use numpy::{PyArray1, PyArray3};
 use pyo3::prelude::*;
@@ -118,29 +118,6 @@ pub(crate) fn sides(obj: &Bound<'_, PyAny>, input: &str) -> PyResult<usize> {
     }
 }
 
-/// Refuses a grasp (from a file, a pickle or a specification) with more than [`MAX_SIDES`]
-/// cone sides, top-level or at a contact, as the library words a bad field.
-pub(crate) fn sides_within(grasp: &graspforce::Grasp, origin: &str) -> PyResult<()> {
-    if grasp.friction_sides > MAX_SIDES {
-        return Err(error::library(&Error::Field {
-            origin: origin.to_owned(),
-            field: "friction_sides",
-            problem: sides_problem(&grasp.friction_sides.to_string()),
-        }));
-    }
-    for (i, c) in grasp.contacts.iter().enumerate() {
-        if let Some(n) = c.friction_sides.filter(|&n| n > MAX_SIDES) {
-            return Err(error::library(&Error::Contact {
-                origin: origin.to_owned(),
-                contact: i + 1,
-                field: "friction_sides",
-                problem: sides_problem(&n.to_string()),
-            }));
-        }
-    }
-    Ok(())
-}
-
 /// A real number from Python (a bool is refused: `friction=True` is not a coefficient).
 fn number(obj: &Bound<'_, PyAny>, input: &str, field: &str) -> PyResult<f64> {
     let not_one = if is_bool(obj) {
@@ -161,12 +138,6 @@ impl Contact {
     /// Checks one contact as the library checks it in a grasp (its own fields only; the
     /// grasp's cone sides do not change them), in `Contact(...)`'s words.
     fn checked(spec: ContactSpec) -> PyResult<Contact> {
-        if let Some(n) = spec.friction_sides.filter(|&n| n > MAX_SIDES) {
-            return Err(grasp_error(format!(
-                "Contact: `friction_sides` {}",
-                sides_problem(&n.to_string())
-            )));
-        }
         let one = GraspSpec {
             friction_sides: 3,
             cone_approximation: ConeApproximation::Inscribed,
@@ -382,9 +353,7 @@ pub struct Grasp {
 
 impl Grasp {
     fn from_spec(spec: &GraspSpec, origin: &str) -> PyResult<graspforce::Grasp> {
-        let grasp = graspforce::Grasp::from_spec(spec, origin).map_err(|e| error::library(&e))?;
-        sides_within(&grasp, origin)?;
-        Ok(grasp)
+        graspforce::Grasp::from_spec(spec, origin).map_err(|e| error::library(&e))
     }
 }
 
@@ -440,7 +409,6 @@ impl Grasp {
     #[classmethod]
     fn load(_cls: &Bound<'_, PyType>, path: PathBuf) -> PyResult<Grasp> {
         let grasp = graspforce::Grasp::load(&path).map_err(|e| error::library(&e))?;
-        sides_within(&grasp, &path.display().to_string())?;
         Ok(Grasp {
             grasp,
             origin: Some(path.display().to_string()),
@@ -452,7 +420,6 @@ impl Grasp {
     fn from_toml(_cls: &Bound<'_, PyType>, text: &str) -> PyResult<Grasp> {
         let grasp =
             graspforce::Grasp::from_toml_str(text, "<toml>").map_err(|e| error::library(&e))?;
-        sides_within(&grasp, "<toml>")?;
         Ok(Grasp {
             grasp,
             origin: None,

@@ -12,7 +12,7 @@ impl Grasp {
     /// [`MAX_GRASP_BYTES`] are read: a larger file (or a device such as `/dev/zero`) is
     /// refused before it fills memory.
     pub fn load(path: &Path) -> Result<Grasp> {
-        let text = read_bounded(path, MAX_GRASP_BYTES, "grasp file")?;
+        let text = read_grasp_text(path)?;
         let origin = path.display().to_string();
         let is_json = path
             .extension()
@@ -60,10 +60,11 @@ impl Grasp {
 /// contacts, a few hundred bytes each).
 pub const MAX_GRASP_BYTES: u64 = 64 << 20;
 
-/// Reads at most `limit + 1` bytes of `path` (never more, whatever the file is: a device,
-/// a pipe), and refuses the file if there were more than `limit`.
-fn read_bounded_bytes(path: &Path, limit: u64, what: &'static str) -> Result<Vec<u8>> {
+/// The text of the grasp file `path`: at most [`MAX_GRASP_BYTES`] and one byte more are read
+/// (never more, whatever the file is: a device, a pipe), and a larger file is refused.
+fn read_grasp_text(path: &Path) -> Result<String> {
     use std::io::Read;
+    let limit = MAX_GRASP_BYTES;
     let io = |source| Error::Io {
         path: path.to_owned(),
         action: "cannot read the grasp file",
@@ -79,15 +80,10 @@ fn read_bounded_bytes(path: &Path, limit: u64, what: &'static str) -> Result<Vec
     if bytes.len() as u64 > limit {
         return Err(Error::InputTooLarge {
             origin: path.display().to_string(),
-            what,
+            what: "grasp file",
             limit,
         });
     }
-    Ok(bytes)
-}
-
-fn read_bounded(path: &Path, limit: u64, what: &'static str) -> Result<String> {
-    let bytes = read_bounded_bytes(path, limit, what)?;
     String::from_utf8(bytes).map_err(|e| Error::Parse {
         origin: path.display().to_string(),
         message: format!(
@@ -140,7 +136,8 @@ impl<'de> Deserialize<'de> for Sides {
         impl serde::de::Visitor<'_> for Count {
             type Value = Sides;
             fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-                f.write_str("a whole number of cone sides, from 3 to 4096")
+                let max = crate::budget::MAX_WRENCHES;
+                write!(f, "a whole number of cone sides, from 3 to {max}")
             }
             fn visit_u64<E: serde::de::Error>(self, v: u64) -> std::result::Result<Sides, E> {
                 // Past usize only on 32-bit targets: as many as fit, refused by the range.
