@@ -18,6 +18,7 @@ use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict, PyList, PyString};
+use std::sync::{Arc, Mutex, PoisonError};
 
 /// The most worker threads `jobs` may ask for (as `graspforce quality --jobs`).
 const MAX_JOBS: usize = 1024;
@@ -62,15 +63,31 @@ fn options(max_memory: Option<&Bound<'_, PyAny>>) -> PyResult<BuildOptions> {
     Ok(options)
 }
 
-/// The pool of `jobs` threads, or None for rayon's global pool.
-fn pool(jobs: Option<usize>) -> PyResult<Option<rayon::ThreadPool>> {
-    jobs.map(|n| {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build()
-            .map_err(|e| PyRuntimeError::new_err(format!("cannot start {n} worker threads: {e}")))
-    })
-    .transpose()
+/// The pool of the last `jobs` asked for, kept for the next call: a planner that scores
+/// its candidates in many small calls pays for starting the threads once, not per call.
+static LAST_POOL: Mutex<Option<(usize, Arc<rayon::ThreadPool>)>> = Mutex::new(None);
+
+/// The pool of `jobs` threads (the last call's when it had as many), or None for rayon's
+/// global pool.
+fn pool(jobs: Option<usize>) -> PyResult<Option<Arc<rayon::ThreadPool>>> {
+    let Some(n) = jobs else {
+        return Ok(None);
+    };
+    // A panic while the lock was held leaves at worst a pool that still works.
+    let mut last = LAST_POOL.lock().unwrap_or_else(PoisonError::into_inner);
+    if let Some((threads, pool)) = last.as_ref()
+        && *threads == n
+    {
+        return Ok(Some(Arc::clone(pool)));
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build()
+        .map_err(|e| PyRuntimeError::new_err(format!("cannot start {n} worker threads: {e}")))?;
+    let pool = Arc::new(pool);
+    // The pool replaced ends when the calls still running on it are done.
+    *last = Some((n, Arc::clone(&pool)));
+    Ok(Some(pool))
 }
 
 /// `batch::evaluate_with` on `pool` (or the global pool).
@@ -131,7 +148,8 @@ fn columns<'py>(py: Python<'py>, rows: &[Row], scales: &[f64]) -> PyResult<Bound
 ///
 /// grasps: a sequence of graspforce.Grasp (any contact models).
 /// wrench: an external wrench [fx, fy, fz, tx, ty, tz] (6 finite numbers), or None.
-/// jobs: grasps evaluated at once, each on its own thread; None for one per core.
+/// jobs: grasps evaluated at once, each on its own thread; None for one per core. The
+///     threads of the last jobs given are kept for the next call that gives as many.
 /// max_memory: the memory budget in bytes of each grasp's build (an integer >= 0; None for
 ///     the default, 4 GiB); as many builds run at once as there are jobs.
 ///
@@ -195,7 +213,7 @@ pub fn evaluate<'py>(
     let wrench = wrench_arg(wrench)?;
     let pool = pool(jobs_arg(jobs)?)?;
     let options = options(max_memory)?;
-    let answers = py.detach(|| evaluate_on(pool.as_ref(), &list, wrench.as_ref(), &options));
+    let answers = py.detach(|| evaluate_on(pool.as_deref(), &list, wrench.as_ref(), &options));
     let rows: Vec<Row> = (answers.into_iter().zip(list.iter().zip(&origins)))
         .map(|(a, (g, origin))| a.map_err(|e| error::refusal(origin.as_deref(), g, &e)))
         .collect();
@@ -367,7 +385,7 @@ pub fn evaluate_arrays<'py>(
             .filter_map(|b| b.as_ref().ok())
             .cloned()
             .collect();
-        let mut answers = evaluate_on(pool.as_ref(), &valid, wrench.as_ref(), &options)
+        let mut answers = evaluate_on(pool.as_deref(), &valid, wrench.as_ref(), &options)
             .into_iter()
             .zip(&valid);
         let rows = built

@@ -5,6 +5,7 @@ tools on grasps the test builds itself (reference.py): force closure by an LP
 as Grasp.build()'s table; input order, thread counts, per-row errors, the array form
 equal to the list form, and bad arguments."""
 
+import os
 import sys
 import threading
 import time
@@ -204,6 +205,57 @@ def test_order_and_thread_counts_do_not_change_the_answers(batch):
     assert_same(some, {k: out[k][:7] for k in KEYS}, "a tuple")
     some = gf.evaluate(iter(grasps[:7]), wrench)
     assert_same(some, {k: out[k][:7] for k in KEYS}, "an iterator")
+
+
+def test_calls_from_many_threads_with_other_jobs_agree(batch):
+    """The pool of the last `jobs` is kept for the next call, and replaced when a call asks
+    for another count: calls on a replaced pool still finish, with the same answers."""
+    _, grasps, _, wrench, out = batch
+    part = {k: out[k][:24] for k in KEYS}
+    answers, failures = [], []
+
+    def run(jobs):
+        try:
+            for _ in range(3):
+                answers.append((jobs, gf.evaluate(grasps[:24], wrench, jobs=jobs)))
+        except Exception as e:  # noqa: BLE001 - reported below
+            failures.append(e)
+
+    threads = [threading.Thread(target=run, args=(j,)) for j in (1, 2, 3, 2, 1, 3)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert failures == []
+    assert len(answers) == 18
+    for jobs, got in answers:
+        assert_same(got, part, f"jobs={jobs}")
+
+
+@pytest.mark.skipif(not os.path.exists("/proc/self/status"), reason="needs Linux's /proc")
+def test_the_last_pool_is_kept_for_the_next_call(batch):
+    """After a call with jobs=5 its five threads stay (where jobs=1 had one), and the next
+    call with five starts none."""
+    _, grasps, _, _, _ = batch
+
+    def threads():
+        with open("/proc/self/status") as f:
+            return next(int(line.split()[1]) for line in f if line.startswith("Threads:"))
+
+    def settled(want):
+        # The threads of a replaced pool end soon after it is replaced.
+        deadline = time.monotonic() + 5
+        while threads() != want and time.monotonic() < deadline:
+            time.sleep(0.01)
+        return threads()
+
+    gf.evaluate(grasps[:4], jobs=1)
+    time.sleep(0.2)
+    one = threads()
+    gf.evaluate(grasps[:4], jobs=5)
+    assert settled(one + 4) == one + 4
+    gf.evaluate(grasps[:4], jobs=5)
+    assert threads() == one + 4
 
 
 def test_without_a_wrench_sigma_is_nan(batch):
