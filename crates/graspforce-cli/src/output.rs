@@ -9,12 +9,16 @@
 //!   the program quietly ([`Failure::ReaderGone`]); diagnostics on standard error never fail
 //!   the program ([`note!`](crate::note)).
 //! - Numbers print in the shortest form that reads back exactly ([`Num`]).
+//! - Ctrl-C (SIGINT), SIGTERM or SIGHUP while a file is being written removes its temporary
+//!   file before the program ends as the signal would end it ([`Pending`]); nothing is left
+//!   beside the target. (SIGKILL cannot be caught: its temporary stays, the target intact.)
 
 use crate::Failure;
 use std::fmt;
 use std::io::{self, BufWriter, IsTerminal, Write};
 use std::os::unix::fs::PermissionsExt;
 use std::path::{Path, PathBuf};
+use std::sync::{Mutex, MutexGuard, Once, PoisonError};
 
 /// Writes a diagnostic line to standard error; a closed or full standard error is ignored,
 /// never a panic.
@@ -47,6 +51,8 @@ enum Sink {
         temp: tempfile::TempPath,
         target: PathBuf,
         path: PathBuf,
+        /// Dropped after `temp`, which removes the file first.
+        _pending: Pending,
     },
     /// Something that is not a regular file (`/dev/null`, a FIFO, a terminal): written
     /// directly, since renaming over it would replace the device with a file.
@@ -88,12 +94,17 @@ impl Output {
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default();
+        // Under the lock of the pending temporaries, so that a signal cannot come between
+        // the temporary's creation and its entry.
+        let mut pending = Pending::lock();
         let tmp = tempfile::Builder::new()
             .prefix(&format!(".{name}."))
             .suffix(".tmp")
             .permissions(std::fs::Permissions::from_mode(0o666))
             .tempfile_in(dir)
             .map_err(|e| fail(plain(e)))?;
+        let entry = Pending::enter(&mut pending, tmp.path());
+        drop(pending);
         if let Some(m) = &existing {
             tmp.as_file()
                 .set_permissions(m.permissions())
@@ -106,6 +117,7 @@ impl Output {
                 temp,
                 target,
                 path: path.to_owned(),
+                _pending: entry,
             },
             what,
         })
@@ -168,6 +180,7 @@ impl Output {
                 temp,
                 target,
                 path,
+                _pending,
             } => {
                 let fail = |e: io::Error| cannot_write(&path, what, e);
                 let file = file.into_inner().map_err(|e| fail(e.into_error()))?;
@@ -190,6 +203,71 @@ impl Output {
             }
         }
     }
+}
+
+/// The temporary file of an output not yet committed, listed in [`PENDING`] while this
+/// lives, so that a signal that ends the program removes it first.
+struct Pending(PathBuf);
+
+/// The temporaries of the outputs not yet committed.
+static PENDING: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+impl Pending {
+    fn lock() -> MutexGuard<'static, Vec<PathBuf>> {
+        // A list left by a panic is still a list of paths.
+        PENDING.lock().unwrap_or_else(PoisonError::into_inner)
+    }
+
+    /// Lists `temp` (in `list`, [`Pending::lock`]ed), first making sure the signals that
+    /// end a run are watched.
+    fn enter(list: &mut Vec<PathBuf>, temp: &Path) -> Pending {
+        watch_signals();
+        list.push(temp.to_owned());
+        Pending(temp.to_owned())
+    }
+}
+
+impl Drop for Pending {
+    fn drop(&mut self) {
+        let mut list = Pending::lock();
+        if let Some(i) = list.iter().position(|p| *p == self.0) {
+            list.swap_remove(i);
+        }
+    }
+}
+
+/// From the first file output on: a thread that waits for SIGINT, SIGTERM or SIGHUP,
+/// removes the temporaries of the outputs not committed, and ends the program as the
+/// signal's default action would (the shell sees it killed by that signal). Where the
+/// signals cannot be watched, they keep their default action.
+fn watch_signals() {
+    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        // The thread first: signals caught with no thread to act on them would be ignored.
+        let (give, take) = std::sync::mpsc::channel::<signal_hook::iterator::Signals>();
+        let watcher = std::thread::Builder::new()
+            .name("signals".into())
+            .spawn(move || {
+                let Ok(mut signals) = take.recv() else {
+                    return;
+                };
+                if let Some(signal) = signals.forever().next() {
+                    // The lock is kept to the end: no temporary is made meanwhile.
+                    let list = Pending::lock();
+                    for temp in list.iter() {
+                        let _ = std::fs::remove_file(temp);
+                    }
+                    let _ = signal_hook::low_level::emulate_default_handler(signal);
+                    std::process::exit(128 + signal);
+                }
+            });
+        if watcher.is_ok()
+            && let Ok(signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP])
+        {
+            let _ = give.send(signals);
+        }
+    });
 }
 
 /// How an output path is written.

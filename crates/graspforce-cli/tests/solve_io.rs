@@ -8,6 +8,7 @@ mod common;
 use common::{bin, example, run, solve_live, text};
 use graspforce::{ForceTable, Grasp, MethodKind, Solution};
 use std::io::{BufRead, BufReader, Read, Write};
+use std::os::unix::process::ExitStatusExt;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Stdio};
 use std::time::{Duration, Instant};
@@ -334,9 +335,44 @@ fn a_run_that_fails_leaves_the_old_output_as_it_was() {
     );
 
     // Killed half-way, after it has written rows: the rows went to a temporary file, never
-    // to the old one.
+    // to the old one. SIGKILL cannot be caught, so the temporary stays.
+    let (mut child, stdin, written) = writing(&grasp, &dir, &old);
+    child.kill().unwrap();
+    child.wait().unwrap();
+    drop(stdin);
+    assert!(written.iter().any(|&n| n > 100_000), "{written:?}");
+    assert_eq!(std::fs::read_to_string(&old).unwrap(), "the old answers\n");
+    for name in others(&dir, "old.csv") {
+        std::fs::remove_file(dir.join(name)).unwrap();
+    }
+
+    // Ctrl-C, kill and a closed terminal: the temporary is removed, the old file is as it
+    // was, and the program ends by the signal, as a shell expects.
+    for (signal, name) in [(2, "INT"), (15, "TERM"), (1, "HUP")] {
+        let (mut child, stdin, _) = writing(&grasp, &dir, &old);
+        let sent = std::process::Command::new("kill")
+            .args(["-s", name, &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(sent.success());
+        let status = child.wait().unwrap();
+        drop(stdin);
+        assert_eq!(status.signal(), Some(signal), "SIG{name}: {status:?}");
+        assert_eq!(std::fs::read_to_string(&old).unwrap(), "the old answers\n");
+        assert!(
+            others(&dir, "old.csv").is_empty(),
+            "SIG{name} left {:?}",
+            others(&dir, "old.csv")
+        );
+    }
+}
+
+/// `solve` writing a live stream to `old` in `dir` (which holds only `old`), once it has
+/// written over 100 kB to its temporary: the child, its standard input (open: the stream
+/// goes on) and the sizes of the files beside `old`.
+fn writing(grasp: &Path, dir: &Path, old: &Path) -> (Child, std::process::ChildStdin, Vec<u64>) {
     let mut child = bin()
-        .args(["solve", s(&grasp), "--wrenches", "-", "-o", s(&old)])
+        .args(["solve", s(grasp), "--wrenches", "-", "-o", s(old)])
         .stdin(Stdio::piped())
         .stdout(Stdio::null())
         .stderr(Stdio::null())
@@ -350,7 +386,7 @@ fn a_run_that_fails_leaves_the_old_output_as_it_was() {
     stdin.flush().unwrap();
     let start = Instant::now();
     let written = loop {
-        let tmp: Vec<u64> = std::fs::read_dir(&dir)
+        let tmp: Vec<u64> = std::fs::read_dir(dir)
             .unwrap()
             .map(|e| e.unwrap())
             .filter(|e| e.file_name() != "old.csv")
@@ -363,13 +399,7 @@ fn a_run_that_fails_leaves_the_old_output_as_it_was() {
         assert!(start.elapsed() < Duration::from_secs(60), "no rows written");
         std::thread::sleep(Duration::from_millis(20));
     };
-    child.kill().unwrap();
-    child.wait().unwrap();
-    assert!(written.iter().any(|&n| n > 100_000), "{written:?}");
-    assert_eq!(std::fs::read_to_string(&old).unwrap(), "the old answers\n");
-    for name in others(&dir, "old.csv") {
-        std::fs::remove_file(dir.join(name)).unwrap();
-    }
+    (child, stdin, written)
 }
 
 #[test]
