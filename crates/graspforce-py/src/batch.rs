@@ -63,22 +63,34 @@ fn options(max_memory: Option<&Bound<'_, PyAny>>) -> PyResult<BuildOptions> {
     Ok(options)
 }
 
-/// The pool of the last `jobs` asked for, kept for the next call: a planner that scores
-/// its candidates in many small calls pays for starting the threads once, not per call.
+/// Where a batch runs.
+enum Workers {
+    /// rayon's global pool, a thread per core (`jobs=None`).
+    Global,
+    /// The calling thread, one grasp after another (`jobs=1`): no pool to wake.
+    Serial,
+    /// A pool of `jobs` threads.
+    Pool(Arc<rayon::ThreadPool>),
+}
+
+/// The pool of the last `jobs` (of 2 or more) asked for, kept for the next call: a planner
+/// that scores its candidates in many small calls pays for starting the threads once, not
+/// per call.
 static LAST_POOL: Mutex<Option<(usize, Arc<rayon::ThreadPool>)>> = Mutex::new(None);
 
-/// The pool of `jobs` threads (the last call's when it had as many), or None for rayon's
-/// global pool.
-fn pool(jobs: Option<usize>) -> PyResult<Option<Arc<rayon::ThreadPool>>> {
-    let Some(n) = jobs else {
-        return Ok(None);
+/// The workers of `jobs` threads: the last call's pool when it had as many.
+fn workers(jobs: Option<usize>) -> PyResult<Workers> {
+    let n = match jobs {
+        None => return Ok(Workers::Global),
+        Some(1) => return Ok(Workers::Serial),
+        Some(n) => n,
     };
     // A panic while the lock was held leaves at worst a pool that still works.
     let mut last = LAST_POOL.lock().unwrap_or_else(PoisonError::into_inner);
     if let Some((threads, pool)) = last.as_ref()
         && *threads == n
     {
-        return Ok(Some(Arc::clone(pool)));
+        return Ok(Workers::Pool(Arc::clone(pool)));
     }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(n)
@@ -87,19 +99,23 @@ fn pool(jobs: Option<usize>) -> PyResult<Option<Arc<rayon::ThreadPool>>> {
     let pool = Arc::new(pool);
     // The pool replaced ends when the calls still running on it are done.
     *last = Some((n, Arc::clone(&pool)));
-    Ok(Some(pool))
+    Ok(Workers::Pool(pool))
 }
 
-/// `batch::evaluate_with` on `pool` (or the global pool).
+/// `batch::evaluate_with` on `workers`: the same answers, in input order, wherever it runs.
 fn evaluate_on(
-    pool: Option<&rayon::ThreadPool>,
+    workers: &Workers,
     grasps: &[graspforce::Grasp],
     wrench: Option<&Vec6>,
     options: &BuildOptions,
 ) -> Vec<graspforce::Result<Evaluation>> {
-    match pool {
-        Some(pool) => pool.install(|| evaluate_with(grasps, wrench, options)),
-        None => evaluate_with(grasps, wrench, options),
+    match workers {
+        Workers::Global => evaluate_with(grasps, wrench, options),
+        Workers::Serial => grasps
+            .iter()
+            .map(|g| Evaluation::of(g, wrench, options))
+            .collect(),
+        Workers::Pool(pool) => pool.install(|| evaluate_with(grasps, wrench, options)),
     }
 }
 
@@ -148,8 +164,9 @@ fn columns<'py>(py: Python<'py>, rows: &[Row], scales: &[f64]) -> PyResult<Bound
 ///
 /// grasps: a sequence of graspforce.Grasp (any contact models).
 /// wrench: an external wrench [fx, fy, fz, tx, ty, tz] (6 finite numbers), or None.
-/// jobs: grasps evaluated at once, each on its own thread; None for one per core. The
-///     threads of the last jobs given are kept for the next call that gives as many.
+/// jobs: grasps evaluated at once, each on its own thread; None for one per core; 1 for
+///     one after another on the calling thread. The threads of the last jobs given are
+///     kept for the next call that gives as many.
 /// max_memory: the memory budget in bytes of each grasp's build (an integer >= 0; None for
 ///     the default, 4 GiB); as many builds run at once as there are jobs.
 ///
@@ -211,9 +228,9 @@ pub fn evaluate<'py>(
         origins.push(g.get().origin.clone());
     }
     let wrench = wrench_arg(wrench)?;
-    let pool = pool(jobs_arg(jobs)?)?;
+    let workers = workers(jobs_arg(jobs)?)?;
     let options = options(max_memory)?;
-    let answers = py.detach(|| evaluate_on(pool.as_deref(), &list, wrench.as_ref(), &options));
+    let answers = py.detach(|| evaluate_on(&workers, &list, wrench.as_ref(), &options));
     let rows: Vec<Row> = (answers.into_iter().zip(list.iter().zip(&origins)))
         .map(|(a, (g, origin))| a.map_err(|e| error::refusal(origin.as_deref(), g, &e)))
         .collect();
@@ -368,7 +385,7 @@ pub fn evaluate_arrays<'py>(
         )));
     }
     let wrench = wrench_arg(wrench)?;
-    let pool = pool(jobs_arg(jobs)?)?;
+    let workers = workers(jobs_arg(jobs)?)?;
     let options = options(max_memory)?;
     let (p, n, mu, f_max) = (p.readonly(), n.readonly(), mu.readonly(), f_max.readonly());
     let slices = (
@@ -385,7 +402,7 @@ pub fn evaluate_arrays<'py>(
             .filter_map(|b| b.as_ref().ok())
             .cloned()
             .collect();
-        let mut answers = evaluate_on(pool.as_deref(), &valid, wrench.as_ref(), &options)
+        let mut answers = evaluate_on(&workers, &valid, wrench.as_ref(), &options)
             .into_iter()
             .zip(&valid);
         let rows = built

@@ -234,9 +234,9 @@ def test_calls_from_many_threads_with_other_jobs_agree(batch):
 
 @pytest.mark.skipif(not os.path.exists("/proc/self/status"), reason="needs Linux's /proc")
 def test_the_last_pool_is_kept_for_the_next_call(batch):
-    """After a call with jobs=5 its five threads stay (where jobs=1 had one), and the next
-    call with five starts none."""
-    _, grasps, _, _, _ = batch
+    """After a call with jobs=5 its five threads stay (where jobs=2 had two), the next call
+    with five starts none, and jobs=1 runs on the calling thread, keeping the pool."""
+    _, grasps, _, wrench, out = batch
 
     def threads():
         with open("/proc/self/status") as f:
@@ -249,13 +249,16 @@ def test_the_last_pool_is_kept_for_the_next_call(batch):
             time.sleep(0.01)
         return threads()
 
-    gf.evaluate(grasps[:4], jobs=1)
+    gf.evaluate(grasps[:4], jobs=2)
     time.sleep(0.2)
-    one = threads()
+    two = threads()
     gf.evaluate(grasps[:4], jobs=5)
-    assert settled(one + 4) == one + 4
+    assert settled(two + 3) == two + 3
     gf.evaluate(grasps[:4], jobs=5)
-    assert threads() == one + 4
+    assert threads() == two + 3
+    serial = gf.evaluate(grasps[:4], wrench, jobs=1)
+    assert threads() == two + 3
+    assert_same(serial, {k: out[k][:4] for k in KEYS}, "jobs=1")
 
 
 def test_without_a_wrench_sigma_is_nan(batch):

@@ -269,7 +269,7 @@ def evaluate(
     max_memory: int | None = None,
 ) -> _Evaluation:
     """Force closure, epsilon, vertices and (for a wrench) sigma of many grasps at once, on
-    `jobs` threads (None: one per core; the last `jobs` pool is kept for the next call),
+    `jobs` threads (None: one per core; 1: the calling thread; the last pool is kept),
     the interpreter released. Columns of length G in input order; a grasp the library
     refuses is an error in its row of `error`."""
 
