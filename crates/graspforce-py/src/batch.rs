@@ -109,12 +109,17 @@ fn evaluate_on(
     wrench: Option<&Vec6>,
     options: &BuildOptions,
 ) -> Vec<graspforce::Result<Evaluation>> {
-    match workers {
-        Workers::Global => evaluate_with(grasps, wrench, options),
-        Workers::Serial => grasps
+    let serial = || {
+        grasps
             .iter()
             .map(|g| Evaluation::of(g, wrench, options))
-            .collect(),
+            .collect()
+    };
+    match workers {
+        Workers::Global => evaluate_with(grasps, wrench, options),
+        Workers::Serial => serial(),
+        // One grasp is not worth the hop to a pool's thread (tens of µs to wake it).
+        Workers::Pool(_) if grasps.len() <= 1 => serial(),
         Workers::Pool(pool) => pool.install(|| evaluate_with(grasps, wrench, options)),
     }
 }
