@@ -29,6 +29,8 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc;
 
+mod list;
+
 #[derive(clap::Args)]
 #[command(
     after_help = "Columns: grasp,force_closure,epsilon,vertices,sigma,error, then \
@@ -41,8 +43,12 @@ use std::sync::mpsc;
 )]
 pub struct Args {
     /// The grasp files (TOML, or JSON with the same fields).
-    #[arg(required = true, value_name = "GRASP")]
+    #[arg(required_unless_present = "files_from", value_name = "GRASP")]
     grasps: Vec<PathBuf>,
+    /// Also the grasp files named in LIST, one path a line (after those given as GRASP), or
+    /// `-` to read the paths from standard input: more files than a command line takes.
+    #[arg(long, value_name = "LIST")]
+    files_from: Option<PathBuf>,
     /// An external wrench `fx,fy,fz,tx,ty,tz` (the units of the grasp files): each row's
     /// `sigma` is the least sigma that balances it.
     #[arg(long, value_name = "FX,FY,FZ,TX,TY,TZ", value_parser = parse_wrench, allow_hyphen_values = true)]
@@ -67,6 +73,11 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     for g in &args.grasps {
         crate::offline::not_stdin("GRASP", g, "a grasp")?;
     }
+    let mut grasps = args.grasps.clone();
+    if let Some(path) = &args.files_from {
+        grasps.extend(list::read(path)?);
+    }
+    let grasps = &grasps;
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(n) = args.jobs {
         pool = pool.num_threads(n as usize);
@@ -76,7 +87,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         .map_err(|e| Failure::Bad(format!("cannot start the worker threads: {e}")))?;
     let options = args.build.options();
     let mut out = Output::stdout("the quality rows");
-    let bar = progress(args.grasps.len(), args.build.quiet);
+    let bar = progress(grasps.len(), args.build.quiet);
     // Rows go to standard output between redraws of a bar on the same terminal.
     let shared = out.is_terminal() && !bar.is_hidden();
     if !args.json {
@@ -96,7 +107,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
                     // nearly in order and few wait to be written.
                     while !stop.load(Ordering::Relaxed) {
                         let i = next.fetch_add(1, Ordering::Relaxed);
-                        let Some(path) = args.grasps.get(i) else {
+                        let Some(path) = grasps.get(i) else {
                             break;
                         };
                         let r = evaluate(path, args.wrench.as_ref(), options);
@@ -137,7 +148,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
                     if r.is_err() {
                         failed.push(due);
                     }
-                    let path = &args.grasps[due];
+                    let path = &grasps[due];
                     text.push_str(&if args.json {
                         json_row(path, &r)
                     } else {
@@ -164,14 +175,14 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         [] => Ok(()),
         some => {
             let names: Vec<String> = (some.iter().take(5))
-                .map(|&i| args.grasps[i].display().to_string())
+                .map(|&i| grasps[i].display().to_string())
                 .collect();
             let more = if some.len() > 5 { ", ..." } else { "" };
             Err(Failure::Bad(format!(
                 "{} of {} grasps could not be evaluated ({}{more}); each row says why in its \
                  `error` column",
                 some.len(),
-                args.grasps.len(),
+                grasps.len(),
                 names.join(", ")
             )))
         }

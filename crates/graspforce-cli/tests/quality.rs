@@ -445,3 +445,100 @@ fn bad_usage_exits_2() {
     let out = run(&["quality", &g, "--wrench", "-1,0,0,0,0,0"]);
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
 }
+
+/// `quality` with `stdin` written to its standard input.
+fn quality_fed(args: &[&str], stdin: &[u8]) -> std::process::Output {
+    use std::io::Write;
+    let mut child = common::bin()
+        .arg("quality")
+        .args(args)
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut input = child.stdin.take().unwrap();
+    input.write_all(stdin).unwrap();
+    drop(input);
+    child.wait_with_output().unwrap()
+}
+
+#[test]
+fn a_list_of_files_gives_the_rows_the_command_line_gives() {
+    let files = mixed_list();
+    let on_line = quality(&["--wrench", WRENCH], &files);
+    assert_eq!(on_line.status.code(), Some(1));
+    // One path a line, blank lines and a CRLF ending among them.
+    let mut text_list = String::new();
+    for (i, (p, _)) in files.iter().enumerate() {
+        text_list.push_str(p);
+        text_list.push_str(if i == 2 { "\r\n\n" } else { "\n" });
+    }
+    let list = scratch("list.txt");
+    std::fs::write(&list, &text_list).unwrap();
+    let l = list.to_str().unwrap();
+    let from_file = run(&["quality", "--wrench", WRENCH, "--files-from", l]);
+    assert_eq!(
+        from_file.status.code(),
+        Some(1),
+        "{}",
+        text(&from_file.stderr)
+    );
+    assert_eq!(text(&from_file.stdout), text(&on_line.stdout));
+    assert!(text(&from_file.stderr).contains("2 of 6 grasps could not be evaluated"));
+    let from_stdin = quality_fed(
+        &["--wrench", WRENCH, "--files-from", "-"],
+        text_list.as_bytes(),
+    );
+    assert_eq!(from_stdin.status.code(), Some(1));
+    assert_eq!(text(&from_stdin.stdout), text(&on_line.stdout));
+    // Files on the command line come first, then the list's.
+    let (first, rest) = files.split_at(2);
+    let rest_list = scratch("rest.txt");
+    let rest_text: String = rest.iter().map(|(p, _)| format!("{p}\n")).collect();
+    std::fs::write(&rest_list, rest_text).unwrap();
+    let mut args = vec![
+        "--wrench",
+        WRENCH,
+        "--files-from",
+        rest_list.to_str().unwrap(),
+    ];
+    args.extend(first.iter().map(|(p, _)| p.as_str()));
+    let mixed = quality_fed(&args, b"");
+    assert_eq!(text(&mixed.stdout), text(&on_line.stdout));
+}
+
+#[test]
+fn a_bad_list_is_refused_before_any_row() {
+    let dir = scratch("lists");
+    std::fs::create_dir_all(&dir).unwrap();
+    let blank = dir.join("blank.txt");
+    std::fs::write(&blank, "\n\n").unwrap();
+    let long = dir.join("long.txt");
+    std::fs::write(&long, format!("a.toml\n{}\n", "x".repeat(5000))).unwrap();
+    let p = |p: &PathBuf| p.to_str().unwrap().to_owned();
+    for (list, words) in [
+        (
+            p(&blank),
+            "blank.txt: names no grasp file; give one path a line".to_owned(),
+        ),
+        (
+            p(&long),
+            "long.txt, line 2: longer than 4096 bytes".to_owned(),
+        ),
+        (p(&dir), "is a folder, not a list of grasp files".to_owned()),
+        (
+            p(&dir.join("none.txt")),
+            "none.txt: cannot read the list of grasp files".to_owned(),
+        ),
+    ] {
+        let out = run(&["quality", "--files-from", &list]);
+        let err = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{list}: {err}");
+        assert!(err.contains(&words), "{list}: {err}");
+        assert!(out.stdout.is_empty(), "{list}");
+    }
+    let out = quality_fed(&["--files-from", "-"], b"");
+    assert_eq!(out.status.code(), Some(1));
+    assert!(text(&out.stderr).contains("standard input: names no grasp file"));
+}
