@@ -18,7 +18,7 @@ use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict, PyList, PyString};
-use std::sync::{Arc, Mutex, PoisonError};
+use std::sync::{Arc, Mutex, OnceLock, PoisonError};
 
 /// The most worker threads `jobs` may ask for (as `graspforce quality --jobs`).
 const MAX_JOBS: usize = 1024;
@@ -39,7 +39,7 @@ fn wrench_arg(wrench: Option<&Bound<'_, PyAny>>) -> PyResult<Option<Vec6>> {
     }
 }
 
-/// `jobs`: None (rayon's global pool, a thread per core) or a number of threads.
+/// `jobs`: None (a thread per core) or a number of threads.
 fn jobs_arg(jobs: Option<&Bound<'_, PyAny>>) -> PyResult<Option<usize>> {
     let Some(obj) = jobs.filter(|j| !j.is_none()) else {
         return Ok(None);
@@ -65,40 +65,70 @@ fn options(max_memory: Option<&Bound<'_, PyAny>>) -> PyResult<BuildOptions> {
 
 /// Where a batch runs.
 enum Workers {
-    /// rayon's global pool, a thread per core (`jobs=None`).
-    Global,
     /// The calling thread, one grasp after another (`jobs=1`): no pool to wake.
     Serial,
-    /// A pool of `jobs` threads.
+    /// A pool of `jobs` threads (`jobs=None`: one per core).
     Pool(Arc<rayon::ThreadPool>),
 }
 
-/// The pool of the last `jobs` (of 2 or more) asked for, kept for the next call: a planner
-/// that scores its candidates in many small calls pays for starting the threads once, not
-/// per call.
-static LAST_POOL: Mutex<Option<(usize, Arc<rayon::ThreadPool>)>> = Mutex::new(None);
+/// The threads of `jobs=None`: `RAYON_NUM_THREADS` when it is set to a number of threads,
+/// as for rayon's own pool, otherwise one per core. (Not rayon's global pool itself: a
+/// child made by `os.fork` would wait for ever on its parent's threads.) Read once, as
+/// rayon does: counting the cores reads cgroup files, about 10 µs.
+fn threads_per_core() -> usize {
+    static THREADS: OnceLock<usize> = OnceLock::new();
+    *THREADS.get_or_init(|| {
+        std::env::var("RAYON_NUM_THREADS")
+            .ok()
+            .and_then(|v| v.trim().parse::<usize>().ok())
+            .filter(|&n| (1..=MAX_JOBS).contains(&n))
+            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+    })
+}
+
+/// The pool of the last `jobs` (of 2 or more threads) asked for, kept for the next call:
+/// a planner that scores its candidates in many small calls pays for starting the threads
+/// once, not per call. With the id of the process that started it: a child made by `os.fork` (as
+/// `multiprocessing` makes its workers) has none of its threads, and starts its own.
+static LAST_POOL: Mutex<Option<KeptPool>> = Mutex::new(None);
+
+struct KeptPool {
+    process: u32,
+    threads: usize,
+    pool: Arc<rayon::ThreadPool>,
+}
 
 /// The workers of `jobs` threads: the last call's pool when it had as many.
 fn workers(jobs: Option<usize>) -> PyResult<Workers> {
-    let n = match jobs {
-        None => return Ok(Workers::Global),
-        Some(1) => return Ok(Workers::Serial),
-        Some(n) => n,
+    let n = match jobs.unwrap_or_else(threads_per_core) {
+        1 => return Ok(Workers::Serial),
+        n => n,
     };
+    let process = std::process::id();
     // A panic while the lock was held leaves at worst a pool that still works.
     let mut last = LAST_POOL.lock().unwrap_or_else(PoisonError::into_inner);
-    if let Some((threads, pool)) = last.as_ref()
-        && *threads == n
-    {
-        return Ok(Workers::Pool(Arc::clone(pool)));
+    match last.take() {
+        Some(kept) if kept.process == process && kept.threads == n => {
+            let pool = Arc::clone(&kept.pool);
+            *last = Some(kept);
+            return Ok(Workers::Pool(pool));
+        }
+        // A parent's pool, whose threads are not in this process: left alone, neither
+        // used nor dropped.
+        Some(kept) if kept.process != process => std::mem::forget(kept),
+        // Replaced: it ends when the calls still running on it are done.
+        _ => {}
     }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(n)
         .build()
         .map_err(|e| PyRuntimeError::new_err(format!("cannot start {n} worker threads: {e}")))?;
     let pool = Arc::new(pool);
-    // The pool replaced ends when the calls still running on it are done.
-    *last = Some((n, Arc::clone(&pool)));
+    *last = Some(KeptPool {
+        process,
+        threads: n,
+        pool: Arc::clone(&pool),
+    });
     Ok(Workers::Pool(pool))
 }
 
@@ -116,7 +146,6 @@ fn evaluate_on(
             .collect()
     };
     match workers {
-        Workers::Global => evaluate_with(grasps, wrench, options),
         Workers::Serial => serial(),
         // One grasp is not worth the hop to a pool's thread (tens of µs to wake it).
         Workers::Pool(_) if grasps.len() <= 1 => serial(),

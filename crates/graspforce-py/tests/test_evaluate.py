@@ -261,6 +261,38 @@ def test_the_last_pool_is_kept_for_the_next_call(batch):
     assert_same(serial, {k: out[k][:4] for k in KEYS}, "jobs=1")
 
 
+@pytest.mark.skipif(not hasattr(os, "fork"), reason="needs os.fork")
+def test_a_forked_child_starts_its_own_pool(batch):
+    """multiprocessing's workers are forks of a process whose kept pool has threads the
+    child lacks: the child starts its own pool instead of waiting on them for ever."""
+    _, grasps, _, wrench, out = batch
+    for jobs in (2, None):
+        gf.evaluate(grasps[:4], wrench, jobs=jobs)
+        pid = os.fork()
+        if pid == 0:  # the child: exit 0 when its answers are the parent's
+            ok = False
+            try:
+                got = gf.evaluate(grasps[:4], wrench, jobs=jobs)
+                ok = all(
+                    np.array_equal(got[k], out[k][:4], equal_nan=True)
+                    for k in KEYS
+                    if k != "error"
+                )
+            finally:
+                os._exit(0 if ok else 1)
+        deadline = time.monotonic() + 60
+        while True:
+            done, status = os.waitpid(pid, os.WNOHANG)
+            if done:
+                break
+            if time.monotonic() > deadline:
+                os.kill(pid, 9)
+                os.waitpid(pid, 0)
+                pytest.fail(f"the forked child hung in evaluate(jobs={jobs})")
+            time.sleep(0.02)
+        assert os.waitstatus_to_exitcode(status) == 0, f"jobs={jobs}"
+
+
 def test_without_a_wrench_sigma_is_nan(batch):
     _, grasps, _, _, out = batch
     bare = gf.evaluate(grasps[:20])
