@@ -94,8 +94,9 @@ impl Output {
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default();
-        // Under the lock of the pending temporaries, so that a signal cannot come between
-        // the temporary's creation and its entry.
+        // Signals watched first, then the temporary made and listed under the lock of the
+        // pending temporaries, so that no signal comes between its creation and its entry.
+        watch_signals();
         let mut pending = Pending::lock();
         let tmp = tempfile::Builder::new()
             .prefix(&format!(".{name}."))
@@ -105,10 +106,13 @@ impl Output {
             .map_err(|e| fail(plain(e)))?;
         let entry = Pending::enter(&mut pending, tmp.path());
         drop(pending);
-        if let Some(m) = &existing {
-            tmp.as_file()
-                .set_permissions(m.permissions())
-                .map_err(fail)?;
+        if let Some(m) = &existing
+            && let Err(e) = tmp.as_file().set_permissions(m.permissions())
+        {
+            // Removed, then off the list.
+            drop(tmp);
+            drop(entry);
+            return Err(fail(e));
         }
         let (file, temp) = tmp.into_parts();
         Ok(Output {
@@ -180,14 +184,29 @@ impl Output {
                 temp,
                 target,
                 path,
-                _pending,
+                _pending: entry,
             } => {
                 let fail = |e: io::Error| cannot_write(&path, what, e);
-                let file = file.into_inner().map_err(|e| fail(e.into_error()))?;
-                file.sync_all().map_err(fail)?;
-                drop(file);
-                temp.persist(&target).map_err(|e| fail(plain(e.error)))?;
-                Ok(())
+                let synced = (file.into_inner().map_err(|e| e.into_error()))
+                    .and_then(|file| file.sync_all());
+                let done = match synced {
+                    Err(e) => {
+                        drop(temp);
+                        Err(fail(e))
+                    }
+                    Ok(()) => {
+                        // The rename under the lock of the pending temporaries: a signal now
+                        // waits for it (the output is then complete) instead of removing the
+                        // temporary under it. A rename that fails removes the temporary.
+                        let list = Pending::lock();
+                        let renamed = temp.persist(&target);
+                        drop(list);
+                        renamed.map(drop).map_err(|e| fail(plain(e.error)))
+                    }
+                };
+                // Off the list once the temporary is renamed or removed.
+                drop(entry);
+                done
             }
             Sink::Direct { mut file, target } => {
                 file.flush().map_err(|e| cannot_write(&target, what, e))
@@ -218,10 +237,8 @@ impl Pending {
         PENDING.lock().unwrap_or_else(PoisonError::into_inner)
     }
 
-    /// Lists `temp` (in `list`, [`Pending::lock`]ed), first making sure the signals that
-    /// end a run are watched.
+    /// Lists `temp` (in `list`, [`Pending::lock`]ed).
     fn enter(list: &mut Vec<PathBuf>, temp: &Path) -> Pending {
-        watch_signals();
         list.push(temp.to_owned());
         Pending(temp.to_owned())
     }
@@ -238,12 +255,21 @@ impl Drop for Pending {
 
 /// From the first file output on: a thread that waits for SIGINT, SIGTERM or SIGHUP,
 /// removes the temporaries of the outputs not committed, and ends the program as the
-/// signal's default action would (the shell sees it killed by that signal). Where the
-/// signals cannot be watched, they keep their default action.
+/// signal's default action would (the shell sees it killed by that signal). A signal the
+/// program was started with ignored (SIGHUP under `nohup`, SIGINT for a shell script's
+/// background job) stays ignored. Where the signals cannot be watched, they keep their
+/// action.
 fn watch_signals() {
     use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
+        let watched: Vec<i32> = [SIGINT, SIGTERM, SIGHUP]
+            .into_iter()
+            .filter(|&s| !ignored(s))
+            .collect();
+        if watched.is_empty() {
+            return;
+        }
         // The thread first: signals caught with no thread to act on them would be ignored.
         let (give, take) = std::sync::mpsc::channel::<signal_hook::iterator::Signals>();
         let watcher = std::thread::Builder::new()
@@ -253,7 +279,7 @@ fn watch_signals() {
                     return;
                 };
                 if let Some(signal) = signals.forever().next() {
-                    // The lock is kept to the end: no temporary is made meanwhile.
+                    // The lock is kept to the end: no temporary is made or renamed meanwhile.
                     let list = Pending::lock();
                     for temp in list.iter() {
                         let _ = std::fs::remove_file(temp);
@@ -263,11 +289,22 @@ fn watch_signals() {
                 }
             });
         if watcher.is_ok()
-            && let Ok(signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP])
+            && let Ok(signals) = signal_hook::iterator::Signals::new(&watched)
         {
             let _ = give.send(signals);
         }
     });
+}
+
+/// Whether `signal`'s action is to be ignored (`SIG_IGN`), as the program was started.
+fn ignored(signal: i32) -> bool {
+    let mut action = std::mem::MaybeUninit::<libc::sigaction>::zeroed();
+    // SAFETY: with a null new action, sigaction only writes the current action into
+    // `action`, which is valid for writes of a `libc::sigaction`.
+    let read = unsafe { libc::sigaction(signal, std::ptr::null(), action.as_mut_ptr()) };
+    // SAFETY: a zeroed `libc::sigaction` (integers, a pointer-sized handler and a signal
+    // set, all valid as zero) is initialized, and sigaction has filled it on success.
+    read == 0 && unsafe { action.assume_init() }.sa_sigaction == libc::SIG_IGN
 }
 
 /// How an output path is written.

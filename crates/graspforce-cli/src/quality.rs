@@ -45,8 +45,9 @@ pub struct Args {
     /// The grasp files (TOML, or JSON with the same fields).
     #[arg(required_unless_present = "files_from", value_name = "GRASP")]
     grasps: Vec<PathBuf>,
-    /// Also the grasp files named in LIST, one path a line (after those given as GRASP), or
-    /// `-` to read the paths from standard input: more files than a command line takes.
+    /// Also the grasp files named in LIST, one path a line, relative to the current folder
+    /// (after those given as GRASP), or `-` to read the paths from standard input: more
+    /// files than a command line takes.
     #[arg(long, value_name = "LIST")]
     files_from: Option<PathBuf>,
     /// An external wrench `fx,fy,fz,tx,ty,tz` (the units of the grasp files): each row's

@@ -336,7 +336,7 @@ fn a_run_that_fails_leaves_the_old_output_as_it_was() {
 
     // Killed half-way, after it has written rows: the rows went to a temporary file, never
     // to the old one. SIGKILL cannot be caught, so the temporary stays.
-    let (mut child, stdin, written) = writing(&grasp, &dir, &old);
+    let (mut child, stdin, written) = writing(&grasp, &dir, &old, &[]);
     child.kill().unwrap();
     child.wait().unwrap();
     drop(stdin);
@@ -349,12 +349,8 @@ fn a_run_that_fails_leaves_the_old_output_as_it_was() {
     // Ctrl-C, kill and a closed terminal: the temporary is removed, the old file is as it
     // was, and the program ends by the signal, as a shell expects.
     for (signal, name) in [(2, "INT"), (15, "TERM"), (1, "HUP")] {
-        let (mut child, stdin, _) = writing(&grasp, &dir, &old);
-        let sent = std::process::Command::new("kill")
-            .args(["-s", name, &child.id().to_string()])
-            .status()
-            .unwrap();
-        assert!(sent.success());
+        let (mut child, stdin, _) = writing(&grasp, &dir, &old, &[]);
+        signal_to(&child, name);
         let status = child.wait().unwrap();
         drop(stdin);
         assert_eq!(status.signal(), Some(signal), "SIG{name}: {status:?}");
@@ -365,19 +361,68 @@ fn a_run_that_fails_leaves_the_old_output_as_it_was() {
             others(&dir, "old.csv")
         );
     }
+
+    // Started with SIGHUP and SIGINT ignored (`nohup`, a script's background job): they
+    // stay ignored, and the run ends as its input ends, its rows all written.
+    let (mut child, mut stdin, _) = writing(&grasp, &dir, &old, &[libc::SIGHUP, libc::SIGINT]);
+    signal_to(&child, "HUP");
+    signal_to(&child, "INT");
+    std::thread::sleep(Duration::from_millis(200));
+    assert!(
+        child.try_wait().unwrap().is_none(),
+        "an ignored signal ended it"
+    );
+    writeln!(stdin, "3,0.1,0.2,-3,0.3,0.2,0.1").unwrap();
+    drop(stdin);
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(0), "{status:?}");
+    let rows = std::fs::read_to_string(&old).unwrap();
+    assert_eq!(rows.lines().count(), 3002, "the header and 3001 rows");
+    assert!(others(&dir, "old.csv").is_empty());
+}
+
+/// Sends signal `name` (`INT`, `TERM`, `HUP`) to `child`.
+fn signal_to(child: &Child, name: &str) {
+    let sent = std::process::Command::new("kill")
+        .args(["-s", name, &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(sent.success(), "kill -s {name}");
 }
 
 /// `solve` writing a live stream to `old` in `dir` (which holds only `old`), once it has
 /// written over 100 kB to its temporary: the child, its standard input (open: the stream
 /// goes on) and the sizes of the files beside `old`.
-fn writing(grasp: &Path, dir: &Path, old: &Path) -> (Child, std::process::ChildStdin, Vec<u64>) {
-    let mut child = bin()
-        .args(["solve", s(grasp), "--wrenches", "-", "-o", s(old)])
+/// SIGINT, SIGTERM and SIGHUP start with their default action (whatever the test runner
+/// was started with), but those in `ignored`, which start ignored.
+fn writing(
+    grasp: &Path,
+    dir: &Path,
+    old: &Path,
+    ignored: &'static [i32],
+) -> (Child, std::process::ChildStdin, Vec<u64>) {
+    use std::os::unix::process::CommandExt;
+    let mut cmd = bin();
+    cmd.args(["solve", s(grasp), "--wrenches", "-", "-o", s(old)])
         .stdin(Stdio::piped())
         .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
+        .stderr(Stdio::null());
+    // SAFETY: between fork and exec the closure only calls signal(2), which is
+    // async-signal-safe, and allocates nothing.
+    unsafe {
+        cmd.pre_exec(move || {
+            for signal in [libc::SIGINT, libc::SIGTERM, libc::SIGHUP] {
+                let action = if ignored.contains(&signal) {
+                    libc::SIG_IGN
+                } else {
+                    libc::SIG_DFL
+                };
+                libc::signal(signal, action);
+            }
+            Ok(())
+        });
+    }
+    let mut child = cmd.spawn().unwrap();
     let mut stdin = child.stdin.take().unwrap();
     write!(stdin, "{HEADER}").unwrap();
     for i in 0..3000 {

@@ -71,8 +71,8 @@ enum Workers {
     Pool(Arc<rayon::ThreadPool>),
 }
 
-/// The threads of `jobs=None`: `RAYON_NUM_THREADS` when it is set to a number of threads,
-/// as for rayon's own pool, otherwise one per core. (Not rayon's global pool itself: a
+/// The threads of `jobs=None`: `RAYON_NUM_THREADS` when it is set to a number of threads
+/// (at most `MAX_JOBS`), as for rayon's own pool, otherwise one per core. (Not rayon's global pool itself: a
 /// child made by `os.fork` would wait for ever on its parent's threads.) Read once, as
 /// rayon does: counting the cores reads cgroup files, about 10 µs.
 fn threads_per_core() -> usize {
@@ -81,7 +81,8 @@ fn threads_per_core() -> usize {
         std::env::var("RAYON_NUM_THREADS")
             .ok()
             .and_then(|v| v.trim().parse::<usize>().ok())
-            .filter(|&n| (1..=MAX_JOBS).contains(&n))
+            .filter(|&n| n >= 1)
+            .map(|n| n.min(MAX_JOBS))
             .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
     })
 }
@@ -98,12 +99,14 @@ struct KeptPool {
     pool: Arc<rayon::ThreadPool>,
 }
 
-/// The workers of `jobs` threads: the last call's pool when it had as many.
-fn workers(jobs: Option<usize>) -> PyResult<Workers> {
-    let n = match jobs.unwrap_or_else(threads_per_core) {
-        1 => return Ok(Workers::Serial),
-        n => n,
-    };
+/// The workers of `jobs` threads for `grasps` grasps: the last call's pool when it had as
+/// many threads; the calling thread for one thread or one grasp (not worth the hop to a
+/// pool's thread, tens of µs to wake it), leaving the kept pool as it is.
+fn workers(jobs: Option<usize>, grasps: usize) -> PyResult<Workers> {
+    let n = jobs.unwrap_or_else(threads_per_core);
+    if n == 1 || grasps <= 1 {
+        return Ok(Workers::Serial);
+    }
     let process = std::process::id();
     // A panic while the lock was held leaves at worst a pool that still works.
     let mut last = LAST_POOL.lock().unwrap_or_else(PoisonError::into_inner);
@@ -139,16 +142,11 @@ fn evaluate_on(
     wrench: Option<&Vec6>,
     options: &BuildOptions,
 ) -> Vec<graspforce::Result<Evaluation>> {
-    let serial = || {
-        grasps
+    match workers {
+        Workers::Serial => grasps
             .iter()
             .map(|g| Evaluation::of(g, wrench, options))
-            .collect()
-    };
-    match workers {
-        Workers::Serial => serial(),
-        // One grasp is not worth the hop to a pool's thread (tens of µs to wake it).
-        Workers::Pool(_) if grasps.len() <= 1 => serial(),
+            .collect(),
         Workers::Pool(pool) => pool.install(|| evaluate_with(grasps, wrench, options)),
     }
 }
@@ -262,8 +260,9 @@ pub fn evaluate<'py>(
         origins.push(g.get().origin.clone());
     }
     let wrench = wrench_arg(wrench)?;
-    let workers = workers(jobs_arg(jobs)?)?;
+    let jobs = jobs_arg(jobs)?;
     let options = options(max_memory)?;
+    let workers = workers(jobs, list.len())?;
     let answers = py.detach(|| evaluate_on(&workers, &list, wrench.as_ref(), &options));
     let rows: Vec<Row> = (answers.into_iter().zip(list.iter().zip(&origins)))
         .map(|(a, (g, origin))| a.map_err(|e| error::refusal(origin.as_deref(), g, &e)))
@@ -419,8 +418,9 @@ pub fn evaluate_arrays<'py>(
         )));
     }
     let wrench = wrench_arg(wrench)?;
-    let workers = workers(jobs_arg(jobs)?)?;
+    let jobs = jobs_arg(jobs)?;
     let options = options(max_memory)?;
+    let workers = workers(jobs, g)?;
     let (p, n, mu, f_max) = (p.readonly(), n.readonly(), mu.readonly(), f_max.readonly());
     let slices = (
         p.as_slice()?,

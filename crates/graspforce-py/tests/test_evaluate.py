@@ -250,8 +250,13 @@ def test_the_last_pool_is_kept_for_the_next_call(batch):
         return threads()
 
     gf.evaluate(grasps[:4], jobs=2)
-    time.sleep(0.2)
-    two = threads()
+    # The threads of an earlier test's pool, replaced by this one, end soon after.
+    two, deadline = threads(), time.monotonic() + 5
+    while time.monotonic() < deadline:
+        time.sleep(0.1)
+        if threads() == two:
+            break
+        two = threads()
     gf.evaluate(grasps[:4], jobs=5)
     assert settled(two + 3) == two + 3
     gf.evaluate(grasps[:4], jobs=5)
@@ -259,9 +264,15 @@ def test_the_last_pool_is_kept_for_the_next_call(batch):
     serial = gf.evaluate(grasps[:4], wrench, jobs=1)
     assert threads() == two + 3
     assert_same(serial, {k: out[k][:4] for k in KEYS}, "jobs=1")
+    # One grasp runs on the calling thread whatever jobs is, and keeps the pool.
+    one = gf.evaluate(grasps[:1], wrench, jobs=7)
+    assert threads() == two + 3
+    assert_same(one, {k: out[k][:1] for k in KEYS}, "one grasp, jobs=7")
 
 
 @pytest.mark.skipif(not hasattr(os, "fork"), reason="needs os.fork")
+# Python 3.12 and later warn of forking a process with threads; forking is what is tested.
+@pytest.mark.filterwarnings("ignore::DeprecationWarning")
 def test_a_forked_child_starts_its_own_pool(batch):
     """multiprocessing's workers are forks of a process whose kept pool has threads the
     child lacks: the child starts its own pool instead of waiting on them for ever."""

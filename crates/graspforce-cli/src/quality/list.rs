@@ -3,8 +3,9 @@
 //! --files-from -`).
 //!
 //! A line is a path exactly as written (spaces kept; a `\r` before its `\n` dropped),
-//! relative to the current folder, as `tar -T` reads one; blank lines are skipped. A path
-//! that names no readable grasp file is an error in its own row, as on the command line.
+//! relative to the current folder (not the list's), as `tar -T` reads one; blank lines are
+//! skipped. A path that names no readable grasp file, `-` included, is an error in its own
+//! row, as a missing file on the command line is.
 
 use crate::Failure;
 use crate::output::is_dash;
@@ -16,8 +17,9 @@ use std::path::{Path, PathBuf};
 /// The longest line taken: Linux's `PATH_MAX`.
 pub const MAX_LINE: usize = 4096;
 
-/// The most paths a list may hold (about a gigabyte of paths in memory).
-pub const MAX_PATHS: usize = 10_000_000;
+/// The most lines a list may hold, blank ones included (at most about a gigabyte of
+/// paths in memory).
+pub const MAX_LINES: u64 = 10_000_000;
 
 /// The paths of `list` (a file, or `-` for standard input), in order.
 pub fn read(list: &Path) -> Result<Vec<PathBuf>, Failure> {
@@ -39,8 +41,8 @@ pub fn read(list: &Path) -> Result<Vec<PathBuf>, Failure> {
             Ok(m) if m.is_dir() => {
                 return Err(Failure::Bad(format!(
                     "{name}: is a folder, not a list of grasp files; give a file of paths, \
-                     one a line (`find {name} -name '*.toml' | graspforce quality \
-                     --files-from -` lists a folder's)"
+                     one a line (`find DIR -name '*.toml' | graspforce quality --files-from \
+                     -` lists a folder's)"
                 )));
             }
             _ => Box::new(BufReader::new(std::fs::File::open(list).map_err(cannot)?)),
@@ -48,7 +50,7 @@ pub fn read(list: &Path) -> Result<Vec<PathBuf>, Failure> {
     };
     let mut paths = Vec::new();
     let mut line = Vec::new();
-    for number in 1.. {
+    for number in 1u64.. {
         line.clear();
         let limit = MAX_LINE as u64 + 2;
         let got = (&mut reader)
@@ -65,6 +67,11 @@ pub fn read(list: &Path) -> Result<Vec<PathBuf>, Failure> {
             }
         }
         let at = |what: String| Failure::Bad(format!("{name}, line {number}: {what}"));
+        if number > MAX_LINES {
+            return Err(at(format!(
+                "more than {MAX_LINES} lines; split the list and run each part"
+            )));
+        }
         if line.len() > MAX_LINE {
             return Err(at(format!(
                 "longer than {MAX_LINE} bytes, so not a path; give one path a line"
@@ -76,14 +83,9 @@ pub fn read(list: &Path) -> Result<Vec<PathBuf>, Failure> {
         if line.contains(&0) {
             return Err(at(
                 "holds a NUL byte, which no path has; give one path a line, separated by \
-                 newlines"
+                 newlines (`find -print`, not `-print0`)"
                     .into(),
             ));
-        }
-        if paths.len() == MAX_PATHS {
-            return Err(at(format!(
-                "more than {MAX_PATHS} paths; split the list and run each part"
-            )));
         }
         paths.push(PathBuf::from(OsStr::from_bytes(&line)));
     }
