@@ -12,6 +12,8 @@
 //! - Ctrl-C (SIGINT), SIGTERM or SIGHUP while a file is being written removes its temporary
 //!   file before the program ends as the signal would end it ([`Pending`]); nothing is left
 //!   beside the target. (SIGKILL cannot be caught: its temporary stays, the target intact.)
+//!   A write past the file size limit (`ulimit -f`) fails with a message instead of the
+//!   SIGXFSZ that would end the program in the middle.
 
 use crate::Failure;
 use std::fmt;
@@ -259,10 +261,20 @@ impl Drop for Pending {
 /// program was started with ignored (SIGHUP under `nohup`, SIGINT for a shell script's
 /// background job) stays ignored. Where the signals cannot be watched, they keep their
 /// action.
+///
+/// SIGXFSZ, which the file size limit (`ulimit -f`) sends to a write past it and whose
+/// default action ends the program in the middle, is ignored from then on (unless it was
+/// set to be caught): the write fails instead (EFBIG), and the output's error says so and
+/// removes its temporary.
 fn watch_signals() {
-    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
+    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM, SIGXFSZ};
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
+        if default_action(SIGXFSZ) {
+            // SAFETY: signal(2) with SIG_IGN installs no handler; it only sets the
+            // disposition of SIGXFSZ for the process.
+            unsafe { libc::signal(SIGXFSZ, libc::SIG_IGN) };
+        }
         let watched: Vec<i32> = [SIGINT, SIGTERM, SIGHUP]
             .into_iter()
             .filter(|&s| !ignored(s))
@@ -298,13 +310,23 @@ fn watch_signals() {
 
 /// Whether `signal`'s action is to be ignored (`SIG_IGN`), as the program was started.
 fn ignored(signal: i32) -> bool {
+    action(signal) == Some(libc::SIG_IGN)
+}
+
+/// Whether `signal` has its default action (`SIG_DFL`).
+fn default_action(signal: i32) -> bool {
+    action(signal) == Some(libc::SIG_DFL)
+}
+
+/// The handler of `signal` (`SIG_DFL`, `SIG_IGN` or a function), if it can be read.
+fn action(signal: i32) -> Option<libc::sighandler_t> {
     let mut action = std::mem::MaybeUninit::<libc::sigaction>::zeroed();
     // SAFETY: with a null new action, sigaction only writes the current action into
     // `action`, which is valid for writes of a `libc::sigaction`.
     let read = unsafe { libc::sigaction(signal, std::ptr::null(), action.as_mut_ptr()) };
     // SAFETY: a zeroed `libc::sigaction` (integers, a pointer-sized handler and a signal
     // set, all valid as zero) is initialized, and sigaction has filled it on success.
-    read == 0 && unsafe { action.assume_init() }.sa_sigaction == libc::SIG_IGN
+    (read == 0).then(|| unsafe { action.assume_init() }.sa_sigaction)
 }
 
 /// How an output path is written.

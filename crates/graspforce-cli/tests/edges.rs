@@ -319,8 +319,9 @@ fn temporaries(dir: &Path, prefix: &str) -> Vec<String> {
 #[test]
 fn a_failure_half_way_through_a_write_leaves_the_old_file() {
     // `ulimit -f` (blocks of 512 or 1024 bytes) stops the write of the figure or the
-    // table part-way: with SIGXFSZ ignored the write fails (EFBIG), otherwise the signal
-    // kills the process in the middle, as Ctrl-C would.
+    // table part-way: the write fails (EFBIG) whether SIGXFSZ was ignored at the start or
+    // had its default action, which would kill the process in the middle: the program
+    // ignores it once it writes a file.
     let dir = tempfile::tempdir_in(env!("CARGO_TARGET_TMPDIR")).unwrap();
     let g = grasp();
     let png = dir.path().join("forces.png");
@@ -357,12 +358,18 @@ fn a_failure_half_way_through_a_write_leaves_the_old_file() {
 
         let child = size_limited(false, args)
             .stdout(Stdio::null())
-            .stderr(Stdio::null())
+            .stderr(Stdio::piped())
             .spawn()
             .unwrap();
         let d = finish(child, Duration::from_secs(120), "SIGXFSZ");
-        assert!(!d.status.success(), "{args:?} was not stopped");
-        assert_eq!(std::fs::read(target).unwrap(), old, "{args:?} killed");
+        assert_clean(
+            &d,
+            1,
+            &format!("{args:?} over the size limit, SIGXFSZ default"),
+        );
+        assert!(d.stderr.contains("ulimit -f"), "{}", d.stderr);
+        assert_eq!(std::fs::read(target).unwrap(), old, "{args:?}");
+        assert_eq!(temporaries(dir.path(), prefix), Vec::<String>::new());
     }
     // A failure before anything is written: an instant that overflows.
     std::fs::write(&png, &old).unwrap();
