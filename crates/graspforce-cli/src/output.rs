@@ -9,9 +9,10 @@
 //!   the program quietly ([`Failure::ReaderGone`]); diagnostics on standard error never fail
 //!   the program ([`note!`](crate::note)).
 //! - Numbers print in the shortest form that reads back exactly ([`Num`]).
-//! - Ctrl-C (SIGINT), SIGTERM or SIGHUP while a file is being written removes its temporary
-//!   file before the program ends as the signal would end it ([`Pending`]); nothing is left
-//!   beside the target. (SIGKILL cannot be caught: its temporary stays, the target intact.)
+//! - Ctrl-C (SIGINT), Ctrl-\ (SIGQUIT), SIGTERM or SIGHUP while a file is being written
+//!   removes its temporary file before the program ends as the signal would end it
+//!   ([`Pending`]); nothing is left beside the target. (SIGKILL cannot be caught: its
+//!   temporary stays, the target intact.)
 //!   A write past the file size limit (`ulimit -f`) fails with a message instead of the
 //!   SIGXFSZ that would end the program in the middle.
 
@@ -255,7 +256,7 @@ impl Drop for Pending {
     }
 }
 
-/// From the first file output on: a thread that waits for SIGINT, SIGTERM or SIGHUP,
+/// From the first file output on: a thread that waits for SIGINT, SIGQUIT, SIGTERM or SIGHUP,
 /// removes the temporaries of the outputs not committed, and ends the program as the
 /// signal's default action would (the shell sees it killed by that signal). A signal the
 /// program was started with ignored (SIGHUP under `nohup`, SIGINT for a shell script's
@@ -267,7 +268,7 @@ impl Drop for Pending {
 /// set to be caught): the write fails instead (EFBIG), and the output's error says so and
 /// removes its temporary.
 fn watch_signals() {
-    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM, SIGXFSZ};
+    use signal_hook::consts::{SIGHUP, SIGINT, SIGQUIT, SIGTERM, SIGXFSZ};
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
         if default_action(SIGXFSZ) {
@@ -275,7 +276,7 @@ fn watch_signals() {
             // disposition of SIGXFSZ for the process.
             unsafe { libc::signal(SIGXFSZ, libc::SIG_IGN) };
         }
-        let watched: Vec<i32> = [SIGINT, SIGTERM, SIGHUP]
+        let watched: Vec<i32> = [SIGINT, SIGQUIT, SIGTERM, SIGHUP]
             .into_iter()
             .filter(|&s| !ignored(s))
             .collect();

@@ -346,9 +346,9 @@ fn a_run_that_fails_leaves_the_old_output_as_it_was() {
         std::fs::remove_file(dir.join(name)).unwrap();
     }
 
-    // Ctrl-C, kill and a closed terminal: the temporary is removed, the old file is as it
-    // was, and the program ends by the signal, as a shell expects.
-    for (signal, name) in [(2, "INT"), (15, "TERM"), (1, "HUP")] {
+    // Ctrl-C, Ctrl-\, kill and a closed terminal: the temporary is removed, the old file
+    // is as it was, and the program ends by the signal, as a shell expects.
+    for (signal, name) in [(2, "INT"), (3, "QUIT"), (15, "TERM"), (1, "HUP")] {
         let (mut child, stdin, _) = writing(&grasp, &dir, &old, &[]);
         signal_to(&child, name);
         let status = child.wait().unwrap();
@@ -393,7 +393,7 @@ fn signal_to(child: &Child, name: &str) {
 /// `solve` writing a live stream to `old` in `dir` (which holds only `old`), once it has
 /// written over 100 kB to its temporary: the child, its standard input (open: the stream
 /// goes on) and the sizes of the files beside `old`.
-/// SIGINT, SIGTERM and SIGHUP start with their default action (whatever the test runner
+/// SIGINT, SIGQUIT, SIGTERM and SIGHUP start with their default action (whatever the test runner
 /// was started with), but those in `ignored`, which start ignored.
 fn writing(
     grasp: &Path,
@@ -407,11 +407,17 @@ fn writing(
         .stdin(Stdio::piped())
         .stdout(Stdio::null())
         .stderr(Stdio::null());
-    // SAFETY: between fork and exec the closure only calls signal(2), which is
-    // async-signal-safe, and allocates nothing.
+    // SAFETY: between fork and exec the closure only calls signal(2) and setrlimit(2),
+    // which are async-signal-safe, and allocates nothing.
     unsafe {
         cmd.pre_exec(move || {
-            for signal in [libc::SIGINT, libc::SIGTERM, libc::SIGHUP] {
+            // No core file from SIGQUIT.
+            let none = libc::rlimit {
+                rlim_cur: 0,
+                rlim_max: 0,
+            };
+            libc::setrlimit(libc::RLIMIT_CORE, &none);
+            for signal in [libc::SIGINT, libc::SIGQUIT, libc::SIGTERM, libc::SIGHUP] {
                 let action = if ignored.contains(&signal) {
                     libc::SIG_IGN
                 } else {
