@@ -146,6 +146,7 @@ fn phrase(e: &graspforce::Error) -> String {
 }
 
 fn main() -> ExitCode {
+    output::file_size_limit_fails_writes();
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Info(args) => info::run(args),

@@ -14,7 +14,7 @@
 //!   ([`Pending`]); nothing is left beside the target. (SIGKILL cannot be caught: its
 //!   temporary stays, the target intact.)
 //!   A write past the file size limit (`ulimit -f`) fails with a message instead of the
-//!   SIGXFSZ that would end the program in the middle.
+//!   SIGXFSZ that would end the program in the middle ([`file_size_limit_fails_writes`]).
 
 use crate::Failure;
 use std::fmt;
@@ -262,20 +262,10 @@ impl Drop for Pending {
 /// program was started with ignored (SIGHUP under `nohup`, SIGINT for a shell script's
 /// background job) stays ignored. Where the signals cannot be watched, they keep their
 /// action.
-///
-/// SIGXFSZ, which the file size limit (`ulimit -f`) sends to a write past it and whose
-/// default action ends the program in the middle, is ignored from then on (unless it was
-/// set to be caught): the write fails instead (EFBIG), and the output's error says so and
-/// removes its temporary.
 fn watch_signals() {
-    use signal_hook::consts::{SIGHUP, SIGINT, SIGQUIT, SIGTERM, SIGXFSZ};
+    use signal_hook::consts::{SIGHUP, SIGINT, SIGQUIT, SIGTERM};
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
-        if default_action(SIGXFSZ) {
-            // SAFETY: signal(2) with SIG_IGN installs no handler; it only sets the
-            // disposition of SIGXFSZ for the process.
-            unsafe { libc::signal(SIGXFSZ, libc::SIG_IGN) };
-        }
         let watched: Vec<i32> = [SIGINT, SIGQUIT, SIGTERM, SIGHUP]
             .into_iter()
             .filter(|&s| !ignored(s))
@@ -297,6 +287,8 @@ fn watch_signals() {
                     for temp in list.iter() {
                         let _ = std::fs::remove_file(temp);
                     }
+                    // This ends the program (raising the signal, or abort as a last
+                    // resort); the exit after it is not reached.
                     let _ = signal_hook::low_level::emulate_default_handler(signal);
                     std::process::exit(128 + signal);
                 }
@@ -314,9 +306,16 @@ fn ignored(signal: i32) -> bool {
     action(signal) == Some(libc::SIG_IGN)
 }
 
-/// Whether `signal` has its default action (`SIG_DFL`).
-fn default_action(signal: i32) -> bool {
-    action(signal) == Some(libc::SIG_DFL)
+/// Called first in `main`: SIGXFSZ, which the file size limit (`ulimit -f`) sends to a
+/// write past it and whose default action ends the program in the middle of the write, is
+/// ignored (unless it was set to be caught), so that the write fails instead (EFBIG) and
+/// the output's error says so and removes its temporary. Every write's result is checked.
+pub fn file_size_limit_fails_writes() {
+    if action(libc::SIGXFSZ) == Some(libc::SIG_DFL) {
+        // SAFETY: signal(2) with SIG_IGN installs no handler; it only sets the
+        // disposition of SIGXFSZ, before any other thread exists.
+        unsafe { libc::signal(libc::SIGXFSZ, libc::SIG_IGN) };
+    }
 }
 
 /// The handler of `signal` (`SIG_DFL`, `SIG_IGN` or a function), if it can be read.
@@ -325,8 +324,9 @@ fn action(signal: i32) -> Option<libc::sighandler_t> {
     // SAFETY: with a null new action, sigaction only writes the current action into
     // `action`, which is valid for writes of a `libc::sigaction`.
     let read = unsafe { libc::sigaction(signal, std::ptr::null(), action.as_mut_ptr()) };
-    // SAFETY: a zeroed `libc::sigaction` (integers, a pointer-sized handler and a signal
-    // set, all valid as zero) is initialized, and sigaction has filled it on success.
+    // SAFETY: a zeroed `libc::sigaction` is initialized (its integers, pointer-sized
+    // handler, signal set and optional `sa_restorer`, None, are all valid as zero), and
+    // sigaction has filled it on success.
     (read == 0).then(|| unsafe { action.assume_init() }.sa_sigaction)
 }
 
@@ -443,7 +443,12 @@ fn stdout_failure(e: io::Error, what: &str) -> Failure {
     if e.kind() == io::ErrorKind::BrokenPipe {
         Failure::ReaderGone
     } else {
-        Failure::Bad(format!("cannot write {what} to standard output: {e}"))
+        let hint = match e.kind() {
+            io::ErrorKind::StorageFull => "; free some space or write elsewhere",
+            io::ErrorKind::FileTooLarge => "; it is over the file size limit (ulimit -f)",
+            _ => "",
+        };
+        Failure::Bad(format!("cannot write {what} to standard output: {e}{hint}"))
     }
 }
 

@@ -295,15 +295,24 @@ fn an_output_that_is_an_input_is_refused_with_2_and_left_byte_identical() {
     assert_eq!(std::fs::read(&w_png).unwrap(), before);
 }
 
-/// The binary under a file size limit of 16 blocks; with `ignore`, SIGXFSZ is ignored
-/// (so that a write over the limit fails instead of killing the process).
+/// The binary under a file size limit of 16 blocks, started with SIGXFSZ ignored when
+/// `ignore`, otherwise with its default action (whatever the test runner has).
 fn size_limited(ignore: bool, args: &[&str]) -> Command {
-    let trap = if ignore { "trap '' XFSZ; " } else { "" };
+    use std::os::unix::process::CommandExt;
     let mut c = Command::new("sh");
     c.arg("-c")
-        .arg(format!("{trap}ulimit -f 16; exec \"$0\" \"$@\""))
+        .arg("ulimit -f 16; exec \"$0\" \"$@\"")
         .arg(env!("CARGO_BIN_EXE_graspforce"))
         .args(args);
+    let action = if ignore { libc::SIG_IGN } else { libc::SIG_DFL };
+    // SAFETY: between fork and exec the closure only calls signal(2), which is
+    // async-signal-safe, and allocates nothing.
+    unsafe {
+        c.pre_exec(move || {
+            libc::signal(libc::SIGXFSZ, action);
+            Ok(())
+        });
+    }
     c
 }
 
@@ -371,6 +380,21 @@ fn a_failure_half_way_through_a_write_leaves_the_old_file() {
         assert_eq!(std::fs::read(target).unwrap(), old, "{args:?}");
         assert_eq!(temporaries(dir.path(), prefix), Vec::<String>::new());
     }
+    // Standard output redirected to a file (`> out.csv`) past the limit: an error that
+    // says so, not a kill.
+    let redirected = std::fs::File::create(dir.path().join("out.csv")).unwrap();
+    let child = size_limited(false, &["solve", s(&g), "--trajectory", "teapot"])
+        .stdout(redirected)
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let d = finish(child, Duration::from_secs(120), "solve > out.csv");
+    assert_clean(&d, 1, "solve > out.csv over the size limit");
+    assert!(
+        d.stderr.contains("to standard output") && d.stderr.contains("ulimit -f"),
+        "{}",
+        d.stderr
+    );
     // A failure before anything is written: an instant that overflows.
     std::fs::write(&png, &old).unwrap();
     let w = wrenches(

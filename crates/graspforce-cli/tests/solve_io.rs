@@ -338,7 +338,7 @@ fn a_run_that_fails_leaves_the_old_output_as_it_was() {
     // to the old one. SIGKILL cannot be caught, so the temporary stays.
     let (mut child, stdin, written) = writing(&grasp, &dir, &old, &[]);
     child.kill().unwrap();
-    child.wait().unwrap();
+    common::finish(child, Duration::from_secs(60), "killed");
     drop(stdin);
     assert!(written.iter().any(|&n| n > 100_000), "{written:?}");
     assert_eq!(std::fs::read_to_string(&old).unwrap(), "the old answers\n");
@@ -349,9 +349,9 @@ fn a_run_that_fails_leaves_the_old_output_as_it_was() {
     // Ctrl-C, Ctrl-\, kill and a closed terminal: the temporary is removed, the old file
     // is as it was, and the program ends by the signal, as a shell expects.
     for (signal, name) in [(2, "INT"), (3, "QUIT"), (15, "TERM"), (1, "HUP")] {
-        let (mut child, stdin, _) = writing(&grasp, &dir, &old, &[]);
+        let (child, stdin, _) = writing(&grasp, &dir, &old, &[]);
         signal_to(&child, name);
-        let status = child.wait().unwrap();
+        let status = common::finish(child, Duration::from_secs(60), name).status;
         drop(stdin);
         assert_eq!(status.signal(), Some(signal), "SIG{name}: {status:?}");
         assert_eq!(std::fs::read_to_string(&old).unwrap(), "the old answers\n");
@@ -374,7 +374,7 @@ fn a_run_that_fails_leaves_the_old_output_as_it_was() {
     );
     writeln!(stdin, "3,0.1,0.2,-3,0.3,0.2,0.1").unwrap();
     drop(stdin);
-    let status = child.wait().unwrap();
+    let status = common::finish(child, Duration::from_secs(60), "signals ignored").status;
     assert_eq!(status.code(), Some(0), "{status:?}");
     let rows = std::fs::read_to_string(&old).unwrap();
     assert_eq!(rows.lines().count(), 3002, "the header and 3001 rows");
@@ -393,8 +393,8 @@ fn signal_to(child: &Child, name: &str) {
 /// `solve` writing a live stream to `old` in `dir` (which holds only `old`), once it has
 /// written over 100 kB to its temporary: the child, its standard input (open: the stream
 /// goes on) and the sizes of the files beside `old`.
-/// SIGINT, SIGQUIT, SIGTERM and SIGHUP start with their default action (whatever the test runner
-/// was started with), but those in `ignored`, which start ignored.
+/// SIGINT, SIGQUIT, SIGTERM and SIGHUP start with their default action (whatever the test
+/// runner was started with), but those in `ignored`, which start ignored.
 fn writing(
     grasp: &Path,
     dir: &Path,
@@ -407,8 +407,8 @@ fn writing(
         .stdin(Stdio::piped())
         .stdout(Stdio::null())
         .stderr(Stdio::null());
-    // SAFETY: between fork and exec the closure only calls signal(2) and setrlimit(2),
-    // which are async-signal-safe, and allocates nothing.
+    // SAFETY: between fork and exec the closure only calls signal(2), async-signal-safe,
+    // and setrlimit(2), a plain system call in glibc and musl, and allocates nothing.
     unsafe {
         cmd.pre_exec(move || {
             // No core file from SIGQUIT.

@@ -124,6 +124,8 @@ fn workers(jobs: Option<usize>, grasps: usize) -> PyResult<Workers> {
     }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(n)
+        // Named, so that a profiler or `top -H` tells them from the interpreter's.
+        .thread_name(|i| format!("graspforce-{i}"))
         .build()
         .map_err(|e| PyRuntimeError::new_err(format!("cannot start {n} worker threads: {e}")))?;
     let pool = Arc::new(pool);

@@ -232,41 +232,41 @@ def test_calls_from_many_threads_with_other_jobs_agree(batch):
         assert_same(got, part, f"jobs={jobs}")
 
 
-@pytest.mark.skipif(not os.path.exists("/proc/self/status"), reason="needs Linux's /proc")
+@pytest.mark.skipif(not os.path.exists("/proc/self/task"), reason="needs Linux's /proc")
 def test_the_last_pool_is_kept_for_the_next_call(batch):
-    """After a call with jobs=5 its five threads stay (where jobs=2 had two), the next call
-    with five starts none, and jobs=1 runs on the calling thread, keeping the pool."""
+    """After a call with jobs=5 its five threads (named graspforce-N) stay, where jobs=2 had
+    two; the next call with five starts none; jobs=1 and a single grasp run on the calling
+    thread and keep the pool."""
     _, grasps, _, wrench, out = batch
 
-    def threads():
-        with open("/proc/self/status") as f:
-            return next(int(line.split()[1]) for line in f if line.startswith("Threads:"))
+    def pool_threads():
+        count = 0
+        for task in os.listdir("/proc/self/task"):
+            try:
+                with open(f"/proc/self/task/{task}/comm") as f:
+                    count += f.read().startswith("graspforce-")
+            except OSError:  # a thread that ended meanwhile
+                pass
+        return count
 
     def settled(want):
         # The threads of a replaced pool end soon after it is replaced.
-        deadline = time.monotonic() + 5
-        while threads() != want and time.monotonic() < deadline:
+        deadline = time.monotonic() + 30
+        while pool_threads() != want and time.monotonic() < deadline:
             time.sleep(0.01)
-        return threads()
+        return pool_threads()
 
     gf.evaluate(grasps[:4], jobs=2)
-    # The threads of an earlier test's pool, replaced by this one, end soon after.
-    two, deadline = threads(), time.monotonic() + 5
-    while time.monotonic() < deadline:
-        time.sleep(0.1)
-        if threads() == two:
-            break
-        two = threads()
+    assert settled(2) == 2
     gf.evaluate(grasps[:4], jobs=5)
-    assert settled(two + 3) == two + 3
+    assert settled(5) == 5
     gf.evaluate(grasps[:4], jobs=5)
-    assert threads() == two + 3
+    assert pool_threads() == 5
     serial = gf.evaluate(grasps[:4], wrench, jobs=1)
-    assert threads() == two + 3
+    assert pool_threads() == 5
     assert_same(serial, {k: out[k][:4] for k in KEYS}, "jobs=1")
-    # One grasp runs on the calling thread whatever jobs is, and keeps the pool.
     one = gf.evaluate(grasps[:1], wrench, jobs=7)
-    assert threads() == two + 3
+    assert pool_threads() == 5
     assert_same(one, {k: out[k][:1] for k in KEYS}, "one grasp, jobs=7")
 
 
