@@ -2,6 +2,7 @@
 //! instant, the cold start, and the offline phase; with `--gap`, the linearization gap
 //! instead ([`gap`]).
 
+use crate::offline::BuildArgs;
 use crate::output;
 use crate::timing::{self, Budget, Replay, Timing, Workload};
 use crate::{Failure, WrenchSource};
@@ -38,7 +39,8 @@ pub struct Args {
     /// generators, the exact sigma (circular cones and elliptic limit surfaces, by a conic
     /// solver) and sigma with circumscribed generators, median and max over the instants
     /// (the teapot trajectory unless a stream is given), and the relative gaps; an instant
-    /// where circumscribed <= exact <= inscribed fails is an error.
+    /// where circumscribed <= exact <= inscribed fails is an error; a cone size whose table
+    /// is over --max-memory is answered by an LP instead.
     #[arg(long, conflicts_with_all = ["time", "cold"])]
     gap: bool,
     /// Measuring time for all methods together, in milliseconds (at least three rounds;
@@ -50,25 +52,9 @@ pub struct Args {
     #[arg(long, default_value_t = 1000, value_name = "N", allow_negative_numbers = true,
           value_parser = |s: &str| crate::whole_number(s, 1, MAX_COLD as u64).map(|n| n as u32))]
     cold: u32,
-    /// Memory budget of each offline build, e.g. `4G`, `512M`, `64k` (default 4G, at least
-    /// 1000 bytes): a build estimated to need more is refused before it starts (with --gap,
-    /// answered by an LP instead).
-    #[arg(long, value_name = "SIZE", value_parser = crate::offline::parse_size)]
-    max_memory: Option<usize>,
-    /// No progress indicator.
-    #[arg(long, short)]
-    quiet: bool,
-}
-
-impl Args {
-    /// The library's build options: the memory budget.
-    fn options(&self) -> BuildOptions {
-        let mut o = BuildOptions::default();
-        if let Some(b) = self.max_memory {
-            o.max_bytes = b;
-        }
-        o
-    }
+    /// The memory budget of each build and the progress bar (`--max-memory`, `--quiet`).
+    #[command(flatten)]
+    build: BuildArgs,
 }
 
 /// `--time`: a whole number of milliseconds.
@@ -116,11 +102,9 @@ impl Source {
 
     /// What the stream is, for messages: its file, or the trajectory's name.
     fn origin(&self) -> String {
-        match (&self.trajectory, &self.wrenches) {
-            (_, Some(w)) if output::is_dash(w) => "standard input".to_owned(),
-            (_, Some(w)) => w.display().to_string(),
-            (Some(t), None) => format!("trajectory {t}"),
-            (None, None) => "trajectory teapot".to_owned(),
+        match crate::stream_name(self.trajectory.as_ref(), self.wrenches.as_ref()) {
+            none if none.is_empty() => "trajectory teapot".to_owned(),
+            name => name,
         }
     }
 
@@ -244,7 +228,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         Some(list) => list.iter().map(|&n| grasp.with_sides(n.into())).collect(),
         None => vec![grasp],
     };
-    let bar = progress(grasps.len(), args.quiet);
+    let bar = progress(grasps.len(), args.build.quiet);
     let mut rows = Vec::new();
     for g in &grasps {
         bar.set_message(format!(
@@ -252,8 +236,14 @@ pub fn run(args: &Args) -> Result<(), Failure> {
             g.friction_sides
         ));
         rows.push(
-            measure(g, &wrenches, args.cold as usize, &budget, &args.options())
-                .map_err(|e| Failure::about(&args.grasp, e))?,
+            measure(
+                g,
+                &wrenches,
+                args.cold as usize,
+                &budget,
+                &args.build.options(),
+            )
+            .map_err(|e| Failure::about(&args.grasp, e))?,
         );
         bar.inc(1);
     }

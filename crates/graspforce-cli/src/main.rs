@@ -122,6 +122,17 @@ pub fn whole_number(s: &str, lo: u64, hi: u64) -> Result<u64, String> {
     }
 }
 
+/// What a wrench stream is, for titles and messages: `trajectory NAME`, `standard input`
+/// for `--wrenches -`, the file, or nothing when neither is given.
+pub fn stream_name(trajectory: Option<&String>, wrenches: Option<&PathBuf>) -> String {
+    match (trajectory, wrenches) {
+        (Some(t), _) => format!("trajectory {t}"),
+        (None, Some(w)) if output::is_dash(w) => "standard input".to_owned(),
+        (None, Some(w)) => w.display().to_string(),
+        (None, None) => String::new(),
+    }
+}
+
 /// `n` with the singular or the plural words after it: "1 instant", "3 instants".
 pub fn count(n: usize, one: &str, many: &str) -> String {
     format!("{n} {}", if n == 1 { one } else { many })

@@ -243,12 +243,7 @@ fn drawable(s: &str) -> String {
 
 /// What the stream is, for titles and notes.
 fn what_of(args: &Args) -> String {
-    match (&args.trajectory, &args.wrenches) {
-        (Some(t), _) => format!("trajectory {t}"),
-        (None, Some(w)) if output::is_dash(w) => "standard input".to_owned(),
-        (None, Some(w)) => w.display().to_string(),
-        (None, None) => String::new(),
-    }
+    crate::stream_name(args.trajectory.as_ref(), args.wrenches.as_ref())
 }
 
 /// Renders the figure in memory and writes it whole, or leaves the old file as it was.

@@ -152,6 +152,16 @@ pub fn bytes_arg(obj: Option<&Bound<'_, PyAny>>, name: &str) -> PyResult<Option<
     }
 }
 
+/// The offline phase's options from `max_memory` (see [`bytes_arg`]): the memory budget of
+/// each build.
+pub fn build_options(max_memory: Option<&Bound<'_, PyAny>>) -> PyResult<graspforce::BuildOptions> {
+    let mut options = graspforce::BuildOptions::default();
+    if let Some(bytes) = bytes_arg(max_memory, "max_memory")? {
+        options.max_bytes = bytes;
+    }
+    Ok(options)
+}
+
 /// Whether `obj` is a bool, Python's or numpy's: both convert to numbers, but `True` is
 /// not a friction coefficient, a count or a budget.
 pub fn is_bool(obj: &Bound<'_, PyAny>) -> bool {

@@ -7,7 +7,7 @@
 //! goes on. Bad arguments (a wrench of the wrong shape, arrays of the wrong shape or dtype)
 //! raise `GraspError` before anything runs.
 
-use crate::arrays::{self, bytes_arg, fixed, is_bool, real_array, shape_text, short_repr};
+use crate::arrays::{self, build_options, fixed, is_bool, real_array, shape_text, short_repr};
 use crate::error::{self, grasp_error};
 use crate::grasp::{Grasp, sides};
 use graspforce::batch::evaluate_with;
@@ -54,15 +54,6 @@ fn jobs_arg(jobs: Option<&Bound<'_, PyAny>>) -> PyResult<Option<usize>> {
     }
 }
 
-/// The offline phase's options: the memory budget of each build (`max_memory`).
-fn options(max_memory: Option<&Bound<'_, PyAny>>) -> PyResult<BuildOptions> {
-    let mut options = BuildOptions::default();
-    if let Some(bytes) = bytes_arg(max_memory, "max_memory")? {
-        options.max_bytes = bytes;
-    }
-    Ok(options)
-}
-
 /// Where a batch runs.
 enum Workers {
     /// The calling thread, one grasp after another (`jobs=1`): no pool to wake.
@@ -72,9 +63,9 @@ enum Workers {
 }
 
 /// The threads of `jobs=None`: `RAYON_NUM_THREADS` when it is set to a number of threads
-/// (at most `MAX_JOBS`), as for rayon's own pool, otherwise one per core. (Not rayon's global pool itself: a
-/// child made by `os.fork` would wait for ever on its parent's threads.) Read once, as
-/// rayon does: counting the cores reads cgroup files, about 10 µs.
+/// (at most `MAX_JOBS`), as for rayon's own pool, otherwise one per core. (Not rayon's
+/// global pool itself: a child made by `os.fork` would wait for ever on its parent's
+/// threads.) Read once, as rayon does: counting the cores reads cgroup files, about 10 µs.
 fn threads_per_core() -> usize {
     static THREADS: OnceLock<usize> = OnceLock::new();
     *THREADS.get_or_init(|| {
@@ -89,8 +80,9 @@ fn threads_per_core() -> usize {
 
 /// The pool of the last `jobs` (of 2 or more threads) asked for, kept for the next call:
 /// a planner that scores its candidates in many small calls pays for starting the threads
-/// once, not per call. With the id of the process that started it: a child made by `os.fork` (as
-/// `multiprocessing` makes its workers) has none of its threads, and starts its own.
+/// once, not per call. With the id of the process that started it: a child made by
+/// `os.fork` (as `multiprocessing` makes its workers) has none of its threads, and starts
+/// its own.
 static LAST_POOL: Mutex<Option<KeptPool>> = Mutex::new(None);
 
 struct KeptPool {
@@ -263,7 +255,7 @@ pub fn evaluate<'py>(
     }
     let wrench = wrench_arg(wrench)?;
     let jobs = jobs_arg(jobs)?;
-    let options = options(max_memory)?;
+    let options = build_options(max_memory)?;
     let workers = workers(jobs, list.len())?;
     let answers = py.detach(|| evaluate_on(&workers, &list, wrench.as_ref(), &options));
     let rows: Vec<Row> = (answers.into_iter().zip(list.iter().zip(&origins)))
@@ -421,7 +413,7 @@ pub fn evaluate_arrays<'py>(
     }
     let wrench = wrench_arg(wrench)?;
     let jobs = jobs_arg(jobs)?;
-    let options = options(max_memory)?;
+    let options = build_options(max_memory)?;
     let workers = workers(jobs, g)?;
     let (p, n, mu, f_max) = (p.readonly(), n.readonly(), mu.readonly(), f_max.readonly());
     let slices = (

@@ -5,9 +5,7 @@ use crate::arrays::{self, fixed, is_bool, short_repr};
 use crate::error::{self, grasp_error};
 use crate::table::Table;
 use graspforce::budget::MAX_WRENCHES;
-use graspforce::{
-    BuildOptions, ConeApproximation, ContactModel, ContactSpec, ForceTable, GraspSpec,
-};
+use graspforce::{ConeApproximation, ContactModel, ContactSpec, ForceTable, GraspSpec};
 use numpy::{PyArray1, PyArray3};
 use pyo3::prelude::*;
 use pyo3::types::{PyString, PyTuple, PyType};
@@ -433,10 +431,7 @@ impl Grasp {
     /// run meanwhile.
     #[pyo3(signature = (max_memory = None))]
     fn build(&self, py: Python<'_>, max_memory: Option<&Bound<'_, PyAny>>) -> PyResult<Table> {
-        let mut options = BuildOptions::default();
-        if let Some(bytes) = arrays::bytes_arg(max_memory, "max_memory")? {
-            options.max_bytes = bytes;
-        }
+        let options = arrays::build_options(max_memory)?;
         let grasp = &self.grasp;
         let built = py.detach(|| ForceTable::build_with(grasp, &options));
         match built {
@@ -495,7 +490,7 @@ impl Grasp {
     /// The primitive wrenches w_k = [R s; r x R s + tau n] (eq. 9 with the torsion), contact
     /// by contact: a dict of numpy arrays `wrench` (K, 6), `contact` (K,) (0-based),
     /// `local` (K, 3) (s_k in (n, o, t)), `object` (K, 3), `torsion` (K,). A grasp of more
-    /// than 4096 (the most the offline phase takes) raises GraspError.
+    /// than 4096 primitive wrenches (the most the offline phase takes) raises GraspError.
     fn primitive_wrenches<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let k = self.grasp.wrench_count();
         if k > MAX_WRENCHES {

@@ -184,8 +184,8 @@ pub fn run(
     wrenches: &[Vec6],
     sides: &[u16],
 ) -> Result<(), Failure> {
-    let (path, json, quiet) = (args.grasp.as_path(), args.json, args.quiet);
-    let options = args.options();
+    let (path, json, quiet) = (args.grasp.as_path(), args.json, args.build.quiet);
+    let options = args.build.options();
     let about = |e: Error| Failure::about(path, e);
     let bar = progress(sides.len() + 1, quiet);
     bar.set_message("exact sigma (Clarabel)".to_owned());
