@@ -3,12 +3,13 @@
 For each size K = m n (m point contacts with n-sided friction cones: K = 9, 12, 16, 24,
 40, 64), 30 random force-closure grasps (contacts on a sphere of radius 20-60, inward
 normals tilted at random, friction 0.4-1, force bounds 1-20; seeded). For each grasp, on
-one thread, the best of three rounds of 20 calls of:
-- the quality-only path: `graspforce.evaluate` (force closure, epsilon, hardest wrench,
-  vertex count) over the grasp repeated 20 times in one batch, `jobs=1`;
-- the full offline build: `Grasp.build()` (every basis, force map and seed of the table);
-- `scipy.spatial.ConvexHull(W, qhull_options="Qt")` on the same primitive wrenches `W`
-  (qhull's hull alone: no epsilon, no merged facets).
+one thread, the best of three rounds of:
+- the quality-only path: one call of `graspforce.evaluate` (force closure, epsilon,
+  hardest wrench, vertex count) over the grasp repeated 200 times, `jobs=1`, per grasp;
+- the full offline build: 20 calls of `Grasp.build()` (every basis, force map and seed of
+  the table);
+- 20 calls of `scipy.spatial.ConvexHull(W, qhull_options="Qt")` on the same primitive
+  wrenches `W` (qhull's hull alone: no epsilon, no merged facets).
 It prints, per K, the median time per grasp of each and the median over grasps of
 qhull's time over ours, with the machine; then the time of scipy's call on the smallest
 hull of R^6 (seven points, a simplex), its cost before any real work.

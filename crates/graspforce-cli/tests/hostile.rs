@@ -308,9 +308,8 @@ fn bench_gap_prints_sigmas_of_any_magnitude_readably() {
         let numbers: Vec<f64> = (row.split_whitespace())
             .filter_map(|x| x.parse().ok())
             .collect();
-        let sigmas = [&numbers[2..6], &numbers[6..8]].concat();
-        assert_eq!(sigmas.len(), 6, "{name}: {row}");
-        for x in sigmas {
+        assert!(numbers.len() >= 8, "{name}: {row}");
+        for &x in &numbers[2..8] {
             assert!(close(x, load / 20.0, 1e-3), "{name}: {x} in {row}");
         }
     }
@@ -789,7 +788,11 @@ fn a_reader_that_leaves_early_ends_quality_quietly() {
         .stdin(Stdio::null())
         .stdout(Stdio::from(w))
         .stderr(Stdio::piped());
-    let out = c.spawn().unwrap().wait_with_output().unwrap();
+    let out = common::finish(
+        c.spawn().unwrap(),
+        Duration::from_secs(60),
+        "quality | (closed)",
+    );
     expect(&out, 0, &[], "quality | (closed)");
     assert!(out.stderr.is_empty(), "{}", text(&out.stderr));
 }

@@ -460,7 +460,7 @@ fn quality_fed(args: &[&str], stdin: &[u8]) -> std::process::Output {
     let mut input = child.stdin.take().unwrap();
     input.write_all(stdin).unwrap();
     drop(input);
-    child.wait_with_output().unwrap()
+    common::finish(child, std::time::Duration::from_secs(60), "quality")
 }
 
 #[test]

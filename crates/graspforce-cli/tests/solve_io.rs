@@ -336,11 +336,10 @@ fn a_run_that_fails_leaves_the_old_output_as_it_was() {
 
     // Killed half-way, after it has written rows: the rows went to a temporary file, never
     // to the old one. SIGKILL cannot be caught, so the temporary stays.
-    let (mut child, stdin, written) = writing(&grasp, &dir, &old, &[]);
+    let (mut child, stdin) = writing(&grasp, &dir, &old, &[]);
     child.kill().unwrap();
     common::finish(child, Duration::from_secs(60), "killed");
     drop(stdin);
-    assert!(written.iter().any(|&n| n > 100_000), "{written:?}");
     assert_eq!(std::fs::read_to_string(&old).unwrap(), "the old answers\n");
     for name in others(&dir, "old.csv") {
         std::fs::remove_file(dir.join(name)).unwrap();
@@ -349,7 +348,7 @@ fn a_run_that_fails_leaves_the_old_output_as_it_was() {
     // Ctrl-C, Ctrl-\, kill and a closed terminal: the temporary is removed, the old file
     // is as it was, and the program ends by the signal, as a shell expects.
     for (signal, name) in [(2, "INT"), (3, "QUIT"), (15, "TERM"), (1, "HUP")] {
-        let (child, stdin, _) = writing(&grasp, &dir, &old, &[]);
+        let (child, stdin) = writing(&grasp, &dir, &old, &[]);
         signal_to(&child, name);
         let status = common::finish(child, Duration::from_secs(60), name).status;
         drop(stdin);
@@ -364,7 +363,7 @@ fn a_run_that_fails_leaves_the_old_output_as_it_was() {
 
     // Started with SIGHUP and SIGINT ignored (`nohup`, a script's background job): they
     // stay ignored, and the run ends as its input ends, its rows all written.
-    let (mut child, mut stdin, _) = writing(&grasp, &dir, &old, &[libc::SIGHUP, libc::SIGINT]);
+    let (mut child, mut stdin) = writing(&grasp, &dir, &old, &[libc::SIGHUP, libc::SIGINT]);
     signal_to(&child, "HUP");
     signal_to(&child, "INT");
     std::thread::sleep(Duration::from_millis(200));
@@ -391,8 +390,9 @@ fn signal_to(child: &Child, name: &str) {
 }
 
 /// `solve` writing a live stream to `old` in `dir` (which holds only `old`), once it has
-/// written over 100 kB to its temporary: the child, its standard input (open: the stream
-/// goes on) and the sizes of the files beside `old`.
+/// written over 100 kB to its temporary: the child and its standard input (open: the
+/// stream goes on).
+///
 /// SIGINT, SIGQUIT, SIGTERM and SIGHUP start with their default action (whatever the test
 /// runner was started with), but those in `ignored`, which start ignored.
 fn writing(
@@ -400,7 +400,7 @@ fn writing(
     dir: &Path,
     old: &Path,
     ignored: &'static [i32],
-) -> (Child, std::process::ChildStdin, Vec<u64>) {
+) -> (Child, std::process::ChildStdin) {
     use std::os::unix::process::CommandExt;
     let mut cmd = bin();
     cmd.args(["solve", s(grasp), "--wrenches", "-", "-o", s(old)])
@@ -436,7 +436,7 @@ fn writing(
     }
     stdin.flush().unwrap();
     let start = Instant::now();
-    let written = loop {
+    loop {
         let tmp: Vec<u64> = std::fs::read_dir(dir)
             .unwrap()
             .map(|e| e.unwrap())
@@ -445,12 +445,12 @@ fn writing(
             .collect();
         // Past the first 64 KiB buffer: several flushes of rows.
         if tmp.iter().any(|&n| n > 100_000) {
-            break tmp;
+            break;
         }
         assert!(start.elapsed() < Duration::from_secs(60), "no rows written");
         std::thread::sleep(Duration::from_millis(20));
-    };
-    (child, stdin, written)
+    }
+    (child, stdin)
 }
 
 #[test]

@@ -239,15 +239,19 @@ def test_the_last_pool_is_kept_for_the_next_call(batch):
     thread and keep the pool."""
     _, grasps, _, wrench, out = batch
 
-    def pool_threads():
-        count = 0
+    def pool_ids():
+        ids = set()
         for task in os.listdir("/proc/self/task"):
             try:
                 with open(f"/proc/self/task/{task}/comm") as f:
-                    count += f.read().startswith("graspforce-")
+                    if f.read().startswith("graspforce-"):
+                        ids.add(task)
             except OSError:  # a thread that ended meanwhile
                 pass
-        return count
+        return ids
+
+    def pool_threads():
+        return len(pool_ids())
 
     def settled(want):
         # The threads of a replaced pool end soon after it is replaced.
@@ -260,13 +264,14 @@ def test_the_last_pool_is_kept_for_the_next_call(batch):
     assert settled(2) == 2
     gf.evaluate(grasps[:4], jobs=5)
     assert settled(5) == 5
+    five = pool_ids()
     gf.evaluate(grasps[:4], jobs=5)
-    assert pool_threads() == 5
+    assert pool_ids() == five
     serial = gf.evaluate(grasps[:4], wrench, jobs=1)
-    assert pool_threads() == 5
+    assert pool_ids() == five
     assert_same(serial, {k: out[k][:4] for k in KEYS}, "jobs=1")
     one = gf.evaluate(grasps[:1], wrench, jobs=7)
-    assert pool_threads() == 5
+    assert pool_ids() == five
     assert_same(one, {k: out[k][:1] for k in KEYS}, "one grasp, jobs=7")
 
 

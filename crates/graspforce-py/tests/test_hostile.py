@@ -150,7 +150,7 @@ def test_signed_zero_and_tiny_numbers():
         ({"friction": 1e308}, "`friction`"),
         ({"max_force": 1e308}, "`max_force`"),
         ({"position": [1e308, 0.0, 0.0]}, "`position`"),
-        ({"model": "soft", "torsional_friction": 1e308}, "`position`"),
+        ({"model": "soft", "torsional_friction": 1e308}, "`torsional_friction`"),
     ],
 )
 def test_huge_numbers_are_refused_before_they_overflow(kw, field):
@@ -571,11 +571,18 @@ def test_twenty_thousand_grasps():
     assert out["error"][12_345].startswith("grasp 12345, contact 3: `normal`")
     assert sum(e is not None for e in out["error"]) == 1
     # Spot checks against qhull, rows far apart.
+    checked = 0
     for g in (0, 9_999, 19_999):
         model = ref.model_of(cube_spec(P[g], N[g], sides=3))
-        if ref.force_closure_margin(model) > 1e-6:
+        margin = ref.force_closure_margin(model)
+        if margin > 1e-6:
             assert out["force_closure"][g]
             assert out["epsilon"][g] == pytest.approx(ref.hull_figures(model)[1], rel=1e-6)
+            checked += 1
+        elif margin < -1e-6:
+            assert not out["force_closure"][g]
+            checked += 1
+    assert checked > 0
     grasps = [grasp_of(cube_spec(P[g], N[g], sides=3)) for g in range(0, G, 1000)] * 1000
     start = time.perf_counter()
     raises(lambda: gf.evaluate(grasps + [5]), f"grasps[{len(grasps)}] is 5")

@@ -635,8 +635,23 @@ fn check_wrench_scale(c: &Contact, err: &dyn Fn(&'static str, String) -> Error) 
         ));
     }
     let r = c.position.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    let moment = r * edge + c.torsional_friction * c.max_force;
+    let torsion = c.torsional_friction * c.max_force;
+    let moment = r * edge + torsion;
     if moment.is_nan() || moment > LARGEST_WRENCH {
+        // The torsion about the normal (a soft contact's mu_tau f^U) when it is the larger
+        // part of the moment.
+        if torsion.is_nan() || torsion > r * edge {
+            return Err(err(
+                "torsional_friction",
+                format!(
+                    "is {}: with max_force {} its torsion mu_tau f^U reaches {torsion:e}, too \
+                     large for f64 arithmetic: graspforce takes at most {LARGEST_WRENCH:e}, so \
+                     that squared wrenches stay in range; express the grasp in other units",
+                    short_number(c.torsional_friction),
+                    short_number(c.max_force),
+                ),
+            ));
+        }
         return Err(err(
             "position",
             format!(

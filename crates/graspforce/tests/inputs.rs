@@ -118,21 +118,29 @@ fn exact_on(g: &Grasp, name: &str) -> Vec<f64> {
     let mut rng = StdRng::seed_from_u64(5);
     let ws = random_wrenches(&mut rng, 20, 20.0, 20.0);
     let mut sigmas = Vec::new();
-    for kind in MethodKind::ALL {
-        let mut solver = kind.solver(&table);
-        let mut sol = Solution::new(&table);
-        for w in &ws {
-            solver.solve(w, &mut sol).unwrap();
-            let lp = lp_sigma(&spec, &prim, &w.map(|x| -x));
-            assert!(
-                rel(sol.sigma, lp) <= 1e-9,
-                "{name} {kind}: {} vs {lp}",
-                sol.sigma
-            );
-            sigmas.push(sol.sigma);
-        }
+    for w in &ws {
+        let lp = lp_sigma(&spec, &prim, &w.map(|x| -x));
+        sigmas.extend(every_method(&table, w, lp, name));
     }
     sigmas
+}
+
+/// sigma of every online method for the external wrench `w` on `table`, in the order of
+/// `MethodKind::ALL`, each asserted equal to the LP's `lp` to 1e-9 relative.
+fn every_method(table: &ForceTable, w: &[f64; 6], lp: f64, what: &str) -> Vec<f64> {
+    MethodKind::ALL
+        .into_iter()
+        .map(|kind| {
+            let mut sol = Solution::new(table);
+            kind.solver(table).solve(w, &mut sol).unwrap();
+            assert!(
+                rel(sol.sigma, lp) <= 1e-9,
+                "{what} {kind}: {} vs {lp}",
+                sol.sigma
+            );
+            sol.sigma
+        })
+        .collect()
 }
 
 #[test]
@@ -253,10 +261,10 @@ fn in_units(spec: &GraspSpec, length: f64, force: f64) -> GraspSpec {
 
 #[test]
 fn answers_follow_the_units_across_the_range_taken() {
-    // The same grasp in units from 1e-45 to 1e45 of length and force: force closure, the
-    // vertex count and the multipliers of eq. 9 do not change; epsilon, in the
-    // Ferrari–Canny norm (f, τ / ρ), scales with the force unit. Sigma for the scaled load
-    // is the LP's for the grasp in its own units.
+    // The same grasp in units from 1e-45 to 1e45 of length and force: force closure and
+    // the vertex count do not change; epsilon, in the Ferrari–Canny norm (f, τ / ρ), scales
+    // with the force unit. Sigma for the scaled load, by every method, is the LP's for the
+    // grasp in its own units.
     let base = Grasp::from_toml_str(&four("[0, 0, 1]", ""), "g")
         .unwrap()
         .to_spec();
@@ -290,14 +298,7 @@ fn answers_follow_the_units_across_the_range_taken() {
         assert!(rel(facets.quality().epsilon, q.epsilon) <= 1e-12, "{name}");
         let scaled =
             [0, 1, 2, 3, 4, 5].map(|i| w_ext[i] * force * if i < 3 { 1.0 } else { length });
-        let mut solver = MethodKind::Walk.solver(&t);
-        let mut s = Solution::new(&t);
-        solver.solve(&scaled, &mut s).unwrap();
-        assert!(
-            rel(s.sigma, want) <= 1e-9,
-            "{name}: sigma {} but the LP's {want}",
-            s.sigma
-        );
+        every_method(&t, &scaled, want, &name);
         let sigma = facets.sigma(&scaled).unwrap();
         assert!(
             rel(sigma, want) <= 1e-9,
@@ -493,17 +494,7 @@ fn answers_are_finite_or_an_error_for_that_instant() {
         ([-1.0, 0.5, 1.0, -1.0, 0.0, 1.0], 1e308),
     ] {
         let lp = lp_sigma(&spec, &prim, &w.map(|x| -x)) * scale;
-        let w = w.map(|x| x * scale);
-        for kind in MethodKind::ALL {
-            let mut solver = kind.solver(&table);
-            let mut sol = Solution::new(&table);
-            solver.solve(&w, &mut sol).unwrap();
-            assert!(
-                rel(sol.sigma, lp) <= 1e-9,
-                "{kind} at {scale:e}: {} vs {lp}",
-                sol.sigma
-            );
-        }
+        every_method(&table, &w.map(|x| x * scale), lp, &format!("at {scale:e}"));
     }
 }
 
