@@ -65,9 +65,17 @@ impl BuildArgs {
 
 /// Reads the grasp file `path`, in the command line's words: `-` is refused (a grasp is
 /// read from a file), and a table file written by `graspforce build` is named as one.
+///
+/// A FIFO or a device is read without waiting for ever ([`crate::input`]): a FIFO that
+/// nothing writes to is an error after [`crate::input::PATIENCE`].
 pub fn load_grasp(path: &Path) -> Result<Grasp, Failure> {
     not_stdin("GRASP", path, "a grasp")?;
-    Grasp::load(path).map_err(|e| match e {
+    let loaded = match crate::input::patient(path) {
+        Ok(None) => Grasp::load(path),
+        Ok(Some(reader)) => grasp_from(path, reader),
+        Err(source) => Err(cannot_read_grasp(path, source)),
+    };
+    loaded.map_err(|e| match e {
         Error::Parse { .. } if is_table_file(path) => Failure::Bad(format!(
             "{}: this is a table file written by `graspforce build`, not a grasp file; \
              `graspforce solve --table {}` reads it, every other command reads the grasp \
@@ -77,6 +85,82 @@ pub fn load_grasp(path: &Path) -> Result<Grasp, Failure> {
         )),
         e => Failure::from(e),
     })
+}
+
+/// The grasp in the FIFO or device `path`, read from `reader` as [`Grasp::load`] reads a
+/// file: at most [`MAX_GRASP_BYTES`](graspforce::MAX_GRASP_BYTES), UTF-8, JSON when
+/// the name ends in `.json`, TOML otherwise.
+fn grasp_from(path: &Path, reader: crate::input::Patient) -> graspforce::Result<Grasp> {
+    let limit = graspforce::MAX_GRASP_BYTES;
+    let origin = path.display().to_string();
+    let bytes =
+        crate::input::read_at_most(reader, limit).map_err(|e| cannot_read_grasp(path, e))?;
+    if bytes.len() as u64 > limit {
+        return Err(Error::InputTooLarge {
+            origin,
+            what: "grasp file",
+            limit,
+        });
+    }
+    let text = String::from_utf8(bytes).map_err(|e| Error::Parse {
+        origin: origin.clone(),
+        message: format!(
+            "not a text file: invalid UTF-8 at byte {}; a grasp file is TOML or JSON text",
+            e.utf8_error().valid_up_to()
+        ),
+    })?;
+    let is_json = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("json"));
+    match is_json {
+        true => Grasp::from_json_str(&text, &origin),
+        false => Grasp::from_toml_str(&text, &origin),
+    }
+}
+
+fn cannot_read_grasp(path: &Path, source: std::io::Error) -> Error {
+    Error::Io {
+        path: path.to_owned(),
+        action: "cannot read the grasp file",
+        source,
+    }
+}
+
+/// Reads the table file `path` (`solve --table`) within the memory budget `max_bytes`; a
+/// FIFO or a device as [`load_grasp`] reads one, without waiting for ever, and no further
+/// than its header declares.
+pub fn load_table(path: &Path, max_bytes: usize) -> Result<ForceTable, Failure> {
+    not_stdin("--table", path, "a table")?;
+    let io = |source| Error::Io {
+        path: path.to_owned(),
+        action: "cannot read the table file",
+        source,
+    };
+    let mut reader = match crate::input::patient(path) {
+        Ok(None) => return Ok(ForceTable::load(path, max_bytes)?),
+        Ok(Some(reader)) => reader,
+        Err(e) => return Err(io(e).into()),
+    };
+    let origin = path.display().to_string();
+    // The header: the magic, the format version, the payload's length and its CRC.
+    const HEADER: u64 = 8 + 4 + 8 + 4;
+    let mut bytes = crate::input::read_at_most(&mut reader, HEADER - 1).map_err(io)?;
+    if bytes.len() as u64 == HEADER && bytes[..8] == graspforce::table_file::MAGIC {
+        let declared = u64::from_le_bytes(bytes[12..20].try_into().expect("8 bytes"));
+        let total = declared.saturating_add(HEADER);
+        if total > max_bytes as u64 {
+            return Err(Error::TableTooLarge {
+                origin,
+                bytes: total,
+                budget: max_bytes,
+            }
+            .into());
+        }
+        // One byte past what is declared tells a padded file.
+        let rest = crate::input::read_at_most(reader, declared).map_err(io)?;
+        bytes.extend_from_slice(&rest);
+    }
+    Ok(ForceTable::from_bytes(&bytes, &origin)?)
 }
 
 /// Refuses `-` for an input that is read from a file (only `--wrenches` reads standard

@@ -9,12 +9,17 @@
 //!   the program quietly ([`Failure::ReaderGone`]); diagnostics on standard error never fail
 //!   the program ([`note!`](crate::note)).
 //! - Numbers print in the shortest form that reads back exactly ([`Num`]).
-//! - Ctrl-C (SIGINT), Ctrl-\ (SIGQUIT), SIGTERM or SIGHUP while a file is being written
-//!   removes its temporary file before the program ends as the signal would end it
-//!   ([`Pending`]); nothing is left beside the target. (SIGKILL cannot be caught: its
-//!   temporary stays, the target intact.)
+//! - Every signal that would end the program and can be caught (Ctrl-C's SIGINT, Ctrl-\'s
+//!   SIGQUIT, SIGTERM, SIGHUP, SIGUSR1, SIGUSR2, SIGALRM, SIGVTALRM, SIGPROF, and SIGXCPU
+//!   from `ulimit -t`), while a file is being written, removes its temporary file before
+//!   the program ends as the signal would end it ([`Pending`]); nothing is left beside the
+//!   target. (SIGKILL cannot be caught: its temporary stays, the target intact.)
 //!   A write past the file size limit (`ulimit -f`) fails with a message instead of the
 //!   SIGXFSZ that would end the program in the middle ([`file_size_limit_fails_writes`]).
+//! - A symbolic link is followed, even to a file that does not exist yet, and stays a
+//!   link; a loop of links, a folder that is missing or is a file, a name longer than a
+//!   folder takes and a folder that cannot be written are refused before any work
+//!   ([`Output::check`]).
 
 use crate::Failure;
 use std::fmt;
@@ -72,7 +77,7 @@ impl Output {
     /// `path` until [`Output::commit`]. Dropping an uncommitted output removes the temporary.
     /// The new file keeps the permissions of the file it replaces (a new one gets the usual
     /// ones, 0666 less the umask); a symbolic link stays a link, and the file it points to
-    /// is replaced.
+    /// is replaced, or made when it does not exist yet.
     pub fn create(path: &Path, what: &'static str) -> Result<Output, Failure> {
         let fail = |e: io::Error| cannot_write(path, what, e);
         let (target, existing) = match plan(path, what)? {
@@ -92,23 +97,7 @@ impl Output {
             }
             Plan::File { target, existing } => (target, existing),
         };
-        let dir = parent(&target);
-        let name = target
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        // Signals watched first, then the temporary made and listed under the lock of the
-        // pending temporaries, so that no signal comes between its creation and its entry.
-        watch_signals();
-        let mut pending = Pending::lock();
-        let tmp = tempfile::Builder::new()
-            .prefix(&format!(".{name}."))
-            .suffix(".tmp")
-            .permissions(std::fs::Permissions::from_mode(0o666))
-            .tempfile_in(dir)
-            .map_err(|e| fail(plain(e)))?;
-        let entry = Pending::enter(&mut pending, tmp.path());
-        drop(pending);
+        let (tmp, entry) = temporary(&target).map_err(|e| fail(plain(e)))?;
         if let Some(m) = &existing
             && let Err(e) = tmp.as_file().set_permissions(m.permissions())
         {
@@ -131,9 +120,16 @@ impl Output {
     }
 
     /// Refuses early, before any work, an output [`Output::create`] would refuse: a
-    /// directory, or a file in a folder that does not exist.
+    /// directory, a loop of symbolic links, a file in a folder that does not exist, that
+    /// is a file or that cannot be written (a temporary is made there and removed), a name
+    /// longer than [`NAME_MAX`] bytes.
     pub fn check(path: &Path, what: &'static str) -> Result<(), Failure> {
-        plan(path, what).map(|_| ())
+        if let Plan::File { target, .. } = plan(path, what)? {
+            // Removed at once, and off the list.
+            let probe = temporary(&target).map_err(|e| cannot_write(path, what, plain(e)))?;
+            drop(probe);
+        }
+        Ok(())
     }
 
     /// `what` written to standard output.
@@ -227,6 +223,31 @@ impl Output {
     }
 }
 
+/// The longest file name Linux takes, in bytes.
+pub const NAME_MAX: usize = 255;
+
+/// A temporary file beside `target`, `.NAME.XXXXXX.tmp`, or `.gf.XXXXXX.tmp` when that
+/// would be longer than [`NAME_MAX`], listed as pending until the second part is dropped.
+fn temporary(target: &Path) -> io::Result<(tempfile::NamedTempFile, Pending)> {
+    let name = target.file_name().unwrap_or_default().to_string_lossy();
+    // The dot before the name, the dot after it, six random characters and `.tmp`.
+    let prefix = match name.len() + 12 > NAME_MAX {
+        true => ".gf.".to_owned(),
+        false => format!(".{name}."),
+    };
+    // Signals watched first, then the temporary made and listed under the lock of the
+    // pending temporaries, so that no signal comes between its creation and its entry.
+    watch_signals();
+    let mut pending = Pending::lock();
+    let tmp = tempfile::Builder::new()
+        .prefix(&prefix)
+        .suffix(".tmp")
+        .permissions(std::fs::Permissions::from_mode(0o666))
+        .tempfile_in(parent(target))?;
+    let entry = Pending::enter(&mut pending, tmp.path());
+    Ok((tmp, entry))
+}
+
 /// The temporary file of an output not yet committed, listed in [`PENDING`] while this
 /// lives, so that a signal that ends the program removes it first.
 struct Pending(PathBuf);
@@ -256,20 +277,33 @@ impl Drop for Pending {
     }
 }
 
-/// From the first file output on: a thread that waits for SIGINT, SIGQUIT, SIGTERM or SIGHUP,
-/// removes the temporaries of the outputs not committed, and ends the program as the
-/// signal's default action would (the shell sees it killed by that signal). A signal the
-/// program was started with ignored (SIGHUP under `nohup`, SIGINT for a shell script's
-/// background job) stays ignored. Where the signals cannot be watched, they keep their
-/// action.
+/// The signals whose default action ends the program and that a program can catch: a
+/// terminal's (SIGINT, SIGQUIT, SIGHUP), `kill`'s (SIGTERM), a batch scheduler's (SIGUSR1,
+/// SIGUSR2, SIGALRM, SIGXCPU from the CPU time limit), timers' (SIGVTALRM, SIGPROF), and
+/// SIGXFSZ (ignored from the start unless it started ignored: [`file_size_limit_fails_writes`]).
+const ENDING: [i32; 11] = [
+    libc::SIGHUP,
+    libc::SIGINT,
+    libc::SIGQUIT,
+    libc::SIGTERM,
+    libc::SIGUSR1,
+    libc::SIGUSR2,
+    libc::SIGALRM,
+    libc::SIGVTALRM,
+    libc::SIGPROF,
+    libc::SIGXCPU,
+    libc::SIGXFSZ,
+];
+
+/// From the first file output on: a thread that waits for the [`ENDING`] signals, removes
+/// the temporaries of the outputs not committed, and ends the program as the signal's
+/// default action would (the shell sees it killed by that signal). A signal the program
+/// was started with ignored (SIGHUP under `nohup`, SIGINT for a shell script's background
+/// job) stays ignored. Where the signals cannot be watched, they keep their action.
 fn watch_signals() {
-    use signal_hook::consts::{SIGHUP, SIGINT, SIGQUIT, SIGTERM};
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
-        let watched: Vec<i32> = [SIGINT, SIGQUIT, SIGTERM, SIGHUP]
-            .into_iter()
-            .filter(|&s| !ignored(s))
-            .collect();
+        let watched: Vec<i32> = ENDING.into_iter().filter(|&s| !ignored(s)).collect();
         if watched.is_empty() {
             return;
         }
@@ -346,7 +380,18 @@ fn plan(path: &Path, what: &str) -> Result<Plan, Failure> {
     if is_dash(path) {
         return Ok(Plan::Stdout);
     }
-    let existing = std::fs::metadata(path).ok();
+    let existing = match std::fs::metadata(path) {
+        Ok(m) => Some(m),
+        Err(e) if e.raw_os_error() == Some(libc::ELOOP) => {
+            return Err(Failure::Bad(format!(
+                "{}: cannot write {what}: it is a symbolic link that leads back to itself \
+                 (a loop of links, or more than 40 in a row); remove it or give another file \
+                 name",
+                path.display()
+            )));
+        }
+        Err(_) => None,
+    };
     match &existing {
         Some(m) if m.is_dir() => {
             return Err(cannot_write(
@@ -387,19 +432,70 @@ fn plan(path: &Path, what: &str) -> Result<Plan, Failure> {
         }
         None => {}
     }
-    let target = match existing {
-        Some(_) => std::fs::canonicalize(path).unwrap_or_else(|_| path.to_owned()),
-        None => path.to_owned(),
+    // A link to a file that does not exist yet is followed: the file is made where it
+    // points, and the link stays.
+    let link = match existing {
+        Some(_) => None,
+        None => link_target(path),
     };
+    let target = match (&existing, &link) {
+        (Some(_), _) => std::fs::canonicalize(path).unwrap_or_else(|_| path.to_owned()),
+        (None, Some(to)) => to.clone(),
+        (None, None) => path.to_owned(),
+    };
+    let refuse = |why: String| {
+        let link = match &link {
+            Some(to) => format!("it is a symbolic link to {}, and ", to.display()),
+            None => String::new(),
+        };
+        Err(Failure::Bad(format!(
+            "{}: cannot write {what}: {link}{why}",
+            path.display()
+        )))
+    };
+    if link.is_some() && (ends_in_slash(&target) || target.file_name().is_none()) {
+        return refuse(
+            "that names a folder, not a file; point it to a file or give another file name".into(),
+        );
+    }
+    let bytes = target.file_name().map_or(0, |n| n.len());
+    if bytes > NAME_MAX {
+        return refuse(format!(
+            "the file name is {bytes} bytes long, more than the {NAME_MAX} a file name may \
+             have; give a shorter name"
+        ));
+    }
     let dir = parent(&target);
-    if !dir.is_dir() {
-        return Err(Failure::Bad(format!(
-            "{}: cannot write {what}: the folder {} does not exist",
-            path.display(),
-            dir.display()
-        )));
+    match std::fs::metadata(dir) {
+        Ok(m) if m.is_dir() => {}
+        Ok(_) => {
+            return refuse(format!(
+                "{} is a file, not a folder; give a path in a folder",
+                dir.display()
+            ));
+        }
+        Err(_) => return refuse(format!("the folder {} does not exist", dir.display())),
     }
     Ok(Plan::File { target, existing })
+}
+
+/// Where the symbolic link `path` leads when it leads nowhere yet: the path its chain of
+/// links ends at (relative ones taken from the folder of the link that holds them), or
+/// `None` when `path` is no link or the chain is longer than the kernel follows.
+fn link_target(path: &Path) -> Option<PathBuf> {
+    let mut at = path.to_owned();
+    for hops in 0..=40 {
+        let is_link = std::fs::symlink_metadata(&at).is_ok_and(|m| m.file_type().is_symlink());
+        if !is_link {
+            return (hops > 0).then_some(at);
+        }
+        let to = std::fs::read_link(&at).ok()?;
+        at = match at.parent() {
+            Some(d) if !to.is_absolute() && !d.as_os_str().is_empty() => d.join(to),
+            _ => to,
+        };
+    }
+    None
 }
 
 /// True when `path` as written ends in `/` (`out/`, `t.table/`).
@@ -499,8 +595,10 @@ fn same_file(a: &Path, b: &Path) -> bool {
     }
 }
 
+/// Where `p` is, or will be written: through a symbolic link that leads to no file yet.
 fn resolved(p: &Path) -> Option<PathBuf> {
-    Some(std::fs::canonicalize(parent(p)).ok()?.join(p.file_name()?))
+    let p = link_target(p).unwrap_or_else(|| p.to_owned());
+    Some(std::fs::canonicalize(parent(&p)).ok()?.join(p.file_name()?))
 }
 
 /// An `f64` printed in the shortest form that reads back to the same number: plain

@@ -19,7 +19,7 @@ use crate::offline::{BuildArgs, refused};
 use crate::output::{self, Num, Output, is_dash};
 use crate::{Failure, WrenchSource, note};
 use graspforce::trajectory::{self, Reader};
-use graspforce::{Error, ExactSolver, ForceTable, MethodKind, Solution, WrenchSample};
+use graspforce::{Error, ExactSolver, MethodKind, Solution, WrenchSample};
 use rows::{Columns, certificate_line, finite};
 use std::fs::File;
 use std::io::{BufReader, Stdin};
@@ -107,10 +107,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
 
     let mut samples = args.source.open()?;
     let table = match (&args.grasp, &args.table) {
-        (_, Some(path)) => {
-            crate::offline::not_stdin("--table", path, "a table")?;
-            ForceTable::load(path, args.build.options().max_bytes)?
-        }
+        (_, Some(path)) => crate::offline::load_table(path, args.build.options().max_bytes)?,
         (Some(path), None) => {
             let grasp = crate::offline::load_grasp(path)?;
             args.build

@@ -380,6 +380,71 @@ fn a_run_that_fails_leaves_the_old_output_as_it_was() {
     assert!(others(&dir, "old.csv").is_empty());
 }
 
+/// The signals whose default action ends the program and that a program can catch, but
+/// SIGXFSZ (ignored from the start, so that a write past `ulimit -f` fails instead).
+const ENDING: [(i32, &str); 10] = [
+    (libc::SIGINT, "INT"),
+    (libc::SIGQUIT, "QUIT"),
+    (libc::SIGTERM, "TERM"),
+    (libc::SIGHUP, "HUP"),
+    (libc::SIGUSR1, "USR1"),
+    (libc::SIGUSR2, "USR2"),
+    (libc::SIGALRM, "ALRM"),
+    (libc::SIGVTALRM, "VTALRM"),
+    (libc::SIGPROF, "PROF"),
+    (libc::SIGXCPU, "XCPU"),
+];
+
+#[test]
+fn every_signal_that_would_end_the_program_removes_the_temporary_first() {
+    // As batch schedulers send them (SIGUSR1, SIGUSR2, SIGALRM before a time limit, SIGXCPU
+    // from `ulimit -t`) and profilers and timers (SIGVTALRM, SIGPROF).
+    let grasp = example("teapot_a.toml");
+    let dir = scratch("signals");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let old = dir.join("old.csv");
+    std::fs::write(&old, "the old answers\n").unwrap();
+    for (signal, name) in &ENDING[4..] {
+        let (child, stdin) = writing(&grasp, &dir, &old, &[]);
+        signal_to(&child, name);
+        let status = common::finish(child, Duration::from_secs(60), name).status;
+        drop(stdin);
+        assert_eq!(status.signal(), Some(*signal), "SIG{name}: {status:?}");
+        assert_eq!(std::fs::read_to_string(&old).unwrap(), "the old answers\n");
+        assert!(
+            others(&dir, "old.csv").is_empty(),
+            "SIG{name} left {:?}",
+            others(&dir, "old.csv")
+        );
+    }
+    // Started ignored, each stays ignored and the run ends as its input ends.
+    let ignored: &'static [i32] = &[
+        libc::SIGUSR1,
+        libc::SIGUSR2,
+        libc::SIGALRM,
+        libc::SIGVTALRM,
+        libc::SIGPROF,
+        libc::SIGXCPU,
+    ];
+    let (mut child, mut stdin) = writing(&grasp, &dir, &old, ignored);
+    for (_, name) in &ENDING[4..] {
+        signal_to(&child, name);
+    }
+    std::thread::sleep(Duration::from_millis(200));
+    assert!(
+        child.try_wait().unwrap().is_none(),
+        "an ignored signal ended it"
+    );
+    writeln!(stdin, "3,0.1,0.2,-3,0.3,0.2,0.1").unwrap();
+    drop(stdin);
+    let status = common::finish(child, Duration::from_secs(60), "signals ignored").status;
+    assert_eq!(status.code(), Some(0), "{status:?}");
+    let rows = std::fs::read_to_string(&old).unwrap();
+    assert_eq!(rows.lines().count(), 3002, "the header and 3001 rows");
+    assert!(others(&dir, "old.csv").is_empty());
+}
+
 /// Sends signal `name` (`INT`, `TERM`, `HUP`) to `child`.
 fn signal_to(child: &Child, name: &str) {
     let sent = std::process::Command::new("kill")
@@ -393,8 +458,8 @@ fn signal_to(child: &Child, name: &str) {
 /// written over 100 kB to its temporary: the child and its standard input (open: the
 /// stream goes on).
 ///
-/// SIGINT, SIGQUIT, SIGTERM and SIGHUP start with their default action (whatever the test
-/// runner was started with), but those in `ignored`, which start ignored.
+/// The signals that end the program by default start with their default action (whatever
+/// the test runner was started with), but those in `ignored`, which start ignored.
 fn writing(
     grasp: &Path,
     dir: &Path,
@@ -417,7 +482,7 @@ fn writing(
                 rlim_max: 0,
             };
             libc::setrlimit(libc::RLIMIT_CORE, &none);
-            for signal in [libc::SIGINT, libc::SIGQUIT, libc::SIGTERM, libc::SIGHUP] {
+            for signal in ENDING.map(|(signal, _)| signal) {
                 let action = if ignored.contains(&signal) {
                     libc::SIG_IGN
                 } else {
