@@ -126,7 +126,15 @@ impl Output {
     pub fn check(path: &Path, what: &'static str) -> Result<(), Failure> {
         if let Plan::File { target, .. } = plan(path, what)? {
             // Removed at once, and off the list.
-            let probe = temporary(&target).map_err(|e| cannot_write(path, what, plain(e)))?;
+            let probe = temporary(&target).map_err(|e| match e.kind() {
+                io::ErrorKind::PermissionDenied => Failure::Bad(format!(
+                    "{}: cannot write {what}: the folder {} is not writable for you; choose a \
+                     folder you may write",
+                    path.display(),
+                    parent(&target).display()
+                )),
+                _ => cannot_write(path, what, plain(e)),
+            })?;
             drop(probe);
         }
         Ok(())

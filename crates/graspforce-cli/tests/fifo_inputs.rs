@@ -123,12 +123,13 @@ fn every_command_ends_with_a_message_on_a_grasp_or_table_fifo_nothing_writes() {
     let f = fifo("commands_no_writer", "g.toml");
     let dir = f.parent().unwrap().to_owned();
     let table = dir.join("t.table");
+    let figure = dir.join("v.svg");
     for args in [
         vec!["info", s(&f)],
         vec!["build", s(&f), "-o", s(&table)],
         vec!["solve", s(&f), "--trajectory", "teapot"],
         vec!["solve", "--table", s(&f), "--trajectory", "teapot"],
-        vec!["plot", s(&f), "--view", "-o", "/dev/null"],
+        vec!["plot", s(&f), "--view", "-o", s(&figure)],
     ] {
         let out = run(&args);
         let err = text(&out.stderr);

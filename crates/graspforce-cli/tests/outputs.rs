@@ -122,10 +122,10 @@ fn a_link_to_a_file_not_made_yet_is_followed_and_stays_a_link() {
         // Relative, into a subfolder, absolute, and a link to a link.
         let absolute = dir.join("abs.svg");
         let cases = [
-            ("new.svg", "link", dir.join("new.svg")),
-            ("sub/x.svg", "sub_link", dir.join("sub/x.svg")),
-            (s(&absolute), "abs_link", absolute.clone()),
-            ("link_2", "link_1", dir.join("end.svg")),
+            ("new.svg", "link.svg", dir.join("new.svg")),
+            ("sub/x.svg", "sub_link.svg", dir.join("sub/x.svg")),
+            (s(&absolute), "abs_link.svg", absolute.clone()),
+            ("link_2", "link_1.svg", dir.join("end.svg")),
         ];
         link_to("end.svg", &dir.join("link_2"));
         for (to, link, lands) in &cases {
@@ -144,8 +144,15 @@ fn a_link_to_a_file_not_made_yet_is_followed_and_stays_a_link() {
         assert!(is_link_to(&dir.join("link_2"), "end.svg"));
         // No temporary anywhere: the links, the files they lead to and the subfolder.
         let mut want = vec![
-            "abs.svg", "abs_link", "end.svg", "link", "link_1", "link_2", "new.svg", "sub",
-            "sub_link",
+            "abs.svg",
+            "abs_link.svg",
+            "end.svg",
+            "link.svg",
+            "link_1.svg",
+            "link_2",
+            "new.svg",
+            "sub",
+            "sub_link.svg",
         ];
         want.sort();
         assert_eq!(names(&dir), want, "{args:?}");
@@ -153,7 +160,7 @@ fn a_link_to_a_file_not_made_yet_is_followed_and_stays_a_link() {
 
         // A link to a file that exists: the file is replaced, the link kept.
         std::fs::write(dir.join("new.svg"), "old").unwrap();
-        let link = dir.join("link");
+        let link = dir.join("link.svg");
         let args: Vec<&str> = args
             .iter()
             .map(|&a| if a == "OUT" { s(&link) } else { a })
@@ -171,26 +178,32 @@ fn a_link_into_a_missing_folder_or_a_loop_is_refused_before_the_work() {
     // The grasp does not exist: a run that checked its output after reading it would say so.
     let dir = folder("refused_links");
     let g = dir.join("no_such_grasp.toml");
-    link_to("no_dir/x.csv", &dir.join("link"));
-    link_to("loop", &dir.join("loop"));
-    link_to("b", &dir.join("a"));
-    link_to("a", &dir.join("b"));
-    link_to("folder/", &dir.join("to_folder"));
+    link_to("no_dir/x.svg", &dir.join("link.svg"));
+    link_to("loop.svg", &dir.join("loop.svg"));
+    link_to("b.svg", &dir.join("a.svg"));
+    link_to("a.svg", &dir.join("b.svg"));
+    link_to("folder.svg/", &dir.join("to_folder.svg"));
     let cases: [(&str, &[&str]); 5] = [
         (
-            "link",
+            "link.svg",
             &[
-                "link: cannot write",
+                "link.svg: cannot write",
                 "symbolic link to",
-                "no_dir/x.csv",
+                "no_dir/x.svg",
                 "the folder",
                 "no_dir does not exist",
             ],
         ),
-        ("loop", &["loop: cannot write", "symbolic link", "a loop"]),
-        ("a", &["a: cannot write", "symbolic link", "a loop"]),
-        ("to_folder", &["to_folder: cannot write", "names a folder"]),
-        ("b", &["b: cannot write", "symbolic link", "a loop"]),
+        (
+            "loop.svg",
+            &["loop.svg: cannot write", "symbolic link", "a loop"],
+        ),
+        ("a.svg", &["a.svg: cannot write", "symbolic link", "a loop"]),
+        (
+            "to_folder.svg",
+            &["to_folder.svg: cannot write", "names a folder"],
+        ),
+        ("b.svg", &["b.svg: cannot write", "symbolic link", "a loop"]),
     ];
     for (name, words) in cases {
         let out_path = dir.join(name);
@@ -201,10 +214,13 @@ fn a_link_into_a_missing_folder_or_a_loop_is_refused_before_the_work() {
             assert!(out.stdout.is_empty(), "{args:?}");
         }
     }
-    assert!(is_link_to(&dir.join("link"), "no_dir/x.csv"));
-    assert!(is_link_to(&dir.join("loop"), "loop"));
-    assert!(is_link_to(&dir.join("a"), "b"));
-    assert_eq!(names(&dir), ["a", "b", "link", "loop", "to_folder"]);
+    assert!(is_link_to(&dir.join("link.svg"), "no_dir/x.svg"));
+    assert!(is_link_to(&dir.join("loop.svg"), "loop.svg"));
+    assert!(is_link_to(&dir.join("a.svg"), "b.svg"));
+    assert_eq!(
+        names(&dir),
+        ["a.svg", "b.svg", "link.svg", "loop.svg", "to_folder.svg"]
+    );
 }
 
 #[test]
@@ -246,14 +262,14 @@ fn a_folder_that_is_a_file_is_refused_before_the_work() {
     let file = dir.join("somefile");
     std::fs::write(&file, "keep me").unwrap();
     let missing = dir.join("no_such_grasp.toml");
-    let out_path = file.join("out.csv");
+    let out_path = file.join("out.svg");
     for args in writers(s(&missing), s(&out_path)) {
         let out = run(&args);
         let err = expect(
             &out,
             1,
             &[
-                "somefile/out.csv: cannot write",
+                "somefile/out.svg: cannot write",
                 "somefile is a file, not a folder",
             ],
             &format!("{args:?}"),
@@ -261,21 +277,21 @@ fn a_folder_that_is_a_file_is_refused_before_the_work() {
         assert!(!err.contains("no_such_grasp"), "{err}");
     }
     // Through a link too.
-    link_to("somefile/out.csv", &dir.join("link"));
-    let link = dir.join("link");
+    link_to("somefile/out.svg", &dir.join("link.svg"));
+    let link = dir.join("link.svg");
     let out = run(&["build", s(&missing), "-o", s(&link)]);
     expect(
         &out,
         1,
         &[
-            "link: cannot write",
-            "somefile/out.csv",
+            "link.svg: cannot write",
+            "somefile/out.svg",
             "is a file, not a folder",
         ],
         "a link into a file",
     );
     assert_eq!(std::fs::read_to_string(&file).unwrap(), "keep me");
-    assert_eq!(names(&dir), ["link", "somefile"]);
+    assert_eq!(names(&dir), ["link.svg", "somefile"]);
 }
 
 /// The binary run as `nobody` through `setpriv` when the tests run as root (root writes
@@ -306,7 +322,7 @@ fn a_folder_that_cannot_be_written_is_refused_before_the_work() {
     let ro = dir.join("ro_dir");
     std::fs::create_dir(&ro).unwrap();
     // The old file may be written, the folder may not: the rename would fail at the end.
-    let old = ro.join("t.table");
+    let old = ro.join("t.svg");
     std::fs::write(&old, "old").unwrap();
     std::fs::set_permissions(&old, std::fs::Permissions::from_mode(0o666)).unwrap();
     std::fs::set_permissions(&ro, std::fs::Permissions::from_mode(0o555)).unwrap();
@@ -320,11 +336,19 @@ fn a_folder_that_cannot_be_written_is_refused_before_the_work() {
     for (target, words) in [
         (
             old.clone(),
-            &["t.table: cannot write", "ermission denied"][..],
+            &[
+                "t.svg: cannot write",
+                "the folder",
+                "ro_dir is not writable",
+            ][..],
         ),
         (
-            ro.join("new.csv"),
-            &["new.csv: cannot write", "ermission denied"],
+            ro.join("new.svg"),
+            &[
+                "new.svg: cannot write",
+                "the folder",
+                "ro_dir is not writable",
+            ],
         ),
     ] {
         for grasp in [&missing, &grasp] {
@@ -334,14 +358,11 @@ fn a_folder_that_cannot_be_written_is_refused_before_the_work() {
                 };
                 let out = finish(cmd, &format!("{args:?}"));
                 let err = expect(&out, 1, words, &format!("{args:?}"));
-                assert!(
-                    err.contains("choose a file and folder you may write"),
-                    "{err}"
-                );
+                assert!(err.contains("choose a folder you may write"), "{err}");
                 assert!(!err.contains("no_such_grasp"), "{err}");
                 assert!(!err.contains("offline phase"), "{err}");
                 assert_eq!(std::fs::read_to_string(&old).unwrap(), "old");
-                assert_eq!(names(&ro), ["t.table"], "{args:?}");
+                assert_eq!(names(&ro), ["t.svg"], "{args:?}");
             }
         }
     }
