@@ -158,6 +158,17 @@ mod tests {
                 .len(),
             8
         );
+        // A writer that stalls after a few bytes, its end held open.
+        let reader = patient(&f).unwrap().unwrap();
+        let mut held = std::fs::OpenOptions::new().write(true).open(&f).unwrap();
+        std::io::Write::write_all(&mut held, b"friction").unwrap();
+        let e = read_at_most(reader, 100).unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("nothing more was written to it within 5 seconds after 8 bytes"),
+            "{e}"
+        );
+        drop(held);
         assert!(patient(dir.path()).unwrap().is_none());
         assert!(patient(&dir.path().join("none")).unwrap().is_none());
     }

@@ -238,11 +238,11 @@ fn names_up_to_255_bytes_are_written_and_longer_ones_refused_before_the_work() {
                 looks_written(&args, &std::fs::read(&path).unwrap()),
                 "{len}"
             );
-            assert_eq!(names(&dir), [name.clone()], "{len}: a temporary left");
+            assert_eq!(names(&dir), [name.as_str()], "{len}: a temporary left");
             std::fs::remove_file(&path).unwrap();
             // A new file too.
             expect(&run(&args), 0, &[], &format!("{len} bytes, new"));
-            assert_eq!(names(&dir), [name.clone()], "{len}: a temporary left");
+            assert_eq!(names(&dir), [name.as_str()], "{len}: a temporary left");
             std::fs::remove_file(&path).unwrap();
         }
     }
