@@ -17,8 +17,8 @@
 //!   A write past the file size limit (`ulimit -f`) fails with a message instead of the
 //!   SIGXFSZ that would end the program in the middle ([`file_size_limit_fails_writes`]).
 //! - A symbolic link is followed, even to a file that does not exist yet, and stays a
-//!   link; a loop of links, a folder that is missing or is a file, a name longer than a
-//!   folder takes and a folder that cannot be written are refused before any work
+//!   link; a loop of links, a folder that is missing or is a file, a name longer than 255
+//!   bytes and a folder that cannot be written are refused before any work
 //!   ([`Output::check`]).
 
 use crate::Failure;
@@ -288,7 +288,8 @@ impl Drop for Pending {
 /// The signals whose default action ends the program and that a program can catch: a
 /// terminal's (SIGINT, SIGQUIT, SIGHUP), `kill`'s (SIGTERM), a batch scheduler's (SIGUSR1,
 /// SIGUSR2, SIGALRM, SIGXCPU from the CPU time limit), timers' (SIGVTALRM, SIGPROF), and
-/// SIGXFSZ (ignored from the start unless it started ignored: [`file_size_limit_fails_writes`]).
+/// SIGXFSZ, which [`file_size_limit_fails_writes`] ignores from the start (a write past the
+/// limit then fails instead), so that it is watched only where it could not be ignored.
 const ENDING: [i32; 11] = [
     libc::SIGHUP,
     libc::SIGINT,

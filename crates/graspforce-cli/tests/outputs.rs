@@ -368,3 +368,32 @@ fn a_folder_that_cannot_be_written_is_refused_before_the_work() {
     }
     std::fs::set_permissions(&ro, std::fs::Permissions::from_mode(0o755)).unwrap();
 }
+
+#[test]
+fn a_link_to_a_file_not_made_yet_and_that_file_are_one_output() {
+    let dir = folder("one_place");
+    let new = dir.join("new.csv");
+    let link = dir.join("link.csv");
+    link_to("new.csv", &link);
+    let g = example("teapot_a.toml");
+    for (a, b) in [(&link, &new), (&new, &link)] {
+        let args = [
+            "solve",
+            s(&g),
+            "--trajectory",
+            "teapot",
+            "-o",
+            s(a),
+            "--certificate",
+            s(b),
+        ];
+        let out = run(&args);
+        expect(
+            &out,
+            2,
+            &["is the same file as --out"],
+            &format!("{args:?}"),
+        );
+    }
+    assert_eq!(names(&dir), ["link.csv"]);
+}
