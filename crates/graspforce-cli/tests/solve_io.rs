@@ -445,6 +445,52 @@ fn every_signal_that_would_end_the_program_removes_the_temporary_first() {
     assert!(others(&dir, "old.csv").is_empty());
 }
 
+#[test]
+fn the_cpu_time_limit_ends_a_run_without_leaving_its_temporary() {
+    // `ulimit -S -t 1`: SIGXCPU after a second of CPU time, from the kernel, part-way
+    // through 100,000 instants each solved with the conic reference too (far more than a
+    // second on any machine).
+    let grasp = example("teapot_a.toml");
+    let dir = scratch("cpu_limit");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let old = dir.join("old.csv");
+    std::fs::write(&old, "the old answers\n").unwrap();
+    let w = scratch("cpu_limit_wrenches.csv");
+    let mut rows = String::from(HEADER);
+    for i in 0..100_000 {
+        rows.push_str(&format!(
+            "{i},0.1,0.2,-3,0.3,0.2,{}\n",
+            (i % 7) as f64 * 0.01
+        ));
+    }
+    std::fs::write(&w, rows).unwrap();
+    let mut cmd = std::process::Command::new("bash");
+    cmd.args(["-c", "ulimit -c 0; ulimit -S -t 1; exec \"$0\" \"$@\""])
+        .arg(env!("CARGO_BIN_EXE_graspforce"))
+        .args([
+            "solve",
+            s(&grasp),
+            "--wrenches",
+            s(&w),
+            "--exact",
+            "-o",
+            s(&old),
+        ])
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::null());
+    let child = cmd.spawn().unwrap();
+    let status = common::finish(child, Duration::from_secs(120), "ulimit -t").status;
+    assert_eq!(status.signal(), Some(libc::SIGXCPU), "{status:?}");
+    assert_eq!(std::fs::read_to_string(&old).unwrap(), "the old answers\n");
+    assert!(
+        others(&dir, "old.csv").is_empty(),
+        "SIGXCPU left {:?}",
+        others(&dir, "old.csv")
+    );
+}
+
 /// Sends signal `name` (`INT`, `TERM`, `HUP`) to `child`.
 fn signal_to(child: &Child, name: &str) {
     let sent = std::process::Command::new("kill")
