@@ -145,6 +145,7 @@ fn phrase(e: &graspforce::Error) -> String {
         Error::OverBudget { .. }
         | Error::BudgetReached { .. }
         | Error::PilotOverBudget { .. }
+        | Error::OutOfMemory { .. }
         | Error::TableTooLarge { .. }
         | Error::InputTooLarge {
             what: "table file", ..

@@ -12,8 +12,10 @@ use std::time::{Duration, Instant};
 /// Options of every command that builds a table.
 #[derive(clap::Args, Debug, Clone)]
 pub struct BuildArgs {
-    /// Memory budget of the offline build, e.g. `4G`, `512M`, `64k` (default 4G, at least
-    /// 1000 bytes): a build estimated to need more is refused before it starts.
+    /// Memory budget of each offline build, e.g. `4G`, `512M`, `64k` (at least 1000 bytes):
+    /// a build estimated to need more is refused before it starts. Default 4G, or less
+    /// under an address-space limit (`ulimit -v`): half of what is left, shared among the
+    /// builds that run at once.
     #[arg(long, value_name = "SIZE", value_parser = parse_size)]
     pub max_memory: Option<usize>,
     /// No progress bar.
@@ -22,13 +24,19 @@ pub struct BuildArgs {
 }
 
 impl BuildArgs {
-    /// The library's options.
+    /// The library's options, for one build at a time.
     pub fn options(&self) -> BuildOptions {
-        let mut o = BuildOptions::default();
-        if let Some(b) = self.max_memory {
-            o.max_bytes = b;
+        self.options_for(1)
+    }
+
+    /// The library's options for `jobs` builds that run at once: `--max-memory` for each,
+    /// or the default budget for that many ([`graspforce::budget::default_max_bytes`]).
+    pub fn options_for(&self, jobs: usize) -> BuildOptions {
+        BuildOptions {
+            max_bytes: (self.max_memory)
+                .unwrap_or_else(|| graspforce::budget::default_max_bytes(jobs)),
+            ..BuildOptions::default()
         }
-        o
     }
 
     /// Builds the table of `grasp`, with a progress bar on standard

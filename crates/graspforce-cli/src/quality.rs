@@ -86,7 +86,8 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     let pool = pool
         .build()
         .map_err(|e| Failure::Bad(format!("cannot start the worker threads: {e}")))?;
-    let options = args.build.options();
+    // Each build has its budget; the default shares the address space among the workers.
+    let options = args.build.options_for(pool.current_num_threads());
     let mut out = Output::stdout("the quality rows");
     let bar = progress(grasps.len(), args.build.quiet);
     // Rows go to standard output between redraws of a bar on the same terminal.

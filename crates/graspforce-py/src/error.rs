@@ -37,6 +37,7 @@ pub fn phrase(e: &Error) -> String {
         Error::OverBudget { .. }
         | Error::BudgetReached { .. }
         | Error::PilotOverBudget { .. }
+        | Error::OutOfMemory { .. }
         | Error::TableTooLarge { .. }
         | Error::InputTooLarge {
             what: "table file", ..

@@ -86,9 +86,14 @@ impl Evaluation {
 }
 
 /// Evaluates every grasp with the default options, on rayon's pool: one answer per grasp,
-/// in input order. See [`evaluate_with`].
+/// in input order. The default memory budget of each build is shared among the pool's
+/// threads ([`crate::budget::default_max_bytes`]). See [`evaluate_with`].
 pub fn evaluate(grasps: &[Grasp], wrench: Option<&Vec6>) -> Vec<Result<Evaluation>> {
-    evaluate_with(grasps, wrench, &BuildOptions::default())
+    let options = BuildOptions {
+        max_bytes: crate::budget::default_max_bytes(rayon::current_num_threads()),
+        ..BuildOptions::default()
+    };
+    evaluate_with(grasps, wrench, &options)
 }
 
 /// Evaluates every grasp ([`Evaluation::of`]) on rayon's pool: on every core, or on the

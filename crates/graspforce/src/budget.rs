@@ -9,6 +9,11 @@
 //! memory per vertex is known from the table's layout. A build whose estimate exceeds the
 //! memory budget is refused before it starts; a build that outgrows the budget anyway stops
 //! at a hard vertex limit derived from it, so memory is never exhausted.
+//!
+//! The budget holds for each build on its own, so that a grasp gets the same answer
+//! whatever else runs beside it. Its default ([`default_max_bytes`]) is 4 GiB, or less
+//! when the address-space limit (`RLIMIT_AS`, `ulimit -v`) would not hold that much for
+//! each build running at once.
 
 pub use crate::error::human_bytes;
 use crate::error::{Error, Result};
@@ -18,6 +23,65 @@ use crate::polytope::{self, Limits, Tolerances};
 /// The most primitive wrenches `K` the offline phase takes (ten contacts with 64
 /// sides are 640).
 pub const MAX_WRENCHES: usize = 4096;
+
+/// The default memory budget of a build when the address space is not limited: 4 GiB.
+pub const DEFAULT_MAX_BYTES: usize = 4 << 30;
+
+/// Address space a worker thread takes beyond what its build allocates: its stack
+/// (2 MiB) and the allocator's arena that glibc reserves for it (64 MiB), with room.
+const PER_JOB_RESERVE: usize = 72 << 20;
+
+/// The default memory budget of each of `jobs` builds that run at once:
+/// [`DEFAULT_MAX_BYTES`], or less when the address-space limit (`RLIMIT_AS`, as `ulimit
+/// -v` sets it) would not hold that much: half of the address space the process may still
+/// map, less what each worker thread reserves, shared among the jobs. The other half is
+/// room that growing arrays and hash maps reserve before they fill it, which counts
+/// against the limit (the budget counts the memory they use).
+pub fn default_max_bytes(jobs: usize) -> usize {
+    match address_space_left() {
+        None => DEFAULT_MAX_BYTES,
+        Some(left) => {
+            let jobs = jobs.max(1);
+            let share = left.saturating_sub(jobs.saturating_mul(PER_JOB_RESERVE)) / 2 / jobs;
+            share.clamp(1 << 20, DEFAULT_MAX_BYTES)
+        }
+    }
+}
+
+/// The address space this process may still map: its `RLIMIT_AS` less what it maps now,
+/// or `None` when the limit is infinite (or unknown).
+pub fn address_space_left() -> Option<usize> {
+    #[cfg(unix)]
+    {
+        let mut r = libc::rlimit {
+            rlim_cur: 0,
+            rlim_max: 0,
+        };
+        // SAFETY: getrlimit writes the limit into the struct it is given, which lives
+        // until the call returns.
+        let ok = unsafe { libc::getrlimit(libc::RLIMIT_AS, &mut r) } == 0;
+        if !ok || r.rlim_cur == libc::RLIM_INFINITY {
+            return None;
+        }
+        let limit = usize::try_from(r.rlim_cur).unwrap_or(usize::MAX);
+        Some(limit.saturating_sub(mapped_bytes().unwrap_or(0)))
+    }
+    #[cfg(not(unix))]
+    {
+        None
+    }
+}
+
+/// The address space this process maps now (Linux: the first field of
+/// `/proc/self/statm`, in pages).
+#[cfg(unix)]
+fn mapped_bytes() -> Option<usize> {
+    let statm = std::fs::read_to_string("/proc/self/statm").ok()?;
+    let pages: usize = statm.split_whitespace().next()?.parse().ok()?;
+    // SAFETY: sysconf reads a constant of the system.
+    let page = unsafe { libc::sysconf(libc::_SC_PAGESIZE) };
+    Some(pages.saturating_mul(usize::try_from(page).ok().filter(|&p| p > 0)?))
+}
 
 /// Cone sides of the pilot build.
 pub const PILOT_SIDES: usize = 6;
@@ -57,20 +121,58 @@ pub fn bytes_per_vertex(contacts: usize) -> usize {
     table.max(assembly).ceil() as usize
 }
 
-/// The vertices a build may reach within `max_bytes`.
+/// Peak bytes per vertex of the quality-only path ([`crate::Facets`]), whatever the number
+/// of contacts: the vertex (48, and its copy in user units, 48), its incidence row (about
+/// 36), the facet map's entry (about 40 at its load), about 1.4 working bases with their
+/// links (352 each) and the ridges waiting in the ridge map (about 60), and the room the
+/// arrays reserve as they double. See [`Product::Vertices`].
+const VERTICES_BYTES_PER_VERTEX: usize = 1000;
+
+/// What a build makes, which sets its memory per vertex.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Product {
+    /// A whole table ([`ForceTable::build`](crate::ForceTable::build)):
+    /// [`bytes_per_vertex`] of its contacts.
+    Table,
+    /// The vertices alone, for quality ([`Facets::build`](crate::Facets::build)): no force
+    /// maps, adjacency or bases in the walk's layout, so the same bytes per vertex for any
+    /// number of contacts.
+    Vertices,
+}
+
+impl Product {
+    /// Peak bytes of the build per vertex, for `contacts` contacts.
+    pub fn bytes_per_vertex(self, contacts: usize) -> usize {
+        match self {
+            Product::Table => bytes_per_vertex(contacts),
+            Product::Vertices => VERTICES_BYTES_PER_VERTEX,
+        }
+    }
+}
+
+/// The vertices a table build may reach within `max_bytes`.
 pub fn vertex_budget(contacts: usize, max_bytes: usize) -> usize {
     max_bytes / bytes_per_vertex(contacts)
 }
 
-/// The size of a build of `grasp`, from a pilot build with [`PILOT_SIDES`] sides (when the
-/// grasp has more) counted by `pilot`: `Ok(vertices)`, or `Err(limit)` when the pilot
-/// stopped at a vertex limit (the estimate is then from that limit, a lower bound), or
-/// `Err(0)` when the pilot did not build at all (no estimate).
+/// The size of a table build of `grasp`, from a pilot build with [`PILOT_SIDES`] sides
+/// (when the grasp has more) counted by `pilot`: `Ok(vertices)`, or `Err(limit)` when the
+/// pilot stopped at a vertex limit (the estimate is then from that limit, a lower bound),
+/// or `Err(0)` when the pilot did not build at all (no estimate).
 pub fn estimate(
     grasp: &Grasp,
     pilot: impl FnOnce(&Grasp) -> std::result::Result<usize, usize>,
 ) -> SizeEstimate {
-    let m = grasp.len();
+    estimate_for(Product::Table, grasp, pilot)
+}
+
+/// [`estimate`] for a build of `product`.
+pub fn estimate_for(
+    product: Product,
+    grasp: &Grasp,
+    pilot: impl FnOnce(&Grasp) -> std::result::Result<usize, usize>,
+) -> SizeEstimate {
+    let per_vertex = product.bytes_per_vertex(grasp.len());
     let k = grasp.wrench_count();
     let pilot_grasp = grasp.with_sides(PILOT_SIDES);
     let k0 = pilot_grasp.wrench_count();
@@ -79,7 +181,7 @@ pub fn estimate(
         let vertices = k * k;
         return SizeEstimate {
             vertices,
-            bytes: vertices.saturating_mul(bytes_per_vertex(m)),
+            bytes: vertices.saturating_mul(per_vertex),
             pilot: (0, 0),
         };
     }
@@ -97,19 +199,29 @@ pub fn estimate(
     let vertices = (l0 as f64 * (k as f64 / k0 as f64).powf(GROWTH)) as usize;
     SizeEstimate {
         vertices,
-        bytes: vertices.saturating_mul(bytes_per_vertex(m)),
+        bytes: vertices.saturating_mul(per_vertex),
         pilot: (l0, PILOT_SIDES),
     }
 }
 
-/// The most cone sides (the same at every contact) whose estimated build of `grasp` fits
-/// in `max_bytes`, from a pilot.
+/// The most cone sides (the same at every contact) whose estimated table build of `grasp`
+/// fits in `max_bytes`, from a pilot.
 pub fn sides_within(estimate: &SizeEstimate, grasp: &Grasp, max_bytes: usize) -> Option<usize> {
+    sides_within_for(Product::Table, estimate, grasp, max_bytes)
+}
+
+/// [`sides_within`] for a build of `product`.
+pub fn sides_within_for(
+    product: Product,
+    estimate: &SizeEstimate,
+    grasp: &Grasp,
+    max_bytes: usize,
+) -> Option<usize> {
     let (l0, n0) = estimate.pilot;
     if l0 == 0 {
         return None;
     }
-    let budget = vertex_budget(grasp.len(), max_bytes) as f64;
+    let budget = (max_bytes / product.bytes_per_vertex(grasp.len())) as f64;
     let k0 = grasp.with_sides(n0).wrench_count() as f64;
     let k = k0 * (budget / l0 as f64).powf(1.0 / GROWTH);
     (3..=MAX_WRENCHES)
@@ -117,29 +229,9 @@ pub fn sides_within(estimate: &SizeEstimate, grasp: &Grasp, max_bytes: usize) ->
         .last()
 }
 
-/// The vertex limit of a build of `grasp` within `max_bytes`, after refusing one whose
-/// estimated size exceeds the budget before it starts. Small grasps skip the estimate
-/// (the vertex limit still guards them).
-pub(crate) fn limits(
-    grasp: &Grasp,
-    tolerances: &Tolerances,
-    limits: &Limits,
-    max_bytes: usize,
-) -> Result<Limits> {
-    let limits = Limits {
-        max_vertices: limits
-            .max_vertices
-            .min(vertex_budget(grasp.len(), max_bytes)),
-    };
-    if limits.max_vertices == 0 {
-        // Not one vertex fits: nothing to estimate.
-        return Err(Error::PilotOverBudget {
-            pilot_vertices: 0,
-            pilot_sides: PILOT_SIDES,
-            budget: max_bytes,
-            contacts: grasp.len(),
-        });
-    }
+/// Refuses a grasp with more primitive wrenches than the offline phase takes, from its
+/// count alone (before they are made).
+pub(crate) fn check_wrenches(grasp: &Grasp) -> Result<()> {
     let wrenches = grasp.wrench_count();
     if wrenches > MAX_WRENCHES {
         return Err(Error::TooManyWrenches {
@@ -149,17 +241,46 @@ pub(crate) fn limits(
             max: MAX_WRENCHES,
         });
     }
-    let k = wrenches as f64;
-    let plausible = k.powf(2.5) / 4.0 * bytes_per_vertex(grasp.len()) as f64;
+    Ok(())
+}
+
+/// The vertex limit of a build of `product` for `grasp` within `max_bytes`, after refusing
+/// one whose estimated size exceeds the budget before it starts. Small grasps skip the
+/// estimate (the vertex limit still guards them).
+pub(crate) fn limits(
+    product: Product,
+    grasp: &Grasp,
+    tolerances: &Tolerances,
+    limits: &Limits,
+    max_bytes: usize,
+) -> Result<Limits> {
+    let per_vertex = product.bytes_per_vertex(grasp.len());
+    let limits = Limits {
+        max_vertices: limits.max_vertices.min(max_bytes / per_vertex),
+    };
+    if limits.max_vertices == 0 {
+        // Not one vertex fits: nothing to estimate.
+        return Err(Error::PilotOverBudget {
+            pilot_vertices: 0,
+            pilot_sides: PILOT_SIDES,
+            budget: max_bytes,
+            contacts: grasp.len(),
+            vertex_bytes: per_vertex,
+        });
+    }
+    check_wrenches(grasp)?;
+    let k = grasp.wrench_count() as f64;
+    let plausible = k.powf(2.5) / 4.0 * per_vertex as f64;
     if plausible <= max_bytes as f64 / 8.0 {
         return Ok(limits);
     }
     let mut stopped = false;
-    let e = estimate(grasp, |pilot| {
+    let e = estimate_for(product, grasp, |pilot| {
         let w = pilot.primitive_wrenches();
         let weight = crate::build::whitening_weights(pilot, &w);
-        match polytope::build(&w.wrench, &weight, tolerances, &limits) {
-            Ok(p) => Ok(p.len()),
+        // The vertices alone: the pilot counts them, and they are the same as a table's.
+        match polytope::vertices(&w.wrench, &weight, tolerances, &limits) {
+            Ok(v) => Ok(v.len()),
             Err(polytope::BuildError::TooManyVertices(limit)) => {
                 stopped = true;
                 Err(limit)
@@ -173,6 +294,7 @@ pub(crate) fn limits(
             pilot_sides: e.pilot.1,
             budget: max_bytes,
             contacts: grasp.len(),
+            vertex_bytes: per_vertex,
         });
     }
     if e.pilot.0 == 0 || e.bytes <= max_bytes {
@@ -184,7 +306,8 @@ pub(crate) fn limits(
         pilot_vertices: e.pilot.0,
         pilot_sides: e.pilot.1,
         budget: max_bytes,
-        max_sides: sides_within(&e, grasp, max_bytes).filter(|&n| n < grasp.friction_sides),
+        max_sides: sides_within_for(product, &e, grasp, max_bytes)
+            .filter(|&n| n < grasp.friction_sides),
     })
 }
 

@@ -39,8 +39,10 @@ pub struct BuildOptions {
     pub tolerances: Tolerances,
     /// Size limits.
     pub limits: Limits,
-    /// Memory budget of a build, in bytes (default 4 GiB): a build estimated to need more
-    /// is refused before it starts, and one that grows past it stops.
+    /// Memory budget of a build, in bytes: a build estimated to need more is refused
+    /// before it starts, and one that grows past it stops. The default is
+    /// [`budget::default_max_bytes`] for one build at a time: 4 GiB, or less under an
+    /// address-space limit (`ulimit -v`).
     pub max_bytes: usize,
 }
 
@@ -49,7 +51,7 @@ impl Default for BuildOptions {
         BuildOptions {
             tolerances: Tolerances::default(),
             limits: Limits::default(),
-            max_bytes: 4 << 30,
+            max_bytes: budget::default_max_bytes(1),
         }
     }
 }
@@ -73,7 +75,7 @@ impl ForceTable {
         progress: &mut dyn FnMut(Progress),
     ) -> Result<ForceTable> {
         let start = Instant::now();
-        let hull = Hull::prepare(grasp, options)?;
+        let hull = Hull::prepare(grasp, options, false)?;
         table(hull, options, progress, start)
     }
 }
@@ -115,6 +117,10 @@ fn table(
     }
     let maps = force_maps(grasp.len(), &wrenches, &polytope).map_err(|e| match e {
         Error::Numerical(_) => refuse(),
+        Error::OutOfMemory { bytes, .. } => Error::OutOfMemory {
+            bytes,
+            budget: options.max_bytes,
+        },
         e => e,
     })?;
     let mut table = ForceTable::assemble(
@@ -141,15 +147,23 @@ struct Hull<'g> {
 }
 
 impl<'g> Hull<'g> {
-    fn prepare(grasp: &'g Grasp, options: &BuildOptions) -> Result<Hull<'g>> {
+    /// The hull of a table's build, or of the vertices alone (`lean`, the quality-only
+    /// path: budgeted by what it builds, a whole table for a delicate grasp).
+    fn prepare(grasp: &'g Grasp, options: &BuildOptions, lean: bool) -> Result<Hull<'g>> {
+        budget::check_wrenches(grasp)?;
+        let wrenches = grasp.primitive_wrenches();
+        let screened = screen::screen(grasp, &wrenches)?;
+        let product = match lean && !screened.delicate {
+            true => budget::Product::Vertices,
+            false => budget::Product::Table,
+        };
         let limits = budget::limits(
+            product,
             grasp,
             &options.tolerances,
             &options.limits,
             options.max_bytes,
         )?;
-        let wrenches = grasp.primitive_wrenches();
-        let screened = screen::screen(grasp, &wrenches)?;
         let weight = whitening_weights(grasp, &wrenches);
         Ok(Hull {
             grasp,
@@ -183,7 +197,7 @@ impl<'g> Hull<'g> {
 /// instead, so that its vertices pass the same validation as a table's.
 pub(crate) fn facets(grasp: &Grasp, options: &BuildOptions) -> Result<Facets> {
     let start = Instant::now();
-    let hull = Hull::prepare(grasp, options)?;
+    let hull = Hull::prepare(grasp, options, true)?;
     let vertices = if hull.screened.delicate {
         table(hull, options, &mut |_| {}, start)?
             .vertices()
@@ -284,6 +298,10 @@ fn build_error(
             vertices: n,
             budget: options.max_bytes,
             contacts: grasp.len(),
+        },
+        BuildError::OutOfMemory(bytes) => Error::OutOfMemory {
+            bytes,
+            budget: options.max_bytes,
         },
         BuildError::Numerical(m) => Error::Numerical(m),
     }

@@ -26,6 +26,13 @@ impl Csr {
         ok.then_some(Csr { offsets, items })
     }
 
+    /// Makes room for `rows` more rows of `items` items in all, or fails with the bytes
+    /// asked for.
+    pub fn try_reserve(&mut self, rows: usize, items: usize) -> Result<(), usize> {
+        crate::alloc::try_grow(&mut self.offsets, rows)?;
+        crate::alloc::try_grow(&mut self.items, items)
+    }
+
     /// Appends a row.
     pub fn push_row(&mut self, row: &[u32]) {
         if self.offsets.is_empty() {

@@ -235,7 +235,7 @@ pub enum Error {
     /// Even the pilot build of [`crate::budget::estimate`], with few cone sides, outgrew the
     /// memory budget (or the budget holds no vertex at all: `pilot_vertices` 0); nothing
     /// was built.
-    #[error("{}", pilot_over_budget(*pilot_vertices, *pilot_sides, *budget, *contacts))]
+    #[error("{}", pilot_over_budget(*pilot_vertices, *pilot_sides, *budget, *contacts, *vertex_bytes))]
     PilotOverBudget {
         /// The vertex limit the pilot reached.
         pilot_vertices: usize,
@@ -245,6 +245,25 @@ pub enum Error {
         budget: usize,
         /// Contacts `m`.
         contacts: usize,
+        /// Bytes a vertex of this build takes.
+        vertex_bytes: usize,
+    },
+
+    /// An allocation of the offline phase failed: the memory budget is more than the system
+    /// gives (the address-space limit, `ulimit -v`, or the memory left); nothing was built.
+    #[error(
+        "the offline phase could not allocate {} (the system refused it: the address-space \
+         limit, ulimit -v, or the memory left), within the memory budget of {}; nothing was \
+         built. Lower the memory budget to what the system gives, or use fewer friction cone \
+         sides or fewer contacts",
+        human_bytes(*bytes),
+        human_bytes(*budget)
+    )]
+    OutOfMemory {
+        /// The bytes of the allocation that failed.
+        bytes: usize,
+        /// The memory budget, in bytes.
+        budget: usize,
     },
 
     /// The conic solver of the exact reference ([`crate::exact`]) stopped without reaching
@@ -330,12 +349,18 @@ fn unresisted_text(w: &Option<[f64; 6]>) -> String {
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
 /// The message of [`Error::PilotOverBudget`].
-fn pilot_over_budget(vertices: usize, sides: usize, budget: usize, contacts: usize) -> String {
+fn pilot_over_budget(
+    vertices: usize,
+    sides: usize,
+    budget: usize,
+    contacts: usize,
+    vertex_bytes: usize,
+) -> String {
     if vertices == 0 {
         return format!(
-            "the memory budget of {budget} bytes holds no vertex of a table for {contacts} \
-             contacts (one takes {} bytes); nothing was built. Raise the memory budget",
-            crate::budget::bytes_per_vertex(contacts)
+            "the memory budget of {budget} bytes holds no vertex of a build for {contacts} \
+             contacts (one takes {vertex_bytes} bytes); nothing was built. Raise the memory \
+             budget"
         );
     }
     format!(

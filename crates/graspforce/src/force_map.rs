@@ -24,7 +24,9 @@ pub(crate) fn force_maps(
     p: &Polytope,
 ) -> Result<Vec<ForceMap>> {
     let m = contacts;
-    let mut out = vec![[[0.0; 6]; 4]; p.len() * m];
+    // The budget of the build fills in `budget` (see `build::table`).
+    let mut out = crate::alloc::try_filled(p.len() * m, [[0.0; 6]; 4])
+        .map_err(|bytes| Error::OutOfMemory { bytes, budget: 0 })?;
     let phi = Matrix6::from_fn(|r, c| p.whitening()[r][c]);
     for l in 0..p.len() {
         let inc = p.incident(l);

@@ -108,6 +108,7 @@
 
 #![warn(missing_docs)]
 
+mod alloc;
 pub mod batch;
 pub mod budget;
 mod build;

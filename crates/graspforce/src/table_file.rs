@@ -10,6 +10,9 @@
 //! Version 2 adds the contact models (each contact's model, torsional friction and own
 //! cone sides, the grasp's cone approximation), each generator's torsion, and a torsion
 //! row in every force map. Version 1 files (point contacts only) still load.
+//!
+//! The build time is written as 0 (files written before held it), so that building the
+//! same grasp with the same options gives the same bytes.
 
 use crate::error::{Error, Result};
 use crate::grasp::{ConeApproximation, Contact, ContactModel};
@@ -21,6 +24,7 @@ use std::borrow::Cow;
 use std::io::Read;
 use std::path::Path;
 
+mod decode;
 #[cfg(test)]
 mod tests;
 mod verify;
@@ -134,7 +138,8 @@ impl TableDataV1 {
 }
 
 impl ForceTable {
-    /// The table as the bytes of a table file.
+    /// The table as the bytes of a table file: the same grasp built with the same options
+    /// gives the same bytes (the build time is not stored).
     pub fn to_bytes(&self) -> Vec<u8> {
         let p = self.polytope();
         let w = self.wrenches();
@@ -156,7 +161,9 @@ impl ForceTable {
             bases: Cow::Borrowed(&p.bases),
             force_maps: Cow::Borrowed(self.all_force_maps()),
             seeds: Cow::Borrowed(self.seeds()),
-            offline_ns: self.offline_time().as_nanos() as u64,
+            // The build time is not stored, so that the same grasp and options give the
+            // same bytes (files of earlier versions hold theirs; it is shown, never used).
+            offline_ns: 0,
         };
         encode(&data)
     }
@@ -174,10 +181,10 @@ impl ForceTable {
     }
 
     /// Reads a table file, refusing one larger than `max_bytes`. A regular file larger than
-    /// the budget is refused from its size without reading it. The 24-byte header is read
-    /// first, and then at most the size it declares and one byte more, whatever the path is:
-    /// a device or a pipe that is no table file is refused after its header, and one whose
-    /// header declares more than the budget before its data is read.
+    /// the budget is refused from its size without reading it, and one within it is read
+    /// whole. Of a device or a pipe the 24-byte header is read first, and then at most the
+    /// size it declares and one byte more: one that is no table file is refused after its
+    /// header, and one whose header declares more than the budget before its data is read.
     pub fn load(path: &Path, max_bytes: usize) -> Result<ForceTable> {
         let origin = path.display().to_string();
         let io = |source| Error::Io {
@@ -195,6 +202,15 @@ impl ForceTable {
         }
         let mut file = std::fs::File::open(path).map_err(io)?;
         let mut bytes = Vec::with_capacity(meta.len() as usize + 1);
+        if meta.is_file() {
+            // At most the budget (checked above): read whole, so that a wrong length in the
+            // header is told against the real size.
+            (&mut file)
+                .take(max_bytes as u64 + 1)
+                .read_to_end(&mut bytes)
+                .map_err(io)?;
+            return ForceTable::from_bytes(&bytes, &origin);
+        }
         (&mut file)
             .take(HEADER as u64)
             .read_to_end(&mut bytes)
@@ -202,18 +218,27 @@ impl ForceTable {
         if bytes.len() == HEADER && bytes[..8] == MAGIC {
             let declared = u64::from_le_bytes(bytes[12..20].try_into().expect("8 bytes"));
             let total = declared.saturating_add(HEADER as u64);
-            if !meta.is_file() && total > max_bytes as u64 {
+            if total > max_bytes as u64 {
                 return Err(Error::TableTooLarge {
                     origin,
                     bytes: total,
                     budget: max_bytes,
                 });
             }
-            // One byte past what is declared tells a padded file; a regular file is at most
-            // the budget.
-            file.take(declared.saturating_add(1).min(max_bytes as u64))
+            // One byte past what is declared tells a padded stream.
+            file.take(declared.saturating_add(1))
                 .read_to_end(&mut bytes)
                 .map_err(io)?;
+            if bytes.len() as u64 > total {
+                return Err(bad(
+                    &origin,
+                    format!(
+                        "is padded: its header promises {declared} bytes of table data after \
+                         the {HEADER}-byte header, but more follow; the file is damaged or \
+                         not a table file, so rebuild it from its grasp"
+                    ),
+                ));
+            }
         }
         ForceTable::from_bytes(&bytes, &origin)
     }
@@ -254,10 +279,16 @@ impl ForceTable {
         let declared = u64::from_le_bytes(bytes[12..20].try_into().expect("8 bytes"));
         let payload = &bytes[HEADER..];
         if declared != payload.len() as u64 {
+            let what = if declared > payload.len() as u64 {
+                "is truncated"
+            } else {
+                "is padded"
+            };
             return Err(fail(format!(
-                "is truncated or padded: its header promises {declared} bytes of table data \
-                 but {} follow",
-                payload.len()
+                "{what}: its header promises {declared} bytes of table data after the \
+                 {HEADER}-byte header, but {} follow (the file is {} bytes)",
+                payload.len(),
+                bytes.len()
             )));
         }
         if crc32fast::hash(payload) != word(20) {
@@ -265,14 +296,10 @@ impl ForceTable {
                 "is corrupted: its checksum does not match its contents".to_owned(),
             ));
         }
-        let undecodable =
-            |e: postcard::Error| fail(format!("has table data that does not decode ({e})"));
         let data: TableData<'_> = if version == 1 {
-            postcard::from_bytes::<TableDataV1>(payload)
-                .map_err(undecodable)?
-                .upgrade()
+            decode::v1(payload).map_err(|e| fail(e.describe(version)))?
         } else {
-            postcard::from_bytes(payload).map_err(undecodable)?
+            decode::v2(payload).map_err(|e| fail(e.describe(version)))?
         };
         verify::assemble(data).map_err(|p| fail(format!("has inconsistent table data: {p}")))
     }

@@ -81,7 +81,7 @@ fn flipped_bits_truncation_and_random_bytes_are_refused() {
     }
     let mut longer = good.clone();
     longer.push(0);
-    assert!(refused(&longer).contains("truncated or padded"));
+    assert!(refused(&longer).contains("is padded"));
     for _ in 0..100 {
         let n = rng.random_range(0..4096);
         let b: Vec<u8> = (0..n).map(|_| rng.random()).collect();
@@ -308,4 +308,88 @@ fn a_version_2_table_of_a_mixed_grasp_round_trips() {
             }
         }
     }
+}
+
+/// The same grasp built twice, with the same options, gives the same bytes: the build
+/// time, which differs, is not stored.
+#[test]
+fn building_the_same_grasp_twice_gives_the_same_bytes() {
+    for grasp in [common::paper_a(), common::paper_b()] {
+        let first = ForceTable::build(&grasp).unwrap();
+        // A slower build (another grasp built between) takes another time.
+        let _ = ForceTable::build(&grasp.with_sides(12)).unwrap();
+        let second = ForceTable::build(&grasp).unwrap();
+        assert_ne!(first.offline_time(), second.offline_time());
+        let (a, b) = (first.to_bytes(), second.to_bytes());
+        assert!(a == b, "two builds of one grasp differ in their bytes");
+        // And a loaded table saves as the same bytes.
+        let loaded = ForceTable::from_bytes(&a, "x.gft").unwrap();
+        assert!(loaded.to_bytes() == a);
+    }
+}
+
+/// A header whose length disagrees with the data says how many bytes follow (all of them,
+/// read from the file), and a payload that does not decode says where, in words.
+#[test]
+fn a_wrong_length_or_an_undecodable_payload_is_told_in_words() {
+    let good = ForceTable::build(&common::paper_a()).unwrap().to_bytes();
+    let payload = good.len() - 24;
+    let dir = std::env::temp_dir().join(format!("graspforce-len-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("zero.gft");
+    let mut zero = good.clone();
+    zero[12..20].copy_from_slice(&0u64.to_le_bytes());
+    std::fs::write(&path, &zero).unwrap();
+    let e = ForceTable::load(&path, 1 << 30).unwrap_err().to_string();
+    assert!(
+        e.contains(&format!(
+            "is padded: its header promises 0 bytes of table data after the 24-byte header, \
+             but {payload} follow"
+        )),
+        "{e}"
+    );
+    let mut long = good.clone();
+    long[12..20].copy_from_slice(&(payload as u64 + 10).to_le_bytes());
+    std::fs::write(&path, &long).unwrap();
+    let e = ForceTable::load(&path, 1 << 30).unwrap_err().to_string();
+    assert!(
+        e.contains(&format!(
+            "is truncated: its header promises {} bytes of table data after the 24-byte \
+             header, but {payload} follow",
+            payload + 10
+        )),
+        "{e}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+
+    // A payload cut short, re-checksummed: it ends in the middle of a part.
+    let reheader = |p: &[u8]| {
+        let mut b = good[..12].to_vec();
+        b.extend_from_slice(&(p.len() as u64).to_le_bytes());
+        b.extend_from_slice(&crc32fast::hash(p).to_le_bytes());
+        b.extend_from_slice(p);
+        b
+    };
+    let e = refused(&reheader(&good[24..24 + payload / 2]));
+    assert!(
+        e.contains("has table data that ends in the middle of ")
+            && e.contains("the file is damaged, or was written by a graspforce whose")
+            && e.contains("rebuild it from its grasp")
+            && !e.to_lowercase().contains("serde"),
+        "{e}"
+    );
+    // A bad value at the start: the cone sides, a varint of ten 0xff bytes.
+    let mut bad = vec![0xff; 10];
+    bad.extend_from_slice(&good[25..]);
+    let e = refused(&reheader(&bad));
+    assert!(
+        e.contains("cannot be read as the cone sides (which start at byte 0 of its"),
+        "{e}"
+    );
+    assert!(!e.to_lowercase().contains("serde"), "{e}");
+    // Bytes after the last part.
+    let mut more = good[24..].to_vec();
+    more.extend_from_slice(&[0, 0, 0]);
+    let e = refused(&reheader(&more));
+    assert!(e.contains("has 3 bytes of table data after its last part"), "{e}");
 }

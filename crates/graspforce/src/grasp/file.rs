@@ -29,12 +29,13 @@ impl Grasp {
         if text.trim().is_empty() {
             return Err(empty(origin));
         }
+        census(text, false).check(origin)?;
         let raw: RawGraspSpec = toml::from_str(text).map_err(|e| Error::Parse {
             origin: origin.to_owned(),
-            message: format!(
+            message: cut_long(&format!(
                 "not a valid grasp file (TOML): {}",
                 e.to_string().trim_end()
-            ),
+            )),
         })?;
         Grasp::from_spec(&raw.into_spec(origin)?, origin)
     }
@@ -47,9 +48,10 @@ impl Grasp {
         if text.trim().is_empty() {
             return Err(empty(origin));
         }
+        census(text, true).check(origin)?;
         let raw: RawGraspSpec = serde_json::from_str(text).map_err(|e| Error::Parse {
             origin: origin.to_owned(),
-            message: format!("not a valid grasp file (JSON): {e}"),
+            message: cut_long(&format!("not a valid grasp file (JSON): {e}")),
         })?;
         Grasp::from_spec(&raw.into_spec(origin)?, origin)
     }
@@ -59,6 +61,165 @@ impl Grasp {
 /// offline phase takes ([`crate::budget::MAX_WRENCHES`] wrenches need at most that many
 /// contacts, a few hundred bytes each).
 pub const MAX_GRASP_BYTES: u64 = 64 << 20;
+
+/// The most contacts a grasp file may hold: each makes at least one primitive wrench, and
+/// the offline phase takes at most [`crate::budget::MAX_WRENCHES`].
+const MAX_CONTACTS: usize = crate::budget::MAX_WRENCHES;
+
+/// The most keys, array elements, arrays and tables a grasp file may hold: 64 for each of
+/// [`MAX_CONTACTS`], several times what a contact has (ten keys, nine numbers). Parsers
+/// keep about a hundred bytes for each, so this bounds what a file costs before its
+/// contacts are read.
+const MAX_VALUES: usize = 64 * MAX_CONTACTS;
+
+/// What a grasp file holds, counted before it is parsed: its contacts (`[[contacts]]`
+/// headers and inline tables, `{` in JSON) and its values (every `,`, `=`, `:`, `[` and `{`
+/// outside strings and comments). A few bytes of state, one pass.
+#[derive(Debug, Default, PartialEq)]
+struct Census {
+    contacts: usize,
+    values: usize,
+}
+
+/// Counts what [`Census`] counts in `text`, TOML or `json`.
+fn census(text: &str, json: bool) -> Census {
+    let b = text.as_bytes();
+    let mut c = Census::default();
+    let mut line_start = true;
+    let mut i = 0;
+    // The end of a string that opens at `i` with `quote` (`n` of them): the index past its
+    // closing quotes. Backslashes escape in basic strings only.
+    let skip = |mut i: usize, quote: u8, n: usize| {
+        let escapes = quote == b'"';
+        i += n;
+        while i < b.len() {
+            if escapes && b[i] == b'\\' {
+                i += 2;
+                continue;
+            }
+            if b[i] == quote && b[i..].len() >= n && b[i..i + n].iter().all(|&x| x == quote) {
+                return i + n;
+            }
+            if n == 1 && b[i] == b'\n' {
+                return i;
+            }
+            i += 1;
+        }
+        i
+    };
+    while i < b.len() {
+        let x = b[i];
+        match x {
+            b'\n' => {
+                line_start = true;
+                i += 1;
+                continue;
+            }
+            b' ' | b'\t' | b'\r' => {
+                i += 1;
+                continue;
+            }
+            b'#' if !json => {
+                while i < b.len() && b[i] != b'\n' {
+                    i += 1;
+                }
+                continue;
+            }
+            b'"' | b'\'' if x == b'"' || !json => {
+                let triple = !json && b[i..].starts_with(&[x, x, x]);
+                i = skip(i, x, if triple { 3 } else { 1 });
+                line_start = false;
+                continue;
+            }
+            b'[' if line_start && !json && b[i..].starts_with(b"[[") => {
+                let end = b[i..].iter().position(|&y| y == b'\n').map_or(b.len(), |e| i + e);
+                let header = &text[i + 2..end];
+                if let Some(name) = header.split("]]").next()
+                    && name.trim() == "contacts"
+                {
+                    c.contacts += 1;
+                }
+                c.values += 1;
+                i = end;
+                continue;
+            }
+            b'{' => {
+                c.contacts += 1;
+                c.values += 1;
+            }
+            b',' | b'=' | b':' | b'[' => c.values += 1,
+            _ => {}
+        }
+        line_start = false;
+        i += 1;
+    }
+    if json {
+        // The grasp itself is an object.
+        c.contacts = c.contacts.saturating_sub(1);
+    }
+    c
+}
+
+impl Census {
+    /// Refuses a file with more contacts or values than a grasp may have.
+    fn check(&self, origin: &str) -> Result<()> {
+        let refuse = |message: String| {
+            Err(Error::Parse {
+                origin: origin.to_owned(),
+                message,
+            })
+        };
+        if self.contacts > MAX_CONTACTS {
+            return refuse(format!(
+                "the grasp file has {} contacts ([[contacts]] tables and inline tables), more \
+                 than the {MAX_CONTACTS} a grasp may have (each makes at least one primitive \
+                 wrench, and the offline phase takes at most {}); nothing was parsed",
+                self.contacts,
+                crate::budget::MAX_WRENCHES
+            ));
+        }
+        if self.values > MAX_VALUES {
+            return refuse(format!(
+                "the grasp file has {} keys, arrays and array elements, more than the \
+                 {MAX_VALUES} that {MAX_CONTACTS} contacts may have; nothing was parsed",
+                self.values
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Values longer than this in a parser's message are cut.
+const LONG: usize = 200;
+/// The characters kept of a value that is cut.
+const KEPT_CHARS: usize = 40;
+
+/// A parser's message with every long value cut to its first [`KEPT_CHARS`] characters and
+/// its length: the parts between quotes, backticks and line breaks (a string as the file
+/// has it, the source line and the caret under it) longer than [`LONG`] bytes.
+pub(crate) fn cut_long(message: &str) -> String {
+    if message.len() <= LONG {
+        return message.to_owned();
+    }
+    let mut out = String::with_capacity(LONG * 4);
+    let mut rest = message;
+    while !rest.is_empty() {
+        let end = rest.find(['"', '`', '\'', '\n']).unwrap_or(rest.len());
+        let part = &rest[..end];
+        if part.len() > LONG {
+            out.extend(part.chars().take(KEPT_CHARS));
+            out.push_str(&format!("… ({} bytes)", part.len()));
+        } else {
+            out.push_str(part);
+        }
+        let delimiter = rest[end..].chars().next();
+        if let Some(d) = delimiter {
+            out.push(d);
+        }
+        rest = &rest[end + delimiter.map_or(0, char::len_utf8)..];
+    }
+    out
+}
 
 /// The text of the grasp file `path`: at most [`MAX_GRASP_BYTES`] and one byte more are read
 /// (never more, whatever the file is: a device, a pipe), and a larger file is refused.
@@ -418,5 +579,76 @@ fn empty(origin: &str) -> Error {
         message: "the file is empty; a grasp file sets `friction_sides` and has [[contacts]] \
                   tables with `position`, `normal`, `friction` and `max_force`"
             .to_owned(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_census_counts_contacts_and_values_outside_strings_and_comments() {
+        let toml = "friction_sides = 8 # [[contacts]] { , = \n[[contacts]]\nposition = [1, 2, 3]\n\
+                    name = \"{ [[contacts]] , \\\" {\"\nx = '{'\ny = '''\n{ , '''\n  [[ contacts ]]\n\
+                    contacts = [{ a = 1 }, { b = 2 }]\n[[other]]\n";
+        // Two headers, two inline tables; `=` ×8, `,` ×3, `[` ×2 (arrays), two `{`, three
+        // headers of array tables.
+        assert_eq!(
+            census(toml, false),
+            Census {
+                contacts: 4,
+                values: 8 + 3 + 2 + 2 + 3
+            }
+        );
+        let json = r#"{"friction_sides": 8, "contacts": [{"position": [1, 2, 3], "x": "{,:["}]}"#;
+        assert_eq!(
+            census(json, true),
+            Census {
+                contacts: 1,
+                values: 4 + 4 + 2 + 2
+            }
+        );
+    }
+
+    #[test]
+    fn too_many_contacts_are_refused_before_parsing() {
+        let one = "[[contacts]]\nposition = [0, 0, 0]\nnormal = [0, 0, 1]\nfriction = 0.5\nmax_force = 1\n";
+        let text = format!("friction_sides = 8\n{}", one.repeat(MAX_CONTACTS + 1));
+        let e = Grasp::from_toml_str(&text, "g.toml").unwrap_err().to_string();
+        assert!(
+            e.starts_with("g.toml: the grasp file has 4097 contacts")
+                && e.contains("nothing was parsed"),
+            "{e}"
+        );
+        let one = r#"{"position": [0, 0, 0], "normal": [0, 0, 1], "friction": 0.5, "max_force": 1}"#;
+        let many = vec![one; MAX_CONTACTS + 1].join(",");
+        let text = format!(r#"{{"friction_sides": 8, "contacts": [{many}]}}"#);
+        let e = Grasp::from_json_str(&text, "g.json").unwrap_err().to_string();
+        assert!(e.starts_with("g.json: the grasp file has 4097 contacts"), "{e}");
+        // A long array where a 3-vector belongs is refused by its count of elements.
+        let text = format!(
+            "friction_sides = 8\n{one_toml}position2 = [{}]\n",
+            "0,".repeat(MAX_VALUES),
+            one_toml = "[[contacts]]\n"
+        );
+        let e = Grasp::from_toml_str(&text, "g.toml").unwrap_err().to_string();
+        assert!(e.contains("keys, arrays and array elements"), "{e}");
+    }
+
+    #[test]
+    fn long_values_are_cut_in_messages() {
+        let long = "A".repeat(100_000);
+        let text = format!(
+            "friction_sides = 8\n[[contacts]]\nposition = [0, 0, 0]\nnormal = [0, 0, 1]\n\
+             friction = \"{long}\"\nmax_force = 1\n"
+        );
+        let e = Grasp::from_toml_str(&text, "g.toml").unwrap_err().to_string();
+        assert!(e.len() < 1000, "{} bytes: {}", e.len(), &e[..1000]);
+        assert!(e.contains("AAAA… (100000 bytes)"), "{e}");
+        let json = format!(r#"{{"friction_sides": 8, "{long}": 1}}"#);
+        let e = Grasp::from_json_str(&json, "g.json").unwrap_err().to_string();
+        assert!(e.len() < 1000 && e.contains("… (100000 bytes)"), "{e}");
+        // Short messages are as the parser gave them.
+        assert_eq!(cut_long("unknown field `x`"), "unknown field `x`");
     }
 }

@@ -23,7 +23,7 @@ use crate::linalg::{Mat6, Vec6};
 
 pub use basis::{Basis, NO_NEIGHBOUR};
 pub use check::Inconsistency;
-pub(crate) use wrap::{build, build_with_progress, vertices};
+pub(crate) use wrap::{build_with_progress, vertices};
 
 /// Numerical tolerances of the offline phase, in the whitened wrench space (see
 /// [`Polytope::whitening`]), where the wrenches scaled to unit force bounds have unit
@@ -113,6 +113,8 @@ pub(crate) enum BuildError {
     },
     /// More vertices than [`Limits::max_vertices`].
     TooManyVertices(usize),
+    /// An allocation of this many bytes failed.
+    OutOfMemory(usize),
     /// A numerical inconsistency.
     Numerical(String),
 }

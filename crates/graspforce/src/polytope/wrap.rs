@@ -16,6 +16,7 @@ use super::start::{Start, first_vertex};
 use super::triangulate::{BOUNDARY, FacetTriangulation};
 use super::whiten::whitening;
 use super::{BuildError, Limits, Polytope, Progress, Tolerances};
+use crate::alloc::{try_collect, try_filled, try_grow, try_grow_map};
 use crate::csr::Csr;
 use crate::linalg::{Mat6, Vec6, invert6, mat_t_vec6, mat_vec6, norm6};
 use rustc_hash::FxHashMap;
@@ -25,18 +26,9 @@ use std::collections::hash_map::Entry;
 /// about 1e3 times the rounding of the inner product `w_k·u` in the slack `1 − w_k·u`.
 const RELATIVE: f64 = 1e-13;
 
-/// Builds the polar polytope of `wrenches` (user units); `weight[k] > 0` rescales wrench
-/// `k` for the whitening and its rank test only (see [`build_with_progress`]).
-pub(crate) fn build(
-    wrenches: &[Vec6],
-    weight: &[f64],
-    tol: &Tolerances,
-    limits: &Limits,
-) -> Result<Polytope, BuildError> {
-    build_with_progress(wrenches, weight, tol, limits, false, &mut |_| {})
-}
-
-/// [`build`], reporting progress about every thousand vertices.
+/// Builds the polar polytope of `wrenches` (user units), reporting progress about every
+/// thousand vertices; `weight[k] > 0` rescales wrench `k` for the whitening and its rank
+/// test only.
 ///
 /// The whitening `Φ` and the rank test are computed on the wrenches `weight[k] w_k`
 /// (the contact's `1 / f_i^U`): positive scaling of the wrenches changes neither the rank
@@ -67,7 +59,7 @@ pub(crate) fn build_with_progress(
 }
 
 /// The vertices of the polar polytope of `wrenches` alone, in the user's units and in the
-/// order [`build`] finds them: the same pivoting, without the bases' links, the adjacency
+/// order [`build_with_progress`] finds them: the same pivoting, without the bases' links, the adjacency
 /// or the bases in the online walk's layout.
 pub(crate) fn vertices(
     wrenches: &[Vec6],
@@ -86,7 +78,11 @@ pub(crate) fn vertices(
         limits,
         mode,
         &mut |_| {},
-        |wrap, phi, _| wrap.vertices.iter().map(|u| mat_t_vec6(&phi, u)).collect(),
+        |wrap, phi, _| {
+            let n = wrap.vertices.len();
+            try_collect(n, wrap.vertices.iter().map(|u| mat_t_vec6(&phi, u)))
+                .map_err(BuildError::OutOfMemory)
+        },
     )
 }
 
@@ -108,7 +104,7 @@ fn hull<T>(
     limits: &Limits,
     mode: Mode,
     progress: &mut dyn FnMut(Progress),
-    finish: impl FnOnce(Wrap<'_>, Mat6, Vec<Vec6>) -> T,
+    finish: impl FnOnce(Wrap<'_>, Mat6, Vec<Vec6>) -> Result<T, BuildError>,
 ) -> Result<T, BuildError> {
     let scaled: Vec<Vec6> = wrenches
         .iter()
@@ -164,7 +160,7 @@ fn hull<T>(
         }
         Start::Recession(d) => return Err(unbounded(d)),
     };
-    let mut wrap = Wrap::new(&internal, *tol, *limits, mode);
+    let mut wrap = Wrap::new(&internal, *tol, *limits, mode)?;
     let entry = Factored::direct(first, &internal, tol.pivot)
         .ok_or_else(|| BuildError::Numerical("the first vertex is singular".into()))?;
     wrap.first_facet(entry).map_err(fix)?;
@@ -173,7 +169,7 @@ fn hull<T>(
         Failure::Build(b) => fix(b),
     })?;
     let copy = internal.clone();
-    Ok(finish(wrap, phi, copy))
+    finish(wrap, phi, copy)
 }
 
 /// For fewer than seven wrenches the origin cannot be interior; report a direction
@@ -243,11 +239,17 @@ struct Wrap<'a> {
 }
 
 impl<'a> Wrap<'a> {
-    fn new(w: &'a [Vec6], tol: Tolerances, limits: Limits, mode: Mode) -> Self {
+    fn new(
+        w: &'a [Vec6],
+        tol: Tolerances,
+        limits: Limits,
+        mode: Mode,
+    ) -> Result<Self, BuildError> {
         // Capacity for a typical polytope (fewer than K² vertices) so that the arrays rarely
-        // grow; reserving touches no memory.
+        // grow; reserving touches no memory, but counts against an address-space limit,
+        // so it is asked for without aborting.
         let guess = (w.len() * w.len()).clamp(64, limits.max_vertices.max(64));
-        Wrap {
+        let mut wrap = Wrap {
             w,
             columns: Columns::new(w),
             norms: w.iter().map(norm6).collect(),
@@ -257,20 +259,16 @@ impl<'a> Wrap<'a> {
                 .collect(),
             tol,
             limits,
-            vertices: Vec::with_capacity(guess),
-            incidence: Csr::with_capacity(guess, 7 * guess),
-            facet_map: FxHashMap::with_capacity_and_hasher(guess, Default::default()),
+            vertices: Vec::new(),
+            incidence: Csr::with_capacity(0, 0),
+            facet_map: FxHashMap::default(),
             collisions: FxHashMap::default(),
-            ridge_map: FxHashMap::with_capacity_and_hasher(guess / 2, Default::default()),
-            // A lean wrap links no faces and records no edges.
-            face_map: FxHashMap::with_capacity_and_hasher(
-                if mode.lean { 0 } else { guess / 2 },
-                Default::default(),
-            ),
+            ridge_map: FxHashMap::default(),
+            face_map: FxHashMap::default(),
             entry_bases: FxHashMap::default(),
-            cells: Vec::with_capacity(2 * guess),
-            facet_bases: Vec::with_capacity(guess),
-            edges: Vec::with_capacity(if mode.lean { 0 } else { 4 * guess }),
+            cells: Vec::new(),
+            facet_bases: Vec::new(),
+            edges: Vec::new(),
             stamp: vec![0; w.len()],
             slack: vec![0.0; w.len()],
             rate: vec![0.0; w.len()],
@@ -287,7 +285,23 @@ impl<'a> Wrap<'a> {
             },
             triangulation: FacetTriangulation::default(),
             inconsistent: 0,
-        }
+        };
+        wrap.reserve(guess).map_err(BuildError::OutOfMemory)?;
+        Ok(wrap)
+    }
+
+    /// Capacity for `vertices` vertices (a lean wrap links no faces and records no edges),
+    /// or the bytes the system refused.
+    fn reserve(&mut self, vertices: usize) -> Result<(), usize> {
+        let lean = self.lean;
+        try_grow(&mut self.vertices, vertices)?;
+        self.incidence.try_reserve(vertices, 7 * vertices)?;
+        try_grow_map(&mut self.facet_map, vertices)?;
+        try_grow_map(&mut self.ridge_map, vertices / 2)?;
+        try_grow_map(&mut self.face_map, if lean { 0 } else { vertices / 2 })?;
+        try_grow(&mut self.cells, 2 * vertices)?;
+        try_grow(&mut self.facet_bases, vertices)?;
+        try_grow(&mut self.edges, if lean { 0 } else { 4 * vertices })
     }
 
     /// The first vertex: its incidence set from its own slacks.
@@ -328,6 +342,14 @@ impl<'a> Wrap<'a> {
                 incident: self.scratch.clone(),
             });
         }
+        // Room for the vertex and its first basis, asked for without aborting.
+        try_grow(&mut self.vertices, 1)
+            .and_then(|()| self.incidence.try_reserve(1, self.scratch.len()))
+            .and_then(|()| try_grow_map(&mut self.facet_map, 1))
+            .and_then(|()| try_grow_map(&mut self.entry_bases, 1))
+            .and_then(|()| try_grow(&mut self.facet_bases, 1))
+            .and_then(|()| try_grow(&mut self.cells, 1))
+            .map_err(BuildError::OutOfMemory)?;
         let id = self.vertices.len() as u32;
         self.vertices.push(u);
         self.incidence.push_row(&self.scratch);
@@ -414,9 +436,9 @@ impl<'a> Wrap<'a> {
                     let (g, entering) = self.across(f, base, slot as usize)?;
                     let direct = self.link_direct(base, slot, g, entering);
                     if !direct && !self.lean {
-                        self.match_face(base, slot);
+                        self.match_face(base, slot)?;
                     }
-                    self.wrapped(f, key, g, direct);
+                    self.wrapped(f, key, g, direct)?;
                 }
             } else {
                 let base = self.cells.len() as u32;
@@ -432,6 +454,7 @@ impl<'a> Wrap<'a> {
                     self.careful,
                 )
                 .map_err(BuildError::Numerical)?;
+                try_grow(&mut self.cells, tri.bases.len()).map_err(BuildError::OutOfMemory)?;
                 for lb in &tri.bases {
                     let nb = lb.neighbour.map(|n| {
                         if n == BOUNDARY {
@@ -461,11 +484,11 @@ impl<'a> Wrap<'a> {
                         let (g, entering) = self.across(f, basis, slot as usize)?;
                         let direct = end - i == 1 && self.link_direct(basis, slot, g, entering);
                         pair_through_map = !direct;
-                        self.wrapped(f, key, g, direct);
+                        self.wrapped(f, key, g, direct)?;
                     }
                     if pair_through_map && !self.lean {
                         for &(_, basis, slot) in &ridges[i..end] {
-                            self.match_face(basis, slot);
+                            self.match_face(basis, slot)?;
                         }
                     }
                     i = end;
@@ -486,16 +509,19 @@ impl<'a> Wrap<'a> {
     /// Records the edge found by wrapping ridge `key` of vertex `f` to vertex `g`. Unless
     /// the ridge's faces were linked `direct`ly (`g` is simplicial and sees it linked), the
     /// ridge goes to the ridge map, where `g` finds it wrapped.
-    fn wrapped(&mut self, f: usize, key: u128, g: u32, direct: bool) {
+    fn wrapped(&mut self, f: usize, key: u128, g: u32, direct: bool) -> Result<(), BuildError> {
         if (g as usize) <= f {
             self.inconsistent += 1;
         }
         if !self.lean {
+            try_grow(&mut self.edges, 1).map_err(BuildError::OutOfMemory)?;
             self.edges.push((f as u32, g));
         }
         if !direct {
+            try_grow_map(&mut self.ridge_map, 1).map_err(BuildError::OutOfMemory)?;
             self.ridge_map.insert(key, g);
         }
+        Ok(())
     }
 
     /// Links face `slot` of `basis` to the basis across it on vertex `g`, reached by
@@ -536,8 +562,8 @@ impl<'a> Wrap<'a> {
     }
 
     /// Pairs a boundary face of one facet's triangulation with the same face seen from the
-    /// neighbouring facet; returns the face's key.
-    fn match_face(&mut self, basis: u32, slot: u8) -> u128 {
+    /// neighbouring facet.
+    fn match_face(&mut self, basis: u32, slot: u8) -> Result<(), BuildError> {
         let key = set_key(&face_of(
             &self.cells[basis as usize].basis.members,
             slot as usize,
@@ -548,10 +574,11 @@ impl<'a> Wrap<'a> {
                 self.cells[other as usize].neighbour[other_slot as usize] = basis;
             }
             None => {
+                try_grow_map(&mut self.face_map, 1).map_err(BuildError::OutOfMemory)?;
                 self.face_map.insert(key, (basis, slot));
             }
         }
-        key
+        Ok(())
     }
 
     /// The ratio test along the edge that leaves `members[slot]` of `basis` (on facet `f`,
@@ -695,7 +722,7 @@ impl<'a> Wrap<'a> {
         (entering, worst)
     }
 
-    fn finish(mut self, phi: Mat6, internal: Vec<Vec6>) -> Polytope {
+    fn finish(mut self, phi: Mat6, internal: Vec<Vec6>) -> Result<Polytope, BuildError> {
         let l = self.vertices.len();
         // A ridge wrapped back to its own facet (a numerically degenerate grasp) is no
         // edge of the polytope: it is counted with the ridges left unmatched.
@@ -711,7 +738,8 @@ impl<'a> Wrap<'a> {
             self.edges.sort_unstable();
             self.edges.dedup();
         }
-        let mut degree = vec![0u32; l + 1];
+        let oom = BuildError::OutOfMemory;
+        let mut degree = try_filled(l + 1, 0u32).map_err(oom)?;
         for &(a, b) in &self.edges {
             degree[a as usize + 1] += 1;
             degree[b as usize + 1] += 1;
@@ -719,8 +747,8 @@ impl<'a> Wrap<'a> {
         for i in 0..l {
             degree[i + 1] += degree[i];
         }
-        let mut fill = degree.clone();
-        let mut items = vec![0u32; degree[l] as usize];
+        let mut fill = try_collect(l + 1, degree.iter().copied()).map_err(oom)?;
+        let mut items = try_filled(degree[l] as usize, 0u32).map_err(oom)?;
         for &(a, b) in &self.edges {
             items[fill[a as usize] as usize] = b;
             fill[a as usize] += 1;
@@ -731,9 +759,23 @@ impl<'a> Wrap<'a> {
             items[degree[i] as usize..degree[i + 1] as usize].sort_unstable();
         }
         let adjacency = Csr::from_parts(degree, items).expect("offsets built from degrees");
-        let vertices = self.vertices.iter().map(|u| mat_t_vec6(&phi, u)).collect();
-        let bases = self.cells.iter().map(|c| Basis::of_cell(c, &phi)).collect();
-        Polytope {
+        // The working form is freed as the table's takes its place.
+        self.edges = Vec::new();
+        let unmatched_faces = self.face_map.len();
+        let unmatched_ridges = self.ridge_map.len() + self.inconsistent;
+        self.facet_map = FxHashMap::default();
+        self.collisions = FxHashMap::default();
+        self.ridge_map = FxHashMap::default();
+        self.face_map = FxHashMap::default();
+        self.entry_bases = FxHashMap::default();
+        let vertices = try_collect(l, self.vertices.iter().map(|u| mat_t_vec6(&phi, u)));
+        let vertices = vertices.map_err(oom)?;
+        self.vertices = Vec::new();
+        let cells = std::mem::take(&mut self.cells);
+        let bases = try_collect(cells.len(), cells.iter().map(|c| Basis::of_cell(c, &phi)));
+        let bases = bases.map_err(oom)?;
+        drop(cells);
+        Ok(Polytope {
             whitening: phi,
             internal,
             vertices,
@@ -741,9 +783,9 @@ impl<'a> Wrap<'a> {
             adjacency,
             bases,
             facet_bases: self.facet_bases,
-            unmatched_faces: self.face_map.len(),
-            unmatched_ridges: self.ridge_map.len() + self.inconsistent,
-        }
+            unmatched_faces,
+            unmatched_ridges,
+        })
     }
 }
 
