@@ -81,7 +81,10 @@ fn quality_under_an_address_space_limit_writes_every_row_it_can() {
     assert_eq!(teapot_row[1], "true", "{rows}");
     assert_eq!(teapot_row[5], "", "{rows}");
     let stderr = text(&out.stderr);
-    assert!(stderr.contains("1 of 2 grasps could not be evaluated"), "{stderr}");
+    assert!(
+        stderr.contains("1 of 2 grasps could not be evaluated"),
+        "{stderr}"
+    );
 }
 
 #[test]

@@ -12,7 +12,10 @@ pub(crate) fn try_grow<T>(v: &mut Vec<T>, extra: usize) -> Result<(), usize> {
         return Ok(());
     }
     v.try_reserve(extra).map_err(|_| {
-        let want = v.len().saturating_add(extra).max(v.capacity().saturating_mul(2));
+        let want = v
+            .len()
+            .saturating_add(extra)
+            .max(v.capacity().saturating_mul(2));
         want.saturating_mul(std::mem::size_of::<T>())
     })
 }
@@ -26,7 +29,10 @@ pub(crate) fn try_grow_map<K: Eq + Hash, V, S: BuildHasher>(
         return Ok(());
     }
     m.try_reserve(extra).map_err(|_| {
-        let want = m.len().saturating_add(extra).max(m.capacity().saturating_mul(2));
+        let want = m
+            .len()
+            .saturating_add(extra)
+            .max(m.capacity().saturating_mul(2));
         want.saturating_mul(std::mem::size_of::<(K, V)>() + 1)
     })
 }

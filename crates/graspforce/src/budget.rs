@@ -122,11 +122,16 @@ pub fn bytes_per_vertex(contacts: usize) -> usize {
 }
 
 /// Peak bytes per vertex of the quality-only path ([`crate::Facets`]), whatever the number
-/// of contacts: the vertex (48, and its copy in user units, 48), its incidence row (about
-/// 36), the facet map's entry (about 40 at its load), about 1.4 working bases with their
-/// links (352 each) and the ridges waiting in the ridge map (about 60), and the room the
-/// arrays reserve as they double. See [`Product::Vertices`].
-const VERTICES_BYTES_PER_VERTEX: usize = 1000;
+/// of contacts: the vertex in whitened and in user units (2 × 48), its incidence row
+/// (about 36), its entry in the facet map (about 50 at the map's load) and its range of
+/// bases (8), the ridges waiting in the ridge map (about 60), and about 1.4 working
+/// bases with their links (352 each). Measured peaks (`/usr/bin/time -v`, less the
+/// program's own 8 MB) of simplicial grasps of 100 and 200 contacts (112,706 and 385,794
+/// vertices, one basis each) are 556 and 573 bytes a vertex, 0.94 of this count with one
+/// basis. See [`Product::Vertices`].
+fn vertices_bytes_per_vertex() -> usize {
+    (2.0 * 48.0 + 36.0 + 50.0 + 8.0 + 60.0 + BASES_PER_VERTEX * 352.0).ceil() as usize
+}
 
 /// What a build makes, which sets its memory per vertex.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -145,7 +150,7 @@ impl Product {
     pub fn bytes_per_vertex(self, contacts: usize) -> usize {
         match self {
             Product::Table => bytes_per_vertex(contacts),
-            Product::Vertices => VERTICES_BYTES_PER_VERTEX,
+            Product::Vertices => vertices_bytes_per_vertex(),
         }
     }
 }
@@ -346,5 +351,11 @@ mod tests {
         // the force maps gained their torsion row (48 bytes per contact more).
         assert!((1262 + 4 * 48..1400 + 4 * 48).contains(&bytes_per_vertex(4)));
         assert!((2050 + 480..2300 + 480).contains(&bytes_per_vertex(10)));
+        // Measured peaks of the quality-only path: 556 and 573 bytes a vertex (100 and 200
+        // contacts, one basis a vertex), whatever the contacts.
+        let lean = Product::Vertices.bytes_per_vertex(200);
+        assert_eq!(lean, Product::Vertices.bytes_per_vertex(4));
+        assert!((573..800).contains(&lean), "{lean}");
+        assert!(Product::Table.bytes_per_vertex(200) > 30 * lean);
     }
 }

@@ -391,5 +391,8 @@ fn a_wrong_length_or_an_undecodable_payload_is_told_in_words() {
     let mut more = good[24..].to_vec();
     more.extend_from_slice(&[0, 0, 0]);
     let e = refused(&reheader(&more));
-    assert!(e.contains("has 3 bytes of table data after its last part"), "{e}");
+    assert!(
+        e.contains("has 3 bytes of table data after its last part"),
+        "{e}"
+    );
 }

@@ -132,7 +132,10 @@ fn census(text: &str, json: bool) -> Census {
                 continue;
             }
             b'[' if line_start && !json && b[i..].starts_with(b"[[") => {
-                let end = b[i..].iter().position(|&y| y == b'\n').map_or(b.len(), |e| i + e);
+                let end = b[i..]
+                    .iter()
+                    .position(|&y| y == b'\n')
+                    .map_or(b.len(), |e| i + e);
                 let header = &text[i + 2..end];
                 if let Some(name) = header.split("]]").next()
                     && name.trim() == "contacts"
@@ -614,24 +617,34 @@ mod tests {
     fn too_many_contacts_are_refused_before_parsing() {
         let one = "[[contacts]]\nposition = [0, 0, 0]\nnormal = [0, 0, 1]\nfriction = 0.5\nmax_force = 1\n";
         let text = format!("friction_sides = 8\n{}", one.repeat(MAX_CONTACTS + 1));
-        let e = Grasp::from_toml_str(&text, "g.toml").unwrap_err().to_string();
+        let e = Grasp::from_toml_str(&text, "g.toml")
+            .unwrap_err()
+            .to_string();
         assert!(
             e.starts_with("g.toml: the grasp file has 4097 contacts")
                 && e.contains("nothing was parsed"),
             "{e}"
         );
-        let one = r#"{"position": [0, 0, 0], "normal": [0, 0, 1], "friction": 0.5, "max_force": 1}"#;
+        let one =
+            r#"{"position": [0, 0, 0], "normal": [0, 0, 1], "friction": 0.5, "max_force": 1}"#;
         let many = vec![one; MAX_CONTACTS + 1].join(",");
         let text = format!(r#"{{"friction_sides": 8, "contacts": [{many}]}}"#);
-        let e = Grasp::from_json_str(&text, "g.json").unwrap_err().to_string();
-        assert!(e.starts_with("g.json: the grasp file has 4097 contacts"), "{e}");
+        let e = Grasp::from_json_str(&text, "g.json")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("g.json: the grasp file has 4097 contacts"),
+            "{e}"
+        );
         // A long array where a 3-vector belongs is refused by its count of elements.
         let text = format!(
             "friction_sides = 8\n{one_toml}position2 = [{}]\n",
             "0,".repeat(MAX_VALUES),
             one_toml = "[[contacts]]\n"
         );
-        let e = Grasp::from_toml_str(&text, "g.toml").unwrap_err().to_string();
+        let e = Grasp::from_toml_str(&text, "g.toml")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("keys, arrays and array elements"), "{e}");
     }
 
@@ -642,11 +655,15 @@ mod tests {
             "friction_sides = 8\n[[contacts]]\nposition = [0, 0, 0]\nnormal = [0, 0, 1]\n\
              friction = \"{long}\"\nmax_force = 1\n"
         );
-        let e = Grasp::from_toml_str(&text, "g.toml").unwrap_err().to_string();
+        let e = Grasp::from_toml_str(&text, "g.toml")
+            .unwrap_err()
+            .to_string();
         assert!(e.len() < 1000, "{} bytes: {}", e.len(), &e[..1000]);
         assert!(e.contains("AAAA… (100000 bytes)"), "{e}");
         let json = format!(r#"{{"friction_sides": 8, "{long}": 1}}"#);
-        let e = Grasp::from_json_str(&json, "g.json").unwrap_err().to_string();
+        let e = Grasp::from_json_str(&json, "g.json")
+            .unwrap_err()
+            .to_string();
         assert!(e.len() < 1000 && e.contains("… (100000 bytes)"), "{e}");
         // Short messages are as the parser gave them.
         assert_eq!(cut_long("unknown field `x`"), "unknown field `x`");

@@ -239,12 +239,7 @@ struct Wrap<'a> {
 }
 
 impl<'a> Wrap<'a> {
-    fn new(
-        w: &'a [Vec6],
-        tol: Tolerances,
-        limits: Limits,
-        mode: Mode,
-    ) -> Result<Self, BuildError> {
+    fn new(w: &'a [Vec6], tol: Tolerances, limits: Limits, mode: Mode) -> Result<Self, BuildError> {
         // Capacity for a typical polytope (fewer than K² vertices) so that the arrays rarely
         // grow; reserving touches no memory, but counts against an address-space limit,
         // so it is asked for without aborting.

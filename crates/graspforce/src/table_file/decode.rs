@@ -46,6 +46,9 @@ impl DecodeError {
     }
 }
 
+/// Compressed rows as the payload holds them: offsets, then items.
+type Rows = (Cow<'static, [u32]>, Cow<'static, [u32]>);
+
 /// A cursor over a payload.
 struct Parts<'a> {
     all: &'a [u8],
@@ -86,10 +89,7 @@ impl<'a> Parts<'a> {
         self.take::<Vec<T>>(part).map(Cow::Owned)
     }
 
-    fn rows(
-        &mut self,
-        part: &'static str,
-    ) -> Result<(Cow<'static, [u32]>, Cow<'static, [u32]>), DecodeError> {
+    fn rows(&mut self, part: &'static str) -> Result<Rows, DecodeError> {
         let (offsets, items) = self.take::<(Vec<u32>, Vec<u32>)>(part)?;
         Ok((offsets.into(), items.into()))
     }
