@@ -207,8 +207,9 @@ fn failures_are_per_grasp_errors_and_the_rest_go_on() {
         other => panic!("the thin cone: {other:?}"),
     }
     // A memory budget too small for any table: every build refused, each with its message,
-    // for a budget that holds no vertex at all and for one that holds a few.
-    for (max_bytes, words) in [(1000, "holds no vertex"), (20_000, "memory budget")] {
+    // for a budget that holds no vertex at all (a vertex of the quality-only path takes
+    // 740 bytes) and for one that holds a few.
+    for (max_bytes, words) in [(700, "holds no vertex"), (20_000, "memory budget")] {
         let options = BuildOptions {
             max_bytes,
             ..Default::default()
