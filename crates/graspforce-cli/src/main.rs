@@ -146,6 +146,7 @@ fn phrase(e: &graspforce::Error) -> String {
         Error::OverBudget { .. }
         | Error::BudgetReached { .. }
         | Error::PilotOverBudget { .. }
+        | Error::OutOfMemory { .. }
         | Error::TableTooLarge { .. }
         | Error::InputTooLarge {
             what: "table file", ..
