@@ -1,17 +1,22 @@
 //! Numbers and arrays from Python, checked, and numpy arrays back.
 //!
 //! Anything `numpy.asarray` turns into real numbers (float64 or another float or integer
-//! dtype, a list, a tuple) is taken; a float64 array of the right shape is read without
-//! numpy's help (the fast path of `Solver.solve`). A masked array (`numpy.ma`) is taken
-//! when nothing in it is masked. Every refusal is a `GraspError` that names the argument,
-//! the shape or dtype it has, and the one it needs.
+//! dtype, a list, a tuple) is taken, in any layout numpy has: C- or F-ordered, strided,
+//! aligned or not (as `numpy.frombuffer(buf, offset=1)` gives, and as a chunk arrives in a
+//! Dask worker), another byte order. An aligned C-contiguous float64 array of the right
+//! shape is read in place (the fast path of `Solver.solve`); any other is copied first. A
+//! masked array (`numpy.ma`) is taken when nothing in it is masked. A refusal names the
+//! argument, the shape or dtype it has, and the one it needs: a wrong shape is a
+//! `GraspError`, a wrong type (a dtype that is not real numbers, a `str`) a
+//! `GraspTypeError`.
 
-use crate::error::grasp_error;
+use crate::error::{grasp_error, integer_refused, type_error};
 use numpy::ndarray::{Array2, Array3};
 use numpy::{
     IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayDyn, PyArrayMethods, PyReadonlyArray2,
     PyReadonlyArrayDyn, PyUntypedArrayMethods,
 };
+use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyList, PyTuple};
 
@@ -21,7 +26,8 @@ pub fn fixed<const N: usize>(obj: &Bound<'_, PyAny>, name: &str, what: &str) -> 
     // Only a plain ndarray is read in place: a subclass (a masked array) goes through
     // `real_array`, which looks at what it hides.
     if let Ok(a) = obj.cast_exact::<PyArray1<f64>>() {
-        // A contiguous 1-D array is in order whichever way round numpy calls it.
+        // A contiguous, aligned 1-D array is in order whichever way round numpy calls it
+        // (`as_slice` refuses any other).
         if let Ok(r) = a.try_readonly()
             && let Ok(s) = r.as_slice()
             && let Ok(v) = <[f64; N]>::try_from(s)
@@ -42,13 +48,18 @@ pub fn fixed<const N: usize>(obj: &Bound<'_, PyAny>, name: &str, what: &str) -> 
         )));
     }
     let r = a.readonly();
-    let s = r
-        .as_slice()
-        .map_err(|e| grasp_error(format!("{name}: {e}")))?;
-    Ok(<[f64; N]>::try_from(s).expect("shape checked"))
+    let s = slice_of(&r, name)?;
+    <[f64; N]>::try_from(s).map_err(|_| grasp_error(format!("{name}: expected {N} numbers")))
 }
 
-/// Rows of six numbers: a C-contiguous float64 array read in place, or a copy.
+/// The numbers of an array [`real_array`] made (C-contiguous and aligned), or a
+/// `GraspError` if, against numpy's word, it is not.
+pub fn slice_of<'a>(r: &'a PyReadonlyArrayDyn<'_, f64>, name: &str) -> PyResult<&'a [f64]> {
+    r.as_slice()
+        .map_err(|e| grasp_error(format!("{name}: {e}")))
+}
+
+/// Rows of six numbers: an aligned C-contiguous float64 array read in place, or a copy.
 pub enum Rows<'py> {
     /// The caller's array, borrowed (read-only) for as long as this lives.
     Borrowed(PyReadonlyArray2<'py, f64>),
@@ -58,12 +69,12 @@ pub enum Rows<'py> {
 
 impl Rows<'_> {
     /// The numbers, row after row (six a row).
-    pub fn flat(&self) -> &[f64] {
+    pub fn flat(&self, name: &str) -> PyResult<&[f64]> {
         let s = match self {
             Rows::Borrowed(r) => r.as_slice(),
             Rows::Owned(r) => r.as_slice(),
         };
-        s.expect("a C-contiguous array")
+        s.map_err(|e| grasp_error(format!("{name}: {e}")))
     }
 }
 
@@ -73,6 +84,7 @@ pub fn rows6<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<Rows<'py>> {
         && a.shape()[1] == 6
         && a.is_c_contiguous()
         && let Ok(r) = a.try_readonly()
+        && r.as_slice().is_ok()
     {
         return Ok(Rows::Borrowed(r));
     }
@@ -93,8 +105,9 @@ pub fn rows6<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<Rows<'py>> {
     Ok(Rows::Owned(a.readonly()))
 }
 
-/// `obj` as a C-contiguous float64 array, if its numbers are real (a float or integer
-/// dtype) and none is masked (`numpy.asarray` would read a masked entry's hidden value).
+/// `obj` as a C-contiguous, aligned float64 array (a copy unless it is one already), if its
+/// numbers are real (a float or integer dtype) and none is masked (`numpy.asarray` would
+/// read a masked entry's hidden value).
 pub fn real_array<'py>(
     obj: &Bound<'py, PyAny>,
     name: &str,
@@ -114,9 +127,14 @@ pub fn real_array<'py>(
             )));
         }
     }
-    let a = np
-        .call_method1("asarray", (obj,))
-        .map_err(|e| grasp_error(format!("{name} is not an array of numbers: {e}")))?;
+    let a = np.call_method1("asarray", (obj,)).map_err(|e| {
+        let message = format!("{name} is not an array of numbers: {e}");
+        if e.is_instance_of::<PyTypeError>(obj.py()) {
+            type_error(message)
+        } else {
+            grasp_error(message)
+        }
+    })?;
     let dtype = a.getattr("dtype")?;
     let kind: String = dtype.getattr("kind")?.extract()?;
     if !matches!(kind.as_str(), "f" | "i" | "u") {
@@ -125,14 +143,22 @@ pub fn real_array<'py>(
         } else {
             format!(" ({})", short_repr(obj))
         };
-        return Err(grasp_error(format!(
+        return Err(type_error(format!(
             "{name} has dtype {}{shown}; give real numbers (float64, or another float or \
              integer dtype)",
             dtype.str()?
         )));
     }
-    let a = np.call_method1("ascontiguousarray", (a, "float64"))?;
-    Ok(a.cast_into::<PyArrayDyn<f64>>()?)
+    // C order and float64 (at least one dimension, as numpy.ascontiguousarray makes it),
+    // then aligned: numpy.ascontiguousarray keeps an unaligned C-contiguous array as it is.
+    let a = np
+        .call_method1("ascontiguousarray", (a, "float64"))?
+        .cast_into::<PyArrayDyn<f64>>()?;
+    if a.is_aligned() {
+        return Ok(a);
+    }
+    Ok(a.call_method1("copy", ("C",))?
+        .cast_into::<PyArrayDyn<f64>>()?)
 }
 
 /// A memory budget in bytes from Python (`max_memory`): None for the default, else an
@@ -143,12 +169,15 @@ pub fn bytes_arg(obj: Option<&Bound<'_, PyAny>>, name: &str) -> PyResult<Option<
     };
     match obj.extract::<usize>() {
         Ok(bytes) if !is_bool(obj) => Ok(Some(bytes)),
-        _ => Err(grasp_error(format!(
-            "`{name}` is {}; give a memory budget in bytes, an integer from 0 to {}, or None \
-             for the default (4 GiB)",
-            short_repr(obj),
-            usize::MAX
-        ))),
+        _ => Err(integer_refused(
+            obj,
+            format!(
+                "`{name}` is {}; give a memory budget in bytes, an integer from 0 to {}, or \
+                 None for the default (4 GiB)",
+                short_repr(obj),
+                usize::MAX
+            ),
+        )),
     }
 }
 

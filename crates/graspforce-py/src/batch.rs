@@ -7,8 +7,10 @@
 //! goes on. Bad arguments (a wrench of the wrong shape, arrays of the wrong shape or dtype)
 //! raise `GraspError` before anything runs.
 
-use crate::arrays::{self, build_options, fixed, is_bool, real_array, shape_text, short_repr};
-use crate::error::{self, grasp_error};
+use crate::arrays::{
+    self, build_options, fixed, is_bool, real_array, shape_text, short_repr, slice_of,
+};
+use crate::error::{self, field_error, grasp_error, guard, integer_refused, type_error};
 use crate::grasp::{Grasp, sides};
 use graspforce::batch::evaluate_with;
 use graspforce::{
@@ -46,11 +48,14 @@ fn jobs_arg(jobs: Option<&Bound<'_, PyAny>>) -> PyResult<Option<usize>> {
     };
     match obj.extract::<i64>() {
         Ok(n) if (1..=MAX_JOBS as i64).contains(&n) && !is_bool(obj) => Ok(Some(n as usize)),
-        _ => Err(grasp_error(format!(
-            "`jobs` is {}; give a number of threads from 1 to {MAX_JOBS}, or None for one \
-             per core",
-            short_repr(obj)
-        ))),
+        _ => Err(integer_refused(
+            obj,
+            format!(
+                "`jobs` is {}; give a number of threads from 1 to {MAX_JOBS}, or None for one \
+                 per core",
+                short_repr(obj)
+            ),
+        )),
     }
 }
 
@@ -214,7 +219,8 @@ fn columns<'py>(py: Python<'py>, rows: &[Row], scales: &[f64]) -> PyResult<Bound
 ///   error: a list of G entries, None, or the message of a grasp the library refused
 ///       (degenerate, over the memory budget), whose other columns are 0, False or NaN.
 ///
-/// A bad argument raises GraspError.
+/// A bad argument raises GraspError, or GraspTypeError (also a TypeError) for one of the
+/// wrong type; `wrench` may be any sequence or array of 6 real numbers, in any layout.
 #[pyfunction]
 #[pyo3(signature = (grasps, wrench = None, *, jobs = None, max_memory = None))]
 pub fn evaluate<'py>(
@@ -224,45 +230,47 @@ pub fn evaluate<'py>(
     jobs: Option<&Bound<'py, PyAny>>,
     max_memory: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let not_grasps = |obj: &Bound<'_, PyAny>| {
-        let hint = if obj.cast::<Grasp>().is_ok() {
-            "; for one grasp give [grasp]"
-        } else {
-            ""
-        };
-        grasp_error(format!(
-            "`grasps` is {}; give a sequence of graspforce.Grasp{hint}",
-            short_repr(obj)
-        ))
-    };
-    // A string iterates, but over characters.
-    if grasps.is_instance_of::<PyString>() || grasps.is_instance_of::<PyBytes>() {
-        return Err(not_grasps(grasps));
-    }
-    let items = grasps.try_iter().map_err(|_| not_grasps(grasps))?;
-    let mut list = Vec::new();
-    let mut origins = Vec::new();
-    for (i, item) in items.enumerate() {
-        let item = item?;
-        let g = item.cast::<Grasp>().map_err(|_| {
-            grasp_error(format!(
-                "grasps[{i}] is {}, not a graspforce.Grasp",
-                short_repr(&item)
+    guard(|| {
+        let not_grasps = |obj: &Bound<'_, PyAny>| {
+            let hint = if obj.cast::<Grasp>().is_ok() {
+                "; for one grasp give [grasp]"
+            } else {
+                ""
+            };
+            type_error(format!(
+                "`grasps` is {}; give a sequence of graspforce.Grasp{hint}",
+                short_repr(obj)
             ))
-        })?;
-        list.push(g.get().grasp.clone());
-        origins.push(g.get().origin.clone());
-    }
-    let wrench = wrench_arg(wrench)?;
-    let jobs = jobs_arg(jobs)?;
-    let options = build_options(max_memory)?;
-    let workers = workers(jobs, list.len())?;
-    let answers = py.detach(|| evaluate_on(&workers, &list, wrench.as_ref(), &options));
-    let rows: Vec<Row> = (answers.into_iter().zip(list.iter().zip(&origins)))
-        .map(|(a, (g, origin))| a.map_err(|e| error::refusal(origin.as_deref(), g, &e)))
-        .collect();
-    let scales: Vec<f64> = list.iter().map(graspforce::Grasp::torque_scale).collect();
-    columns(py, &rows, &scales)
+        };
+        // A string iterates, but over characters.
+        if grasps.is_instance_of::<PyString>() || grasps.is_instance_of::<PyBytes>() {
+            return Err(not_grasps(grasps));
+        }
+        let items = grasps.try_iter().map_err(|_| not_grasps(grasps))?;
+        let mut list = Vec::new();
+        let mut origins = Vec::new();
+        for (i, item) in items.enumerate() {
+            let item = item?;
+            let g = item.cast::<Grasp>().map_err(|_| {
+                type_error(format!(
+                    "grasps[{i}] is {}, not a graspforce.Grasp",
+                    short_repr(&item)
+                ))
+            })?;
+            list.push(g.get().grasp.clone());
+            origins.push(g.get().origin.clone());
+        }
+        let wrench = wrench_arg(wrench)?;
+        let jobs = jobs_arg(jobs)?;
+        let options = build_options(max_memory)?;
+        let workers = workers(jobs, list.len())?;
+        let answers = py.detach(|| evaluate_on(&workers, &list, wrench.as_ref(), &options));
+        let rows: Vec<Row> = (answers.into_iter().zip(list.iter().zip(&origins)))
+            .map(|(a, (g, origin))| a.map_err(|e| error::refusal(origin.as_deref(), g, &e)))
+            .collect();
+        let scales: Vec<f64> = list.iter().map(graspforce::Grasp::torque_scale).collect();
+        columns(py, &rows, &scales)
+    })
 }
 
 /// `obj` as the contacts' vectors of G grasps, shape (G, m, 3), m >= 1.
@@ -309,13 +317,13 @@ fn per_contact<'py>(
             shape_text(a.shape())
         ))
     })?;
-    Ok(np
-        .call_method1("ascontiguousarray", (wide,))?
-        .cast_into::<PyArrayDyn<f64>>()?)
+    // A copy unless the broadcast is an aligned C-contiguous array already.
+    real_array(&wide, name)
 }
 
 /// Grasp `g` of the arrays (each row-major, `m` contacts a grasp), checked as
-/// `Grasp(...)` checks its contacts; a refusal names the grasp and the contact, from 0.
+/// `Grasp(...)` checks its contacts; a refusal names the grasp (its row, from 0) and the
+/// contact (from 1, as everywhere), with the entry of `positions` it is.
 fn grasp_of_rows(
     g: usize,
     m: usize,
@@ -346,7 +354,10 @@ fn grasp_of_rows(
             field,
             problem,
             ..
-        } => format!("grasp {g}, contact {}: `{field}` {problem}", contact - 1),
+        } => format!(
+            "grasp {g}, contact {contact} (positions[{g}, {}]): `{field}` {problem}",
+            contact - 1
+        ),
         e => format!("grasp {g}: {}", error::phrase(&e)),
     })
 }
@@ -368,9 +379,12 @@ fn grasp_of_rows(
 ///
 /// Returns evaluate()'s dict of columns. A contact the library refuses (a zero or
 /// non-finite normal, negative friction, ...) makes its grasp's row an error naming the
-/// grasp and the contact by their indices in the arrays, from 0 ("grasp 3, contact 2:
-/// `normal` is [0.0, 0.0, 0.0], zero; ..."), and the other grasps go on. Arrays of the
-/// wrong shape or dtype, and bad scalar arguments, raise GraspError.
+/// grasp by its row (from 0) and the contact from 1, as every message counts contacts,
+/// with its entry in the arrays ("grasp 3, contact 2 (positions[3, 1]): `normal` is
+/// [0.0, 0.0, 0.0], zero; ..."), and the other grasps go on. Arrays may have any layout
+/// (C- or F-ordered, strided, unaligned; copied when needed). Arrays of the wrong shape
+/// and bad scalar arguments raise GraspError; a wrong dtype or type raises GraspTypeError
+/// (also a TypeError).
 #[pyfunction]
 #[pyo3(
     signature = (positions, normals, friction, max_force = None, *, friction_sides = None, wrench = None, jobs = None, max_memory = None),
@@ -388,66 +402,71 @@ pub fn evaluate_arrays<'py>(
     jobs: Option<&Bound<'py, PyAny>>,
     max_memory: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let p = contact_vectors(positions, "positions", "points")?;
-    let n = contact_vectors(normals, "normals", "inward normals")?;
-    if p.shape() != n.shape() {
-        return Err(grasp_error(format!(
-            "normals has shape {} but positions {}; give one normal a contact",
-            shape_text(n.shape()),
-            shape_text(p.shape())
-        )));
-    }
-    let (g, m) = (p.shape()[0], p.shape()[1]);
-    let mu = per_contact(friction, "friction", (g, m))?;
-    let one = 1.0f64.into_pyobject(py)?.into_any();
-    let f_max = per_contact(max_force.unwrap_or(&one), "max_force", (g, m))?;
-    let sides = match friction_sides {
-        Some(obj) if !obj.is_none() => sides(obj, "evaluate_arrays")?,
-        _ => 8,
-    };
-    if sides < 3 {
-        return Err(grasp_error(format!(
-            "evaluate_arrays: `friction_sides` is {sides}; a linearized friction cone needs at \
-             least 3 sides"
-        )));
-    }
-    let wrench = wrench_arg(wrench)?;
-    let jobs = jobs_arg(jobs)?;
-    let options = build_options(max_memory)?;
-    let workers = workers(jobs, g)?;
-    let (p, n, mu, f_max) = (p.readonly(), n.readonly(), mu.readonly(), f_max.readonly());
-    let slices = (
-        p.as_slice()?,
-        n.as_slice()?,
-        mu.as_slice()?,
-        f_max.as_slice()?,
-    );
-    let (rows, scales) = py.detach(|| {
-        let built: Vec<Result<graspforce::Grasp, String>> =
-            (0..g).map(|i| grasp_of_rows(i, m, slices, sides)).collect();
-        let valid: Vec<graspforce::Grasp> = built
-            .iter()
-            .filter_map(|b| b.as_ref().ok())
-            .cloned()
-            .collect();
-        let mut answers = evaluate_on(&workers, &valid, wrench.as_ref(), &options)
-            .into_iter()
-            .zip(&valid);
-        let rows = built
-            .iter()
-            .map(|b| match b {
-                Ok(_) => {
-                    let (a, grasp) = answers.next().expect("one answer a valid grasp");
-                    a.map_err(|e| error::refusal(None, grasp, &e))
-                }
-                Err(message) => Err(message.clone()),
-            })
-            .collect::<Vec<Row>>();
-        let scales: Vec<f64> = built
-            .iter()
-            .map(|b| b.as_ref().map_or(f64::NAN, graspforce::Grasp::torque_scale))
-            .collect();
-        (rows, scales)
-    });
-    columns(py, &rows, &scales)
+    guard(|| {
+        let p = contact_vectors(positions, "positions", "points")?;
+        let n = contact_vectors(normals, "normals", "inward normals")?;
+        if p.shape() != n.shape() {
+            return Err(grasp_error(format!(
+                "normals has shape {} but positions {}; give one normal a contact",
+                shape_text(n.shape()),
+                shape_text(p.shape())
+            )));
+        }
+        let (g, m) = (p.shape()[0], p.shape()[1]);
+        let mu = per_contact(friction, "friction", (g, m))?;
+        let one = 1.0f64.into_pyobject(py)?.into_any();
+        let f_max = per_contact(max_force.unwrap_or(&one), "max_force", (g, m))?;
+        let sides = match friction_sides {
+            Some(obj) if !obj.is_none() => sides(obj, "evaluate_arrays")?,
+            _ => 8,
+        };
+        if sides < 3 {
+            return Err(field_error(
+                format!(
+                    "evaluate_arrays: `friction_sides` is {sides}; a linearized friction cone \
+                 needs at least 3 sides"
+                ),
+                "friction_sides",
+            ));
+        }
+        let wrench = wrench_arg(wrench)?;
+        let jobs = jobs_arg(jobs)?;
+        let options = build_options(max_memory)?;
+        let workers = workers(jobs, g)?;
+        let (p, n, mu, f_max) = (p.readonly(), n.readonly(), mu.readonly(), f_max.readonly());
+        let slices = (
+            slice_of(&p, "positions")?,
+            slice_of(&n, "normals")?,
+            slice_of(&mu, "friction")?,
+            slice_of(&f_max, "max_force")?,
+        );
+        let (rows, scales) = py.detach(|| {
+            let built: Vec<Result<graspforce::Grasp, String>> =
+                (0..g).map(|i| grasp_of_rows(i, m, slices, sides)).collect();
+            let valid: Vec<graspforce::Grasp> = built
+                .iter()
+                .filter_map(|b| b.as_ref().ok())
+                .cloned()
+                .collect();
+            let mut answers = evaluate_on(&workers, &valid, wrench.as_ref(), &options)
+                .into_iter()
+                .zip(&valid);
+            let rows = built
+                .iter()
+                .map(|b| match b {
+                    Ok(_) => {
+                        let (a, grasp) = answers.next().expect("one answer a valid grasp");
+                        a.map_err(|e| error::refusal(None, grasp, &e))
+                    }
+                    Err(message) => Err(message.clone()),
+                })
+                .collect::<Vec<Row>>();
+            let scales: Vec<f64> = built
+                .iter()
+                .map(|b| b.as_ref().map_or(f64::NAN, graspforce::Grasp::torque_scale))
+                .collect();
+            (rows, scales)
+        });
+        columns(py, &rows, &scales)
+    })
 }

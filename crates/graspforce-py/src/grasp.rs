@@ -2,7 +2,9 @@
 //! library (paper Section II, eq. 1–9, and the contact models), and its offline phase.
 
 use crate::arrays::{self, fixed, is_bool, short_repr};
-use crate::error::{self, grasp_error};
+use crate::error::{
+    self, contact_error, field_error, grasp_error, guard, integer_refused, type_error,
+};
 use crate::table::Table;
 use graspforce::budget::MAX_WRENCHES;
 use graspforce::{ConeApproximation, ContactModel, ContactSpec, ForceTable, GraspSpec};
@@ -14,12 +16,13 @@ use std::sync::Arc;
 
 /// One contact of a grasp, as a grasp file's `[[contacts]]` table writes it.
 ///
-/// Contact(position, normal, *, friction=0.0, max_force, model="point",
+/// Contact(position, normal, *, friction, max_force, model="point",
 ///         torsional_friction=None, friction_sides=None, tangent=None)
 ///
 /// position: r_i, the contact point in the object frame (3 numbers).
 /// normal: n_i, the inward normal (3 numbers, any nonzero length).
-/// friction: mu_i >= 0, Coulomb friction (0 for a frictionless contact).
+/// friction: mu_i >= 0, Coulomb friction: required for a point or soft contact (as in a
+///     grasp file; 0.0 is allowed), none for a frictionless one.
 /// max_force: f_i^U > 0, the normal force that counts as one unit of sigma (eq. 3).
 /// model: "point" (point contact with friction, eq. 2; also for None), "frictionless" (a
 ///     push along n) or "soft" (friction and a torsion about n under an elliptic limit
@@ -32,8 +35,10 @@ use std::sync::Arc;
 ///     along z.
 ///
 /// Each field is checked as the library checks a grasp file, and a bad one raises
-/// GraspError naming the field and what would be valid. Numbers are real numbers (a bool
-/// is not one).
+/// ContactError (a GraspError; `.field` names the field, `.contact` is None) saying what
+/// would be valid; a value of the wrong type (a str, a bool where a number goes) raises
+/// GraspTypeError (also a TypeError). Vectors may be any sequence or numpy array of 3 real
+/// numbers, in any layout.
 #[pyclass(module = "graspforce", frozen)]
 #[derive(Clone)]
 pub struct Contact {
@@ -51,7 +56,11 @@ fn model_of(obj: Option<&Bound<'_, PyAny>>, input: &str) -> PyResult<ContactMode
         None => Ok(ContactModel::Point),
         Some(m) => match m.cast::<PyString>() {
             Ok(name) => model_named(name.to_str()?, input),
-            Err(_) => Err(model_refused(&short_repr(m), input)),
+            Err(_) => Err(error::on_field(
+                type_error(model_message(&short_repr(m), input)),
+                None,
+                "model",
+            )),
         },
     }
 }
@@ -65,9 +74,11 @@ fn model_named(name: &str, input: &str) -> PyResult<ContactModel> {
 }
 
 fn model_refused(shown: &str, input: &str) -> PyErr {
-    grasp_error(format!(
-        "{input}: `model` is {shown}; choose \"point\", \"frictionless\" or \"soft\""
-    ))
+    contact_error(model_message(shown, input), None, "model")
+}
+
+fn model_message(shown: &str, input: &str) -> String {
+    format!("{input}: `model` is {shown}; choose \"point\", \"frictionless\" or \"soft\"")
 }
 
 fn approximation_named(name: &str) -> PyResult<ConeApproximation> {
@@ -79,10 +90,14 @@ fn approximation_named(name: &str) -> PyResult<ConeApproximation> {
 }
 
 fn approximation_refused(shown: &str) -> PyErr {
-    grasp_error(format!(
+    field_error(approximation_message(shown), "cone_approximation")
+}
+
+fn approximation_message(shown: &str) -> String {
+    format!(
         "Grasp: `cone_approximation` is {shown}; choose \"inscribed\" (generators on the exact \
          cones, the default) or \"circumscribed\" (around them)"
-    ))
+    )
 }
 
 /// The cone approximation named by a Python value: None for "inscribed".
@@ -91,7 +106,11 @@ fn approximation_of(obj: Option<&Bound<'_, PyAny>>) -> PyResult<ConeApproximatio
         None => Ok(ConeApproximation::Inscribed),
         Some(a) => match a.cast::<PyString>() {
             Ok(name) => approximation_named(name.to_str()?),
-            Err(_) => Err(approximation_refused(&short_repr(a))),
+            Err(_) => Err(error::on_field(
+                type_error(approximation_message(&short_repr(a))),
+                None,
+                "cone_approximation",
+            )),
         },
     }
 }
@@ -109,10 +128,17 @@ fn sides_problem(shown: &str) -> String {
 pub(crate) fn sides(obj: &Bound<'_, PyAny>, input: &str) -> PyResult<usize> {
     match obj.extract::<usize>() {
         Ok(n) if n <= MAX_SIDES && !is_bool(obj) => Ok(n),
-        _ => Err(grasp_error(format!(
-            "{input}: `friction_sides` {}",
-            sides_problem(&short_repr(obj))
-        ))),
+        _ => Err(error::on_field(
+            integer_refused(
+                obj,
+                format!(
+                    "{input}: `friction_sides` {}",
+                    sides_problem(&short_repr(obj))
+                ),
+            ),
+            None,
+            "friction_sides",
+        )),
     }
 }
 
@@ -125,10 +151,14 @@ fn number(obj: &Bound<'_, PyAny>, input: &str, field: &str) -> PyResult<f64> {
     };
     match obj.extract::<f64>() {
         Ok(x) if not_one.is_empty() => Ok(x),
-        _ => Err(grasp_error(format!(
-            "{input}: `{field}` is {}; give a number{not_one}",
-            short_repr(obj)
-        ))),
+        _ => Err(error::on_field(
+            type_error(format!(
+                "{input}: `{field}` is {}; give a number{not_one}",
+                short_repr(obj)
+            )),
+            None,
+            field,
+        )),
     }
 }
 
@@ -145,9 +175,11 @@ impl Contact {
             Ok(_) => Ok(Contact {
                 spec: one.contacts.into_iter().next().expect("one contact"),
             }),
-            Err(graspforce::Error::Contact { field, problem, .. }) => {
-                Err(grasp_error(format!("Contact: `{field}` {problem}")))
-            }
+            Err(graspforce::Error::Contact { field, problem, .. }) => Err(contact_error(
+                format!("Contact: `{field}` {problem}"),
+                None,
+                field,
+            )),
             Err(e) => Err(error::library(&e)),
         }
     }
@@ -175,25 +207,51 @@ impl Contact {
         friction_sides: Option<&Bound<'_, PyAny>>,
         tangent: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Contact> {
-        let input = "Contact";
-        let spec = ContactSpec {
-            model: model_of(model, input)?,
-            position: fixed::<3>(position, "Contact: `position`", "[x, y, z]")?,
-            normal: fixed::<3>(normal, "Contact: `normal`", "[x, y, z]")?,
-            friction: friction
-                .map(|f| number(f, input, "friction"))
-                .transpose()?
-                .unwrap_or(0.0),
-            max_force: number(max_force, input, "max_force")?,
-            tangent: tangent
-                .map(|t| fixed::<3>(t, "Contact: `tangent`", "[x, y, z]"))
-                .transpose()?,
-            torsional_friction: torsional_friction
-                .map(|t| number(t, input, "torsional_friction"))
-                .transpose()?,
-            friction_sides: friction_sides.map(|n| sides(n, input)).transpose()?,
-        };
-        Contact::checked(spec)
+        guard(|| {
+            let input = "Contact";
+            let model = model_of(model, input)?;
+            let vector = |obj: &Bound<'_, PyAny>, field: &str| {
+                fixed::<3>(obj, &format!("Contact: `{field}`"), "[x, y, z]")
+                    .map_err(|e| error::on_field(e, None, field))
+            };
+            let friction = match (friction.filter(|f| !f.is_none()), model) {
+                (Some(f), _) => number(f, input, "friction")?,
+                // As in a grasp file: only a frictionless contact goes without.
+                (None, ContactModel::Frictionless) => 0.0,
+                (None, model) => {
+                    return Err(contact_error(
+                        format!(
+                            "Contact: `friction` is missing; a {} contact needs its friction \
+                             coefficient (a number >= 0, such as friction=0.5), or set \
+                             model=\"frictionless\"",
+                            model.name()
+                        ),
+                        None,
+                        "friction",
+                    ));
+                }
+            };
+            let spec = ContactSpec {
+                model,
+                position: vector(position, "position")?,
+                normal: vector(normal, "normal")?,
+                friction,
+                max_force: number(max_force, input, "max_force")?,
+                tangent: tangent
+                    .filter(|t| !t.is_none())
+                    .map(|t| vector(t, "tangent"))
+                    .transpose()?,
+                torsional_friction: torsional_friction
+                    .filter(|t| !t.is_none())
+                    .map(|t| number(t, input, "torsional_friction"))
+                    .transpose()?,
+                friction_sides: friction_sides
+                    .filter(|n| !n.is_none())
+                    .map(|n| sides(n, input))
+                    .transpose()?,
+            };
+            Contact::checked(spec)
+        })
     }
 
     /// r_i, the contact point in the object frame.
@@ -305,25 +363,27 @@ impl Contact {
             Option<[f64; 3]>,
         ),
     ) -> PyResult<Contact> {
-        let (
-            position,
-            normal,
-            friction,
-            max_force,
-            model,
-            torsional_friction,
-            friction_sides,
-            tangent,
-        ) = state;
-        Contact::checked(ContactSpec {
-            model: model_named(&model, "Contact")?,
-            position,
-            normal,
-            friction,
-            max_force,
-            tangent,
-            torsional_friction,
-            friction_sides,
+        guard(|| {
+            let (
+                position,
+                normal,
+                friction,
+                max_force,
+                model,
+                torsional_friction,
+                friction_sides,
+                tangent,
+            ) = state;
+            Contact::checked(ContactSpec {
+                model: model_named(&model, "Contact")?,
+                position,
+                normal,
+                friction,
+                max_force,
+                tangent,
+                torsional_friction,
+                friction_sides,
+            })
         })
     }
 }
@@ -367,77 +427,97 @@ impl Grasp {
         friction_sides: &Bound<'_, PyAny>,
         cone_approximation: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Grasp> {
-        let mut specs = Vec::new();
-        let items = contacts.try_iter().map_err(|_| {
-            grasp_error(format!(
-                "Grasp: `contacts` is {}; give a list of graspforce.Contact",
-                short_repr(contacts)
-            ))
-        })?;
-        for (i, item) in items.enumerate() {
-            let item = item?;
-            let c = item.cast::<Contact>().map_err(|_| {
-                grasp_error(format!(
-                    "Grasp: contact {} is {}, not a graspforce.Contact",
-                    i + 1,
-                    short_repr(&item)
-                ))
+        guard(|| {
+            let mut specs = Vec::new();
+            let items = contacts.try_iter().map_err(|_| {
+                error::on_field(
+                    type_error(format!(
+                        "Grasp: `contacts` is {}; give a list of graspforce.Contact",
+                        short_repr(contacts)
+                    )),
+                    None,
+                    "contacts",
+                )
             })?;
-            specs.push(c.get().spec.clone());
-        }
-        if specs.is_empty() {
-            return Err(grasp_error(
-                "Grasp: `contacts` is empty; give at least one graspforce.Contact",
-            ));
-        }
-        let spec = GraspSpec {
-            friction_sides: sides(friction_sides, "Grasp")?,
-            cone_approximation: approximation_of(cone_approximation)?,
-            contacts: specs,
-        };
-        Ok(Grasp {
-            grasp: Grasp::from_spec(&spec, "Grasp")?,
-            origin: None,
+            for (i, item) in items.enumerate() {
+                let item = item?;
+                let c = item.cast::<Contact>().map_err(|_| {
+                    error::on_field(
+                        type_error(format!(
+                            "Grasp: contact {} is {}, not a graspforce.Contact",
+                            i + 1,
+                            short_repr(&item)
+                        )),
+                        Some(i + 1),
+                        "contacts",
+                    )
+                })?;
+                specs.push(c.get().spec.clone());
+            }
+            if specs.is_empty() {
+                return Err(field_error(
+                    "Grasp: `contacts` is empty; give at least one graspforce.Contact",
+                    "contacts",
+                ));
+            }
+            let spec = GraspSpec {
+                friction_sides: sides(friction_sides, "Grasp")?,
+                cone_approximation: approximation_of(cone_approximation)?,
+                contacts: specs,
+            };
+            Ok(Grasp {
+                grasp: Grasp::from_spec(&spec, "Grasp")?,
+                origin: None,
+            })
         })
     }
 
     /// Reads a grasp file: JSON when the name ends in .json, TOML otherwise (the format of
-    /// the README's "File formats"). Raises GraspError naming the file, the contact and the
-    /// field of anything invalid.
+    /// the README's "File formats"). Raises GraspError (ContactError for a contact's field,
+    /// with `.contact` from 1 and `.field`) naming the file, the contact and the field of
+    /// anything invalid, and OSError (FileNotFoundError, PermissionError, ...) for a file
+    /// that cannot be read.
     #[classmethod]
     fn load(_cls: &Bound<'_, PyType>, path: PathBuf) -> PyResult<Grasp> {
-        let grasp = graspforce::Grasp::load(&path).map_err(|e| error::library(&e))?;
-        Ok(Grasp {
-            grasp,
-            origin: Some(path.display().to_string()),
+        guard(|| {
+            let grasp = graspforce::Grasp::load(&path).map_err(|e| error::library(&e))?;
+            Ok(Grasp {
+                grasp,
+                origin: Some(path.display().to_string()),
+            })
         })
     }
 
     /// Parses a grasp file's text (TOML).
     #[classmethod]
     fn from_toml(_cls: &Bound<'_, PyType>, text: &str) -> PyResult<Grasp> {
-        let grasp =
-            graspforce::Grasp::from_toml_str(text, "<toml>").map_err(|e| error::library(&e))?;
-        Ok(Grasp {
-            grasp,
-            origin: None,
+        guard(|| {
+            let grasp =
+                graspforce::Grasp::from_toml_str(text, "<toml>").map_err(|e| error::library(&e))?;
+            Ok(Grasp {
+                grasp,
+                origin: None,
+            })
         })
     }
 
     /// Runs the offline phase (the polar polytope, its bases and force maps) and returns the
-    /// Table. Raises GraspError when the grasp is not force-closure (with a wrench it cannot
-    /// resist), is too degenerate for double precision, or its table would exceed
-    /// max_memory bytes (an integer >= 0; None for the default, 4 GiB). Other Python threads
-    /// run meanwhile.
+    /// Table. Raises NotForceClosureError when the grasp is not force-closure (with
+    /// `.unresisted_wrench`, a wrench it cannot resist), DegenerateGraspError when it is too
+    /// degenerate for double precision (with `.contacts`), BudgetError when its table would
+    /// exceed max_memory bytes (an integer >= 0; None for the default, 4 GiB); all are
+    /// GraspError. Other Python threads run meanwhile.
     #[pyo3(signature = (max_memory = None))]
     fn build(&self, py: Python<'_>, max_memory: Option<&Bound<'_, PyAny>>) -> PyResult<Table> {
-        let options = arrays::build_options(max_memory)?;
-        let grasp = &self.grasp;
-        let built = py.detach(|| ForceTable::build_with(grasp, &options));
-        match built {
-            Ok(t) => Ok(Table::new(Arc::new(t))),
-            Err(e) => Err(error::refused(self.origin.as_deref(), grasp, &e)),
-        }
+        guard(|| {
+            let options = arrays::build_options(max_memory)?;
+            let grasp = &self.grasp;
+            let built = py.detach(|| ForceTable::build_with(grasp, &options));
+            match built {
+                Ok(t) => Ok(Table::new(Arc::new(t))),
+                Err(e) => Err(error::refused(self.origin.as_deref(), grasp, &e)),
+            }
+        })
     }
 
     /// The contacts, validated: unit normals, and each tangent explicit.
@@ -492,30 +572,32 @@ impl Grasp {
     /// `local` (K, 3) (s_k in (n, o, t)), `object` (K, 3), `torsion` (K,). A grasp of more
     /// than 4096 primitive wrenches (the most the offline phase takes) raises GraspError.
     fn primitive_wrenches<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let k = self.grasp.wrench_count();
-        if k > MAX_WRENCHES {
-            return Err(grasp_error(format!(
-                "the grasp has {k} primitive wrenches, more than the {MAX_WRENCHES} the offline \
+        guard(|| {
+            let k = self.grasp.wrench_count();
+            if k > MAX_WRENCHES {
+                return Err(grasp_error(format!(
+                    "the grasp has {k} primitive wrenches, more than the {MAX_WRENCHES} the offline \
                  phase takes, and primitive_wrenches() lists only those of a grasp it takes; use \
                  fewer friction cone sides (`friction_sides`) or fewer contacts"
-            )));
-        }
-        let pw = self.grasp.primitive_wrenches();
-        let k = pw.len();
-        let d = pyo3::types::PyDict::new(py);
-        let flat3 = |v: &[[f64; 3]]| v.iter().flatten().copied().collect::<Vec<f64>>();
-        d.set_item(
-            "wrench",
-            arrays::matrix(py, pw.wrench.iter().flatten().copied().collect(), k, 6),
-        )?;
-        d.set_item(
-            "contact",
-            PyArray1::from_vec(py, pw.contact.iter().map(|&c| c as i64).collect()),
-        )?;
-        d.set_item("local", arrays::matrix(py, flat3(&pw.local), k, 3))?;
-        d.set_item("object", arrays::matrix(py, flat3(&pw.object), k, 3))?;
-        d.set_item("torsion", PyArray1::from_vec(py, pw.torsion.clone()))?;
-        Ok(d.into_any())
+                )));
+            }
+            let pw = self.grasp.primitive_wrenches();
+            let k = pw.len();
+            let d = pyo3::types::PyDict::new(py);
+            let flat3 = |v: &[[f64; 3]]| v.iter().flatten().copied().collect::<Vec<f64>>();
+            d.set_item(
+                "wrench",
+                arrays::matrix(py, pw.wrench.iter().flatten().copied().collect(), k, 6),
+            )?;
+            d.set_item(
+                "contact",
+                PyArray1::from_vec(py, pw.contact.iter().map(|&c| c as i64).collect()),
+            )?;
+            d.set_item("local", arrays::matrix(py, flat3(&pw.local), k, 3))?;
+            d.set_item("object", arrays::matrix(py, flat3(&pw.object), k, 3))?;
+            d.set_item("torsion", PyArray1::from_vec(py, pw.torsion.clone()))?;
+            Ok(d.into_any())
+        })
     }
 
     /// m, the number of contacts.
@@ -600,44 +682,49 @@ impl Grasp {
             Option<String>,
         ),
     ) -> PyResult<Grasp> {
-        let (friction_sides, approximation, contacts, origin) = state;
-        let mut specs = Vec::with_capacity(contacts.len());
-        for (model, position, normal, tangent, _, friction, max_force, mu_tau, own) in &contacts {
-            let model = model_named(model, "Grasp")?;
-            specs.push(ContactSpec {
-                model,
-                position: *position,
-                normal: *normal,
-                friction: *friction,
-                max_force: *max_force,
-                tangent: Some(*tangent),
-                torsional_friction: (model == ContactModel::Soft).then_some(*mu_tau),
-                friction_sides: *own,
-            });
-        }
-        let spec = GraspSpec {
-            friction_sides,
-            cone_approximation: approximation_named(&approximation)?,
-            contacts: specs,
-        };
-        let mut grasp = Grasp::from_spec(&spec, "pickled Grasp")?;
-        // Normalizing a unit vector again may move its last bit: the frames are restored as
-        // they were, once they agree with the validated ones.
-        for (c, (_, _, normal, tangent, bitangent, ..)) in grasp.contacts.iter_mut().zip(&contacts)
-        {
-            let close =
-                |a: &[f64; 3], b: &[f64; 3]| a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-12);
-            if !(close(&c.normal, normal)
-                && close(&c.tangent, tangent)
-                && close(&c.bitangent, bitangent))
+        guard(|| {
+            let (friction_sides, approximation, contacts, origin) = state;
+            let mut specs = Vec::with_capacity(contacts.len());
+            for (model, position, normal, tangent, _, friction, max_force, mu_tau, own) in &contacts
             {
-                return Err(grasp_error(
-                    "pickled Grasp: a contact frame is not orthonormal; the pickle is damaged",
-                ));
+                let model = model_named(model, "Grasp")?;
+                specs.push(ContactSpec {
+                    model,
+                    position: *position,
+                    normal: *normal,
+                    friction: *friction,
+                    max_force: *max_force,
+                    tangent: Some(*tangent),
+                    torsional_friction: (model == ContactModel::Soft).then_some(*mu_tau),
+                    friction_sides: *own,
+                });
             }
-            (c.normal, c.tangent, c.bitangent) = (*normal, *tangent, *bitangent);
-        }
-        Ok(Grasp { grasp, origin })
+            let spec = GraspSpec {
+                friction_sides,
+                cone_approximation: approximation_named(&approximation)?,
+                contacts: specs,
+            };
+            let mut grasp = Grasp::from_spec(&spec, "pickled Grasp")?;
+            // Normalizing a unit vector again may move its last bit: the frames are restored as
+            // they were, once they agree with the validated ones.
+            for (c, (_, _, normal, tangent, bitangent, ..)) in
+                grasp.contacts.iter_mut().zip(&contacts)
+            {
+                let close = |a: &[f64; 3], b: &[f64; 3]| {
+                    a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-12)
+                };
+                if !(close(&c.normal, normal)
+                    && close(&c.tangent, tangent)
+                    && close(&c.bitangent, bitangent))
+                {
+                    return Err(grasp_error(
+                        "pickled Grasp: a contact frame is not orthonormal; the pickle is damaged",
+                    ));
+                }
+                (c.normal, c.tangent, c.bitangent) = (*normal, *tangent, *bitangent);
+            }
+            Ok(Grasp { grasp, origin })
+        })
     }
 }
 

@@ -3,7 +3,7 @@
 //! certificate. Arrays are made when asked for, so that `Solver.solve` stays fast.
 
 use crate::arrays;
-use crate::error::grasp_error;
+use crate::error::{grasp_error, guard};
 use graspforce::{Certificate, ContactForce, ForceTable, Status, Vec6};
 use numpy::PyArray1;
 use pyo3::prelude::*;
@@ -166,31 +166,33 @@ impl Solution {
     /// (sigma > 1). None when the answer has no basis.
     #[getter]
     fn certificate<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
-        let Some(e) = self.evidence() else {
-            return Ok(None);
-        };
-        let c = &e.certificate;
-        let support = PyList::empty(py);
-        for j in 0..6 {
-            let s = PyDict::new(py);
-            s.set_item("wrench", c.support[j])?;
-            s.set_item("contact", e.contact[j])?;
-            s.set_item("edge", e.edge[j])?;
-            s.set_item("lambda", c.lambda[j])?;
-            support.append(s)?;
-        }
-        let d = PyDict::new(py);
-        d.set_item("sigma", self.sol.sigma)?;
-        d.set_item("vertex", self.sol.vertex)?;
-        d.set_item("basis", self.sol.basis)?;
-        d.set_item("steps", self.sol.steps)?;
-        d.set_item("support", support)?;
-        d.set_item("dual", c.dual.to_vec())?;
-        d.set_item("primal_residual", c.primal_residual)?;
-        d.set_item("dual_residual", c.dual_residual)?;
-        d.set_item("duality_gap", c.duality_gap)?;
-        d.set_item("over_bound", self.sol.sigma > 1.0)?;
-        Ok(Some(d))
+        guard(|| {
+            let Some(e) = self.evidence() else {
+                return Ok(None);
+            };
+            let c = &e.certificate;
+            let support = PyList::empty(py);
+            for j in 0..6 {
+                let s = PyDict::new(py);
+                s.set_item("wrench", c.support[j])?;
+                s.set_item("contact", e.contact[j])?;
+                s.set_item("edge", e.edge[j])?;
+                s.set_item("lambda", c.lambda[j])?;
+                support.append(s)?;
+            }
+            let d = PyDict::new(py);
+            d.set_item("sigma", self.sol.sigma)?;
+            d.set_item("vertex", self.sol.vertex)?;
+            d.set_item("basis", self.sol.basis)?;
+            d.set_item("steps", self.sol.steps)?;
+            d.set_item("support", support)?;
+            d.set_item("dual", c.dual.to_vec())?;
+            d.set_item("primal_residual", c.primal_residual)?;
+            d.set_item("dual_residual", c.dual_residual)?;
+            d.set_item("duality_gap", c.duality_gap)?;
+            d.set_item("over_bound", self.sol.sigma > 1.0)?;
+            Ok(Some(d))
+        })
     }
 
     fn __repr__(&self) -> String {
@@ -249,50 +251,52 @@ impl Solution {
             )>,
         ),
     ) -> PyResult<Solution> {
-        let ((w_ext, sigma, vertex, basis, steps), (status, support, lambda), forces, evidence) =
-            state;
-        let sol = graspforce::Solution {
-            sigma,
-            vertex,
-            basis,
-            support,
-            lambda,
-            steps,
-            status: status_named(&status)?,
-            forces: (forces.into_iter())
-                .map(|(local, object, torsion)| ContactForce {
-                    local,
-                    object,
-                    torsion,
-                })
-                .collect(),
-        };
-        let evidence = evidence.map(
-            |(
-                (support, lambda, dual),
-                (primal, dual_residual, gap, min_lambda),
-                (contact, edge),
-            )| {
-                Evidence {
-                    certificate: Certificate {
-                        support,
-                        lambda,
-                        dual,
-                        primal_residual: primal,
-                        dual_residual,
-                        duality_gap: gap,
-                        min_lambda,
-                    },
-                    contact,
-                    edge,
-                }
-            },
-        );
-        Ok(Solution {
-            sol,
-            w_ext,
-            table: None,
-            evidence: OnceLock::from(evidence),
+        guard(|| {
+            let ((w_ext, sigma, vertex, basis, steps), (status, support, lambda), forces, evidence) =
+                state;
+            let sol = graspforce::Solution {
+                sigma,
+                vertex,
+                basis,
+                support,
+                lambda,
+                steps,
+                status: status_named(&status)?,
+                forces: (forces.into_iter())
+                    .map(|(local, object, torsion)| ContactForce {
+                        local,
+                        object,
+                        torsion,
+                    })
+                    .collect(),
+            };
+            let evidence = evidence.map(
+                |(
+                    (support, lambda, dual),
+                    (primal, dual_residual, gap, min_lambda),
+                    (contact, edge),
+                )| {
+                    Evidence {
+                        certificate: Certificate {
+                            support,
+                            lambda,
+                            dual,
+                            primal_residual: primal,
+                            dual_residual,
+                            duality_gap: gap,
+                            min_lambda,
+                        },
+                        contact,
+                        edge,
+                    }
+                },
+            );
+            Ok(Solution {
+                sol,
+                w_ext,
+                table: None,
+                evidence: OnceLock::from(evidence),
+            })
         })
     }
 }

@@ -6,16 +6,16 @@
 //! library solver from it for each call. A batch runs with Python's interpreter released,
 //! so batches on solvers of one table run in parallel threads.
 
-use crate::arrays::{self, fixed, rows6};
-use crate::error::{self, grasp_error};
+use crate::arrays::{fixed, rows6, short_repr};
+use crate::error::{self, grasp_error, guard, type_error};
+use crate::outputs::{self, Columns, NAMES};
 use crate::solution::Solution;
 use crate::table::Table;
-use graspforce::budget::human_bytes;
 use graspforce::{ForceTable, Vec6};
-use numpy::PyArray1;
-use pyo3::exceptions::PyMemoryError;
+use numpy::PyReadwriteArrayDyn;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple, PyType};
+use std::mem::MaybeUninit;
 use std::sync::{Arc, Mutex, MutexGuard, TryLockError};
 
 /// The exact online phase of one grasp: from the previous answer, step to a better basis
@@ -44,6 +44,121 @@ impl Solver {
         self.warm.lock().unwrap_or_else(|e| e.into_inner())
     }
 
+    /// `solve_batch`'s body (see its documentation).
+    #[allow(non_snake_case)]
+    fn batch<'py>(
+        &self,
+        py: Python<'py>,
+        W_ext: &Bound<'py, PyAny>,
+        outputs: Option<&Bound<'py, PyAny>>,
+        out: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let rows = rows6(W_ext, "W_ext")?;
+        let flat = rows.flat("W_ext")?;
+        let table = &*self.table;
+        let (n, m) = (flat.len() / 6, table.contacts());
+        let out = match out.filter(|o| !o.is_none()) {
+            None => None,
+            Some(o) => Some(o.cast::<PyDict>().map_err(|_| {
+                type_error(format!(
+                    "`out` is {}; give a dict of arrays, such as {{\"sigma\": \
+                     numpy.empty(N)}}",
+                    short_repr(o)
+                ))
+            })?),
+        };
+        let named = outputs::chosen(outputs, out)?;
+        // The caller's arrays, borrowed for writing while the rows are solved.
+        let mut given = [false; 5];
+        let mut given_f64: [Option<PyReadwriteArrayDyn<'py, f64>>; 5] = Default::default();
+        let mut given_vertex: Option<PyReadwriteArrayDyn<'py, i64>> = None;
+        if let Some(d) = out {
+            for (k, &name) in NAMES.iter().enumerate() {
+                let Some(a) = d.get_item(name)? else {
+                    continue;
+                };
+                given[k] = true;
+                let shape = outputs::shape_of(k, n, m);
+                if k == 1 {
+                    given_vertex = Some(outputs::caller_array(&a, name, "int64", &shape)?);
+                } else {
+                    given_f64[k] = Some(outputs::caller_array(&a, name, "float64", &shape)?);
+                }
+            }
+        }
+        // New arrays for the others, reserved before any row is solved.
+        let bytes = outputs::fresh_bytes(&named, &given, n, m);
+        let mut lengths = [0; 5];
+        for (k, len) in lengths.iter_mut().enumerate() {
+            *len = outputs::length(k, n, m).unwrap_or(usize::MAX);
+        }
+        let mut fresh_f64: [Vec<f64>; 5] = Default::default();
+        let mut fresh_vertex: Vec<i64> = Vec::new();
+        for k in (0..5).filter(|&k| named[k] && !given[k]) {
+            if k == 1 {
+                fresh_vertex = outputs::fresh(lengths[k], bytes, n)?;
+            } else {
+                fresh_f64[k] = outputs::fresh(lengths[k], bytes, n)?;
+            }
+        }
+        let mut columns: Vec<Option<&mut [MaybeUninit<f64>]>> = Vec::with_capacity(5);
+        for (k, (g, f)) in given_f64.iter_mut().zip(fresh_f64.iter_mut()).enumerate() {
+            columns.push(match g {
+                Some(a) => {
+                    Some(outputs::slots(a.as_slice_mut().map_err(|e| {
+                        grasp_error(format!("out['{}']: {e}", NAMES[k]))
+                    })?))
+                }
+                None if named[k] && k != 1 => Some(&mut f.spare_capacity_mut()[..lengths[k]]),
+                None => None,
+            });
+        }
+        let vertex = match given_vertex.as_mut() {
+            Some(a) => Some(outputs::slots(
+                a.as_slice_mut()
+                    .map_err(|e| grasp_error(format!("out['vertex']: {e}")))?,
+            )),
+            None if named[1] => Some(&mut fresh_vertex.spare_capacity_mut()[..lengths[1]]),
+            None => None,
+        };
+        let cols = Columns {
+            sigma: columns[0].take(),
+            vertex,
+            forces: columns[2].take(),
+            local: columns[3].take(),
+            torsion: columns[4].take(),
+        };
+        py.detach(|| outputs::solve_rows(table, &mut self.lock(), flat, cols))
+            .map_err(|(row, e)| error::about_row("W_ext", row, &e))?;
+        // SAFETY: every row was solved (an error returned above), and for each `solve_rows`
+        // wrote its entries of every fresh column: `lengths[k]` numbers, within the
+        // capacity reserved for them.
+        unsafe {
+            for k in (0..5).filter(|&k| named[k] && !given[k]) {
+                if k == 1 {
+                    fresh_vertex.set_len(lengths[k]);
+                } else {
+                    fresh_f64[k].set_len(lengths[k]);
+                }
+            }
+        }
+        drop((given_f64, given_vertex));
+        let d = PyDict::new(py);
+        for (k, &name) in NAMES.iter().enumerate().filter(|&(k, _)| named[k]) {
+            if given[k] {
+                let caller = out.and_then(|o| o.get_item(name).ok().flatten());
+                d.set_item(name, caller)?;
+            } else if k == 1 {
+                let v = std::mem::take(&mut fresh_vertex);
+                d.set_item(name, outputs::into_array(py, v, k, n, m)?)?;
+            } else {
+                let v = std::mem::take(&mut fresh_f64[k]);
+                d.set_item(name, outputs::into_array(py, v, k, n, m)?)?;
+            }
+        }
+        Ok(d)
+    }
+
     /// One instant from the warm start `warm`, which moves to the answer's basis.
     fn solve_one(
         table: &ForceTable,
@@ -59,164 +174,79 @@ impl Solver {
     }
 }
 
-/// The arrays of a batch, instant after instant (row-major).
-struct Batch {
-    sigma: Vec<f64>,
-    vertex: Vec<i64>,
-    forces: Vec<f64>,
-    local: Vec<f64>,
-    torsion: Vec<f64>,
-}
-
-impl Batch {
-    /// Empty arrays with room for `n` instants of `m` contacts, or a `MemoryError` that
-    /// names `W_ext` and the bytes the answers need (an allocation that fails would
-    /// otherwise end the process).
-    fn reserve(n: usize, m: usize) -> PyResult<Batch> {
-        fn room<T>(len: usize) -> Option<Vec<T>> {
-            let mut v = Vec::new();
-            v.try_reserve_exact(len).ok()?;
-            Some(v)
-        }
-        let refused = || {
-            // sigma, vertex, forces, local_forces and torsion: 7 m + 2 numbers an instant.
-            let bytes = (7 * m + 2).saturating_mul(8).saturating_mul(n);
-            PyMemoryError::new_err(format!(
-                "W_ext: the answers of its {n} instants need {}, more memory than is free; \
-                 solve it in slices of fewer rows",
-                human_bytes(bytes)
-            ))
-        };
-        let (nm3, nm) = (n.checked_mul(3 * m), n.checked_mul(m));
-        let (Some(nm3), Some(nm)) = (nm3, nm) else {
-            return Err(refused());
-        };
-        match (room(n), room(n), room(nm3), room(nm3), room(nm)) {
-            (Some(sigma), Some(vertex), Some(forces), Some(local), Some(torsion)) => Ok(Batch {
-                sigma,
-                vertex,
-                forces,
-                local,
-                torsion,
-            }),
-            _ => Err(refused()),
-        }
-    }
-}
-
-/// Solves every row of `w_ext` (six numbers a row) in order from the warm start `warm`,
-/// which follows the walk, into `b` (empty, with room for every row: [`Batch::reserve`]);
-/// an error names the first row that failed (the warm start is where the rows before it
-/// left it).
-///
-/// Each answer is written straight into the arrays' reserved memory, one store a number:
-/// pushing onto five vectors instant by instant costs a third as much again as the walk.
-fn solve_rows(
-    table: &ForceTable,
-    warm: &mut Option<u32>,
-    w_ext: &[f64],
-    mut b: Batch,
-) -> Result<Batch, (usize, graspforce::Error)> {
-    let (n, m) = (w_ext.len() / 6, table.contacts());
-    let mut solver = graspforce::Solver::new(table);
-    solver.set_warm_start(*warm);
-    let mut out = graspforce::Solution::new(table);
-    let columns = (b.sigma.spare_capacity_mut()[..n].iter_mut())
-        .zip(&mut b.vertex.spare_capacity_mut()[..n])
-        .zip(b.forces.spare_capacity_mut()[..n * m * 3].chunks_exact_mut(m * 3))
-        .zip(b.local.spare_capacity_mut()[..n * m * 3].chunks_exact_mut(m * 3))
-        .zip(b.torsion.spare_capacity_mut()[..n * m].chunks_exact_mut(m));
-    for (row, (w, ((((sigma, vertex), forces), local), torsion))) in
-        w_ext.chunks_exact(6).zip(columns).enumerate()
-    {
-        let w: &Vec6 = w.try_into().expect("six numbers a row");
-        if let Err(e) = solver.solve(w, &mut out) {
-            *warm = solver.warm_start();
-            return Err((row, e));
-        }
-        sigma.write(out.sigma);
-        vertex.write(out.vertex as i64);
-        let each = (out.forces.iter())
-            .zip(forces.chunks_exact_mut(3))
-            .zip(local.chunks_exact_mut(3))
-            .zip(torsion);
-        for (((f, object), local), torsion) in each {
-            for a in 0..3 {
-                object[a].write(f.object[a]);
-                local[a].write(f.local[a]);
-            }
-            torsion.write(f.torsion);
-        }
-    }
-    // SAFETY: every row was solved (an error returned above, with the vectors still
-    // empty), and for each the loop wrote its entry of every column: `n` numbers of sigma
-    // and vertex, `n m 3` of forces and local, `n m` of torsion, all within the capacity
-    // `Batch::reserve` made for them (the slices of spare capacity above are that long).
-    unsafe {
-        b.sigma.set_len(n);
-        b.vertex.set_len(n);
-        b.forces.set_len(n * m * 3);
-        b.local.set_len(n * m * 3);
-        b.torsion.set_len(n * m);
-    }
-    *warm = solver.warm_start();
-    Ok(b)
-}
-
 #[pymethods]
 impl Solver {
     /// Solves one instant: the least sigma = sum f_in / f_i^U (eq. 3) of contact forces that
     /// balance the external wrench w_ext = [fx, fy, fz, tx, ty, tz] (the hand produces
     /// w = -w_ext, eq. 4), each force inside its linearized cone. Returns a Solution.
     ///
-    /// w_ext: 6 numbers (a float64 array is read fastest). A non-finite component raises
-    /// GraspError, and the warm start stays as it was.
+    /// w_ext: 6 real numbers, a sequence or a numpy array in any layout (an aligned float64
+    /// array is read fastest). A non-finite component raises WrenchError (a GraspError),
+    /// and the warm start stays as it was.
     fn solve(&self, py: Python<'_>, w_ext: &Bound<'_, PyAny>) -> PyResult<Solution> {
-        let w = fixed::<6>(w_ext, "w_ext", "[fx, fy, fz, tx, ty, tz]")?;
-        let table = &*self.table;
-        let solved = match self.warm.try_lock() {
-            Ok(mut warm) => Solver::solve_one(table, &mut warm, &w),
-            Err(TryLockError::Poisoned(p)) => Solver::solve_one(table, &mut p.into_inner(), &w),
-            // Another thread's batch holds the warm start: wait without holding Python up.
-            Err(TryLockError::WouldBlock) => {
-                py.detach(|| Solver::solve_one(table, &mut self.lock(), &w))
+        guard(|| {
+            let w = fixed::<6>(w_ext, "w_ext", "[fx, fy, fz, tx, ty, tz]")?;
+            let table = &*self.table;
+            let solved = match self.warm.try_lock() {
+                Ok(mut warm) => Solver::solve_one(table, &mut warm, &w),
+                Err(TryLockError::Poisoned(p)) => Solver::solve_one(table, &mut p.into_inner(), &w),
+                // Another thread's batch holds the warm start: wait without holding Python up.
+                Err(TryLockError::WouldBlock) => {
+                    py.detach(|| Solver::solve_one(table, &mut self.lock(), &w))
+                }
+            };
+            match solved {
+                Ok(sol) => Ok(Solution::new(sol, w, self.table.clone())),
+                Err(e) => Err(error::about("w_ext", &e)),
             }
-        };
-        match solved {
-            Ok(sol) => Ok(Solution::new(sol, w, self.table.clone())),
-            Err(e) => Err(error::about("w_ext", &e)),
-        }
+        })
     }
 
     /// Solves the instants of W_ext, shape (N, 6), in order, each from the one before (the
     /// warm start is carried through and kept). Other Python threads run meanwhile.
     ///
-    /// Returns a dict of numpy arrays: sigma (N,), vertex (N,) (int64), forces (N, m, 3)
-    /// (object frame), local_forces (N, m, 3) (in each contact's (n, o, t) frame) and
-    /// torsion (N, m) (a soft contact's torsion about its normal; 0 for the others).
-    /// A non-finite row raises GraspError naming the row; answers too large for the free
-    /// memory raise MemoryError before any row is solved.
+    /// W_ext: real numbers in any layout (C- or F-ordered, strided, unaligned: copied when
+    ///     it is not an aligned C-contiguous float64 array).
+    /// outputs: the outputs to compute, names among "sigma", "vertex", "forces",
+    ///     "local_forces" and "torsion" (a str for one); None for all five, or, with `out`,
+    ///     those `out` gives arrays for.
+    /// out: a dict of arrays to write the outputs into, in place, instead of new ones:
+    ///     out["sigma"] float64 (N,), out["vertex"] int64 (N,), out["forces"] and
+    ///     out["local_forces"] float64 (N, m, 3), out["torsion"] float64 (N, m); each
+    ///     C-contiguous, aligned and writeable (numpy.empty makes them), none sharing memory
+    ///     with W_ext or another. Reused from call to call, a batch then allocates nothing.
+    ///
+    /// Returns a dict of the outputs, in that order: sigma (N,), vertex (N,) (int64), forces
+    /// (N, m, 3) (object frame), local_forces (N, m, 3) (in each contact's (n, o, t) frame)
+    /// and torsion (N, m) (a soft contact's torsion about its normal; 0 for the others);
+    /// those in `out` are the caller's arrays. A non-finite row raises WrenchError (a
+    /// GraspError) naming the row (`.row`, from 0; arrays of `out` then hold the rows
+    /// before it); new answers too large for the free memory raise MemoryError before any
+    /// row is solved.
     #[allow(non_snake_case)]
+    #[pyo3(signature = (W_ext, *, outputs = None, out = None))]
     fn solve_batch<'py>(
         &self,
         py: Python<'py>,
         W_ext: &Bound<'py, PyAny>,
+        outputs: Option<&Bound<'py, PyAny>>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let rows = rows6(W_ext, "W_ext")?;
-        let flat = rows.flat();
-        let table = &*self.table;
-        let room = Batch::reserve(flat.len() / 6, table.contacts())?;
-        let batch = py
-            .detach(|| solve_rows(table, &mut self.lock(), flat, room))
-            .map_err(|(row, e)| error::about(&format!("W_ext[{row}]"), &e))?;
-        let (n, m) = (flat.len() / 6, table.contacts());
-        let d = PyDict::new(py);
-        d.set_item("sigma", PyArray1::from_vec(py, batch.sigma))?;
-        d.set_item("vertex", PyArray1::from_vec(py, batch.vertex))?;
-        d.set_item("forces", arrays::cube(py, batch.forces, (n, m, 3)))?;
-        d.set_item("local_forces", arrays::cube(py, batch.local, (n, m, 3)))?;
-        d.set_item("torsion", arrays::matrix(py, batch.torsion, n, m))?;
-        Ok(d)
+        guard(|| self.batch(py, W_ext, outputs, out))
+    }
+
+    /// For benchmarks only: the library's walk over the rows of W_ext from the warm start
+    /// (which it moves, as solve_batch does), nothing written; returns (seconds, sum of
+    /// sigma), timed in Rust around the loop alone.
+    #[allow(non_snake_case)]
+    fn _time_walk(&self, py: Python<'_>, W_ext: &Bound<'_, PyAny>) -> PyResult<(f64, f64)> {
+        guard(|| {
+            let rows = rows6(W_ext, "W_ext")?;
+            let flat = rows.flat("W_ext")?;
+            let table = &*self.table;
+            py.detach(|| outputs::walk_only(table, &mut self.lock(), flat))
+                .map_err(|(row, e)| error::about_row("W_ext", row, &e))
+        })
     }
 
     /// The basis the next instant starts from, or None (a cold start, from the table's
@@ -264,15 +294,17 @@ impl Solver {
         table: PyRef<'_, Table>,
         warm_start: Option<u32>,
     ) -> PyResult<Solver> {
-        let t = table.table.clone();
-        if warm_start.is_some_and(|b| b as usize >= t.bases().len()) {
-            return Err(grasp_error(
-                "pickled Solver: its warm start is not a basis of its table",
-            ));
-        }
-        Ok(Solver {
-            table: t,
-            warm: Mutex::new(warm_start),
+        guard(|| {
+            let t = table.table.clone();
+            if warm_start.is_some_and(|b| b as usize >= t.bases().len()) {
+                return Err(grasp_error(
+                    "pickled Solver: its warm start is not a basis of its table",
+                ));
+            }
+            Ok(Solver {
+                table: t,
+                warm: Mutex::new(warm_start),
+            })
         })
     }
 }

@@ -2,7 +2,7 @@
 //! force maps), its figures, its file, and the solvers that read it.
 
 use crate::arrays;
-use crate::error;
+use crate::error::{self, guard};
 use crate::grasp::{self, Grasp};
 use crate::info;
 use crate::solver::Solver;
@@ -43,12 +43,14 @@ impl Table {
 
     /// The most neighbours any vertex has.
     #[getter]
-    fn max_adjacency(&self) -> usize {
-        info::adjacency_histogram(&self.table)
-            .keys()
-            .copied()
-            .max()
-            .unwrap_or(0)
+    fn max_adjacency(&self) -> PyResult<usize> {
+        guard(|| {
+            Ok(info::adjacency_histogram(&self.table)
+                .keys()
+                .copied()
+                .max()
+                .unwrap_or(0))
+        })
     }
 
     /// The number of simplicial bases the facets are split into (the walk's states).
@@ -73,8 +75,8 @@ impl Table {
     /// conv{w_k}, moments divided by the farthest contact's distance (info()'s
     /// epsilon_torque_scale).
     #[getter]
-    fn epsilon(&self) -> f64 {
-        Quality::of(&self.table).epsilon
+    fn epsilon(&self) -> PyResult<f64> {
+        guard(|| Ok(Quality::of(&self.table).epsilon))
     }
 
     /// The grasp the table was built for.
@@ -89,8 +91,10 @@ impl Table {
     /// unmatched_faces, table_bytes, epsilon, epsilon_torque_scale,
     /// hardest_external_wrench, models, generators, cone_approximation.
     fn info<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let text = info::json(&self.table).to_string();
-        py.import("json")?.call_method1("loads", (text,))
+        guard(|| {
+            let text = info::json(&self.table).to_string();
+            py.import("json")?.call_method1("loads", (text,))
+        })
     }
 
     /// A solver that walks this table: the exact, warm-started online phase.
@@ -99,16 +103,22 @@ impl Table {
     }
 
     /// Writes the table file (the format `graspforce build` writes and `solve --table`
-    /// reads), atomically: a failure leaves an existing file as it was.
+    /// reads), atomically: a failure leaves an existing file as it was. A path that cannot
+    /// be written (a missing folder, no permission) raises OSError (FileNotFoundError,
+    /// PermissionError, ...).
     fn save(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
-        let table = &self.table;
-        py.detach(|| table.save(&path))
-            .map_err(|e| error::library(&e))
+        guard(|| {
+            let table = &self.table;
+            py.detach(|| table.save(&path))
+                .map_err(|e| error::library(&e))
+        })
     }
 
     /// Reads a table file, refusing one larger than max_memory bytes (an integer >= 0; None
-    /// for the default, 4 GiB). Every number is checked against its grasp; the table answers
-    /// bit for bit as the one saved.
+    /// for the default, 4 GiB; BudgetError). Every number is checked against its grasp; the
+    /// table answers bit for bit as the one saved. A file that cannot be read raises OSError
+    /// (FileNotFoundError for a missing one), one that is not a table file or is damaged
+    /// TableFileError (a GraspError).
     #[classmethod]
     #[pyo3(signature = (path, max_memory = None))]
     fn load(
@@ -117,11 +127,13 @@ impl Table {
         path: PathBuf,
         max_memory: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Table> {
-        let budget = arrays::bytes_arg(max_memory, "max_memory")?.unwrap_or(DEFAULT_MAX_MEMORY);
-        let table = py
-            .detach(|| ForceTable::load(&path, budget))
-            .map_err(|e| error::library(&e))?;
-        Ok(Table::new(Arc::new(table)))
+        guard(|| {
+            let budget = arrays::bytes_arg(max_memory, "max_memory")?.unwrap_or(DEFAULT_MAX_MEMORY);
+            let table = py
+                .detach(|| ForceTable::load(&path, budget))
+                .map_err(|e| error::library(&e))?;
+            Ok(Table::new(Arc::new(table)))
+        })
     }
 
     /// The bytes of the table's file.
@@ -132,10 +144,12 @@ impl Table {
     /// A table from the bytes of a table file (checked as Table.load checks a file).
     #[classmethod]
     fn from_bytes(_cls: &Bound<'_, PyType>, py: Python<'_>, data: &[u8]) -> PyResult<Table> {
-        let table = py
-            .detach(|| ForceTable::from_bytes(data, "<bytes>"))
-            .map_err(|e| error::library(&e))?;
-        Ok(Table::new(Arc::new(table)))
+        guard(|| {
+            let table = py
+                .detach(|| ForceTable::from_bytes(data, "<bytes>"))
+                .map_err(|e| error::library(&e))?;
+            Ok(Table::new(Arc::new(table)))
+        })
     }
 
     fn __repr__(&self) -> String {

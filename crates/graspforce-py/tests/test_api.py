@@ -197,9 +197,12 @@ def test_table_properties(tables):
 
 
 def test_everything_is_documented():
-    for cls in (gf.Contact, gf.Grasp, gf.Table, gf.Solver, gf.Solution, gf.GraspError):
+    errors = [getattr(gf, n) for n in gf.__all__ if n.endswith("Error")]
+    for cls in [gf.Contact, gf.Grasp, gf.Table, gf.Solver, gf.Solution, *errors]:
         assert cls.__doc__ and len(cls.__doc__) > 40, cls
         for name, member in vars(cls).items():
-            if not name.startswith("_"):
+            # The exceptions' attributes default to None on the class (documented in its
+            # docstring).
+            if not name.startswith("_") and member is not None:
                 assert member.__doc__, f"{cls.__name__}.{name}"
     assert gf.teapot_trajectory.__doc__ and gf.__doc__

@@ -64,7 +64,8 @@ def test_bad_grasp_fields():
     raises(lambda: gf.Grasp([], 4), "`contacts`", "empty")
     raises(lambda: gf.Grasp([c, "x"], 4), "contact 2", "not a graspforce.Contact")
     raises(lambda: gf.Grasp([c], 4, cone_approximation="outer"), "`cone_approximation`", "inscribed")
-    raises(lambda: gf.Grasp.load("no/such/grasp.toml"), "no/such/grasp.toml", "cannot read")
+    with pytest.raises(FileNotFoundError, match="cannot read the grasp file: .*'no/such/grasp.toml'"):
+        gf.Grasp.load("no/such/grasp.toml")
     raises(lambda: gf.Grasp.from_toml("friction_sides = 4\n"), "contacts")
 
 
@@ -115,7 +116,8 @@ def test_bad_table_files(tmp_path):
     path = tmp_path / "t.gft"
     path.write_bytes(b"GRSPFTAB" + bytes(40))
     raises(lambda: gf.Table.load(path), str(path), "table file")
-    raises(lambda: gf.Table.load(tmp_path / "missing.gft"), "missing.gft", "cannot read")
+    with pytest.raises(FileNotFoundError, match="cannot read the table file: .*missing.gft'"):
+        gf.Table.load(tmp_path / "missing.gft")
     good = gf.Grasp.load(example("teapot_a")).build().to_bytes()
     damaged = bytearray(good)
     damaged[len(good) // 2] ^= 1

@@ -450,10 +450,10 @@ def test_a_bad_contact_is_an_error_in_its_grasps_row():
     f_max[8, 4] = 0.0
     out = gf.evaluate_arrays(p, n, mu, f_max)
     expected = {
-        3: "grasp 3, contact 2: `normal` is [0.0, 0.0, 0.0], zero; give a nonzero inward normal",
-        5: "grasp 5, contact 1: `friction` is -0.2; the friction coefficient must be a finite number >= 0",
-        7: "grasp 7, contact 0: `position` is",
-        8: "grasp 8, contact 4: `max_force` is 0; the force bound must be a finite number > 0",
+        3: "grasp 3, contact 3 (positions[3, 2]): `normal` is [0.0, 0.0, 0.0], zero; give a nonzero inward normal",
+        5: "grasp 5, contact 2 (positions[5, 1]): `friction` is -0.2; the friction coefficient must be a finite number >= 0",
+        7: "grasp 7, contact 1 (positions[7, 0]): `position` is",
+        8: "grasp 8, contact 5 (positions[8, 4]): `max_force` is 0; the force bound must be a finite number > 0",
     }
     for i in range(10):
         if i in expected:

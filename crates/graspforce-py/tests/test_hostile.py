@@ -464,7 +464,8 @@ def test_evaluate_wrench_whose_sigma_overflows():
 
 def test_bad_rows_of_evaluate_arrays_keep_the_good_ones():
     """One bad contact in each of several grasps: those rows carry the error (grasp and
-    contact by their indices) and the others are right, by qhull and linprog."""
+    contact, the contact from 1 with its entry in the arrays) and the others are right, by
+    qhull and linprog."""
     G = 8
     P = np.repeat(POSITIONS[None], G, axis=0)
     N = np.repeat(NORMALS[None], G, axis=0)
@@ -478,12 +479,12 @@ def test_bad_rows_of_evaluate_arrays_keep_the_good_ones():
     mu[7, 1] = math.nan
     out = gf.evaluate_arrays(P, N, mu, f, friction_sides=4, wrench=WRENCH)
     bad = {
-        1: "grasp 1, contact 2: `normal`",
-        2: "grasp 2, contact 3: `normal`",
-        4: "grasp 4, contact 0: `position`",
-        5: "grasp 5, contact 4: `friction`",
-        6: "grasp 6, contact 5: `max_force`",
-        7: "grasp 7, contact 1: `friction`",
+        1: "grasp 1, contact 3 (positions[1, 2]): `normal`",
+        2: "grasp 2, contact 4 (positions[2, 3]): `normal`",
+        4: "grasp 4, contact 1 (positions[4, 0]): `position`",
+        5: "grasp 5, contact 5 (positions[5, 4]): `friction`",
+        6: "grasp 6, contact 6 (positions[6, 5]): `max_force`",
+        7: "grasp 7, contact 2 (positions[7, 1]): `friction`",
     }
     sigma = ref.lp_sigma(CUBE_MODEL, WRENCH)
     for g in range(G):
@@ -568,7 +569,7 @@ def test_twenty_thousand_grasps():
     out = gf.evaluate_arrays(P, N, 0.5, friction_sides=3)
     assert time.perf_counter() - start < 300
     assert len(out["error"]) == G and out["hardest"].shape == (G, 6)
-    assert out["error"][12_345].startswith("grasp 12345, contact 3: `normal`")
+    assert out["error"][12_345].startswith("grasp 12345, contact 4 (positions[12345, 3]): `normal`")
     assert sum(e is not None for e in out["error"]) == 1
     # Spot checks against qhull, rows far apart.
     checked = 0

@@ -18,29 +18,51 @@ Many candidate grasps are scored at once, on every core, without building their 
     q = gf.evaluate(grasps, wrench=W_ext[0])   # force_closure, epsilon, vertices, sigma, ...
 
 Bad input raises gf.GraspError (a ValueError) with the message the graspforce command
-prints.
+prints, or a subclass with attributes: gf.ContactError (.contact, counted from 1 as in
+grasp files, and .field), gf.NotForceClosureError (.unresisted_wrench), gf.WrenchError
+(.row, from 0), gf.DegenerateGraspError, gf.BudgetError, gf.TableFileError; a wrong type
+raises gf.GraspTypeError (a GraspError and a TypeError), a file that cannot be read or
+written an OSError (FileNotFoundError, ...), a bug gf.InternalError (a RuntimeError).
+Arrays of any layout numpy makes are taken.
 """
 
 from .graspforce import (
+    BudgetError,
     Contact,
+    ContactError,
+    DegenerateGraspError,
     Grasp,
     GraspError,
+    GraspTypeError,
+    InternalError,
+    NotForceClosureError,
     Solution,
     Solver,
     Table,
+    TableFileError,
+    WrenchError,
     __version__,
+    _panic_for_test,
     evaluate,
     evaluate_arrays,
     teapot_trajectory,
 )
 
 __all__ = [
+    "BudgetError",
     "Contact",
+    "ContactError",
+    "DegenerateGraspError",
     "Grasp",
     "GraspError",
+    "GraspTypeError",
+    "InternalError",
+    "NotForceClosureError",
     "Solution",
     "Solver",
     "Table",
+    "TableFileError",
+    "WrenchError",
     "__version__",
     "evaluate",
     "evaluate_arrays",

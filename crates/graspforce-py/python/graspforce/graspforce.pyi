@@ -1,7 +1,7 @@
 """Type stubs of the extension module graspforce.graspforce (re-exported by graspforce)."""
 
 from os import PathLike
-from typing import Literal, Sequence, TypedDict, final
+from typing import Literal, Mapping, Sequence, TypedDict, final
 
 import numpy as np
 import numpy.typing as npt
@@ -12,12 +12,74 @@ _Vec3 = Sequence[float] | npt.ArrayLike
 _Path = str | PathLike[str]
 _Model = Literal["point", "frictionless", "soft"]
 
+# Exceptions. Bad input is a GraspError (a ValueError) or one of its subclasses; a wrong
+# type a GraspTypeError (a GraspError and a TypeError); a file that cannot be read or
+# written the OSError the system gave (FileNotFoundError, PermissionError,
+# IsADirectoryError, ...), with its `filename`; a bug (a Rust panic) an InternalError (a
+# RuntimeError), never pyo3_runtime.PanicException.
+#
+# Counting: contacts are counted from 1, in every message and in every `contact`
+# attribute (as grasp files and the command line count them); rows of arrays (`W_ext[3]`,
+# `.row`, grasp 3 of evaluate_arrays, `positions[3, 1]`) and index arrays
+# (primitive_wrenches()["contact"], Solution.vertex) are numpy indices, from 0.
+
 class GraspError(ValueError):
     """Bad input: the message says what is wrong, where, and what would be valid."""
 
-# Where a number goes, a bool is refused; a masked array (numpy.ma) is taken only when
-# nothing in it is masked. Cone sides are 3 to 4096 everywhere (the offline phase takes at
-# most 4096 primitive wrenches); a memory budget is an integer number of bytes >= 0.
+    contact: int | None
+    """The contact (from 1), when the error is about one in a grasp; else None."""
+    field: str | None
+    """The field or argument, by the name a grasp file or the call gives it; else None."""
+
+class ContactError(GraspError):
+    """A contact's field is invalid: `contact` (from 1; None for a single Contact(...)),
+    `field` ("normal", "friction", ...)."""
+
+class NotForceClosureError(GraspError):
+    """The grasp cannot balance every external wrench."""
+
+    unresisted_wrench: npt.NDArray[np.float64] | None
+    """An external wrench [fx, fy, fz, tx, ty, tz] (shape (6,), unit length) that no
+    admissible contact forces balance, or None when none was found."""
+
+class DegenerateGraspError(GraspError):
+    """Too degenerate to build in double precision (cones too thin, contacts too close)."""
+
+    contacts: tuple[int, ...]
+    """The contacts involved (from 1); `contact` is the first."""
+
+class BudgetError(GraspError):
+    """The table would not fit in max_memory, or the grasp has too many primitive
+    wrenches; nothing was built or read."""
+
+    budget: int | None
+    """The memory budget in bytes, when that was the limit."""
+
+class TableFileError(GraspError):
+    """Not a table file, another version, or damaged."""
+
+class WrenchError(GraspError):
+    """A non-finite external wrench, or one too large for the grasp's force bounds."""
+
+    wrench: npt.NDArray[np.float64] | None
+    """The wrench, shape (6,)."""
+    row: int | None
+    """Its row in W_ext (from 0), or None for Solver.solve and evaluate."""
+
+class GraspTypeError(GraspError, TypeError):
+    """An argument of the wrong type: a dtype that is not real numbers, a str where an
+    array or a number goes, a bool where a number goes, an object that is not a Contact or
+    a Grasp in their lists."""
+
+class InternalError(RuntimeError):
+    """A bug in graspforce (a Rust panic), with its message; please report it."""
+
+# Arrays: any sequence, or any numpy array of real numbers in any layout (C- or F-ordered,
+# strided, not aligned, another byte order, read-only): copied when it is not an aligned
+# C-contiguous float64 array. Where a number goes, a bool is refused; a masked array
+# (numpy.ma) is taken only when nothing in it is masked. Cone sides are 3 to 4096
+# everywhere (the offline phase takes at most 4096 primitive wrenches); a memory budget is
+# an integer number of bytes >= 0.
 
 @final
 class Contact:
@@ -35,7 +97,10 @@ class Contact:
         friction_sides: int | None = None,
         tangent: _Vec3 | None = None,
     ) -> Contact:
-        """model None is "point"; friction_sides, when given, is 3 to 4096."""
+        """model None is "point"; friction is required for a point or soft contact (0.0
+        allowed) and not given for a frictionless one, as in a grasp file; friction_sides,
+        when given, is 3 to 4096. A bad field raises ContactError (its `field`), a value of
+        the wrong type GraspTypeError."""
     @property
     def position(self) -> list[float]:
         """r_i, the contact point in the object frame."""
@@ -83,13 +148,15 @@ class Grasp:
     @classmethod
     def load(cls, path: _Path) -> Grasp:
         """Reads a grasp file (TOML, or JSON when the name ends in .json); more than 4096
-        cone sides anywhere in it raise GraspError."""
+        cone sides anywhere in it raise GraspError, a bad contact ContactError (`contact`
+        from 1, `field`), a file that cannot be read OSError (FileNotFoundError, ...)."""
     @classmethod
     def from_toml(cls, text: str) -> Grasp:
         """Parses a grasp file's text (TOML)."""
     def build(self, max_memory: int | None = None) -> Table:
         """Runs the offline phase and returns the Table (max_memory in bytes, None for
-        4 GiB)."""
+        4 GiB). Raises NotForceClosureError (`unresisted_wrench`), DegenerateGraspError
+        (`contacts`) or BudgetError, all GraspError."""
     @property
     def contacts(self) -> list[Contact]:
         """The contacts, validated: unit normals, and each tangent explicit."""
@@ -163,17 +230,22 @@ class Table:
     def solver(self) -> Solver:
         """A solver that walks this table."""
     def save(self, path: _Path) -> None:
-        """Writes the table file, atomically."""
+        """Writes the table file, atomically; OSError (FileNotFoundError for a missing
+        folder, ...) when it cannot."""
     @classmethod
     def load(cls, path: _Path, max_memory: int | None = None) -> Table:
-        """Reads a table file (checked number by number)."""
+        """Reads a table file (checked number by number): OSError when it cannot be read,
+        TableFileError when it is not a valid table file, BudgetError over max_memory."""
     def to_bytes(self) -> bytes:
         """The bytes of the table's file."""
     @classmethod
     def from_bytes(cls, data: bytes) -> Table:
         """A table from the bytes of a table file."""
 
-class _Batch(TypedDict):
+_Output = Literal["sigma", "vertex", "forces", "local_forces", "torsion"]
+
+class _Batch(TypedDict, total=False):
+    # The outputs asked for (all five by default), in this order.
     sigma: npt.NDArray[np.float64]
     vertex: npt.NDArray[np.int64]
     forces: npt.NDArray[np.float64]
@@ -186,9 +258,25 @@ class Solver:
 
     def solve(self, w_ext: npt.ArrayLike) -> Solution:
         """Solves one instant: w_ext = [fx, fy, fz, tx, ty, tz]."""
-    def solve_batch(self, W_ext: npt.ArrayLike) -> _Batch:
-        """Solves the rows of W_ext (N, 6) in order, the interpreter released; answers too
-        large for the free memory raise MemoryError before any row is solved."""
+    def solve_batch(
+        self,
+        W_ext: npt.ArrayLike,
+        *,
+        outputs: _Output | Sequence[_Output] | None = None,
+        out: Mapping[_Output, npt.NDArray[np.float64] | npt.NDArray[np.int64]] | None = None,
+    ) -> _Batch:
+        """Solves the rows of W_ext (N, 6) in order, the interpreter released.
+
+        outputs: which outputs to compute (None: all five; with `out`, those it names).
+        out: arrays to write outputs into instead of new ones: sigma float64 (N,), vertex
+        int64 (N,), forces and local_forces float64 (N, m, 3), torsion float64 (N, m), each
+        C-contiguous, aligned and writeable, none sharing memory; the dict returned holds
+        these very arrays. A non-finite row raises WrenchError (`row`; the rows of `out`
+        before it are written); new answers too large for the free memory raise
+        MemoryError before any row is solved."""
+    def _time_walk(self, W_ext: npt.ArrayLike) -> tuple[float, float]:
+        """For benchmarks only: the library's walk over the rows, nothing written;
+        (seconds, sum of sigma)."""
     @property
     def warm_start(self) -> int | None:
         """The basis the next instant starts from, or None."""
@@ -286,15 +374,28 @@ def evaluate_arrays(
 ) -> _Evaluation:
     """evaluate() for G grasps of m point contacts given as arrays: positions and normals
     (G, m, 3), friction and max_force numbers or (G, m). A bad contact is an error in its
-    grasp's row ("grasp 3, contact 2: ...", indices from 0)."""
+    grasp's row, the grasp by its row (from 0) and the contact from 1 with its entry in the
+    arrays ("grasp 3, contact 2 (positions[3, 1]): ...")."""
+
+def _panic_for_test(in_pool: bool = False) -> None:
+    """For tests only: a Rust panic (on a pool thread with in_pool), which raises
+    InternalError."""
 
 __all__ = [
+    "BudgetError",
     "Contact",
+    "ContactError",
+    "DegenerateGraspError",
     "Grasp",
     "GraspError",
+    "GraspTypeError",
+    "InternalError",
+    "NotForceClosureError",
     "Solution",
     "Solver",
     "Table",
+    "TableFileError",
+    "WrenchError",
     "__version__",
     "evaluate",
     "evaluate_arrays",
