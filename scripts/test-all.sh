@@ -2,8 +2,9 @@
 # Every test of the repository: the Rust workspace's (unit, integration, property, doc
 # tests), then the Python package's (pytest, against numpy and scipy) on the package built
 # and installed from crates/graspforce-py. Needs the Rust toolchain, CPython >= 3.11 and
-# pip; maturin, numpy, scipy and pytest are installed with pip where missing, in a virtual
-# environment under target/ (made once, then reused).
+# pip; maturin, numpy, scipy, pytest and dask[distributed] (for the LocalCluster test) are
+# installed with pip where missing, in a virtual environment under target/ (made once,
+# then reused).
 #
 #   PYTHON=python3.11 scripts/test-all.sh    # another interpreter (default: python3)
 #   scripts/test-all.sh -k threads           # arguments go to pytest
@@ -25,7 +26,7 @@ else
 fi
 
 missing=()
-for need in maturin:maturin pytest:pytest numpy:numpy scipy:scipy; do
+for need in maturin:maturin pytest:pytest numpy:numpy scipy:scipy "distributed:dask[distributed]"; do
   module="${need%%:*}" package="${need#*:}"
   "$py" -c "import $module" 2>/dev/null || missing+=("$package")
 done
