@@ -42,11 +42,11 @@ def write_candidates(folder: Path, count: int, seed: int = 1) -> None:
         lines = ["friction_sides = 8", ""]
         for _ in range(4):
             p = rng.normal(size=3)
-            p /= np.linalg.norm(p)
-            n = -p + 0.2 * rng.normal(size=3)
+            p = [float(x) for x in 30 * p / np.linalg.norm(p)]
+            n = [float(-x / 30 + 0.2 * e) for x, e in zip(p, rng.normal(size=3))]
             lines += [
                 "[[contacts]]",
-                f"position = [{30 * p[0]!r}, {30 * p[1]!r}, {30 * p[2]!r}]",
+                f"position = [{p[0]!r}, {p[1]!r}, {p[2]!r}]",
                 f"normal = [{n[0]!r}, {n[1]!r}, {n[2]!r}]",
                 "friction = 0.5",
                 "max_force = 10.0",
@@ -90,6 +90,9 @@ def main() -> int:
                 names.append(path.name)
             except (gf.GraspError, OSError) as e:
                 unreadable.append(f"{path.name}: {e}")
+        if not grasps:
+            print("\n".join(unreadable), file=sys.stderr)
+            return 1
 
         cluster = None
         if args.scheduler:
