@@ -5,11 +5,19 @@ One run prints, from that run:
   Rust walk per instant measured by `graspforce bench` (median and mean of its walk);
 - one Solver.solve call from Python (a wrench in, a Solution out);
 - scipy.optimize.linprog (HiGHS) per instant on the same linearized problem, and the
-  speed-up of solve_batch and of solve over it.
+  speed-up of solve_batch and of solve over it;
+- solve_batch per instant at 1,000, 100,000 and 1,000,000 rows, on the teapot trajectory
+  tiled and on random wrenches: new arrays for every output (the default), the caller's
+  arrays for every output (out=), and sigma and vertex alone into the caller's arrays
+  (outputs=, out=); beside the Rust walk per instant on the very same rows in the same
+  run (Solver._time_walk: the library's walk over the rows, timed in Rust around the loop,
+  nothing written), each call from a cold start.
 
 Run from anywhere in the repository, with the package installed:
 
-    python crates/graspforce-py/bench.py
+    python crates/graspforce-py/bench.py              # everything
+    python crates/graspforce-py/bench.py --scaling    # the rows table alone
+    GRASPFORCE=target/release/graspforce python crates/graspforce-py/bench.py   # that binary
 
 This is a benchmark, not a test: nothing here asserts a time. Times on a shared machine
 move from minute to minute; the ratios of one run are the figures to read.
@@ -23,6 +31,7 @@ import os
 # machine's cores (nothing timed here calls BLAS).
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
+import argparse  # noqa: E402
 import json  # noqa: E402
 import platform  # noqa: E402
 import statistics  # noqa: E402
@@ -52,7 +61,10 @@ def machine() -> str:
 
 def rust_walk() -> dict | None:
     """`graspforce bench` on the same grasp and trajectory: the walk's per-instant times."""
-    cmd = ["cargo", "run", "--release", "-q", "--", "bench", str(GRASP), "--trajectory", "teapot", "--json"]
+    # GRASPFORCE=path/to/graspforce: that binary instead of building one.
+    binary = os.environ.get("GRASPFORCE")
+    command = [binary] if binary else ["cargo", "run", "--release", "-q", "--"]
+    cmd = [*command, "bench", str(GRASP), "--trajectory", "teapot", "--json"]
     try:
         out = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, check=True)
     except (OSError, subprocess.CalledProcessError) as e:
@@ -72,7 +84,64 @@ def per_call(fn, calls: int, rounds: int) -> list[float]:
     return out
 
 
+def per_instant(fn, n: int, repeats: int) -> float:
+    """The median over `repeats` calls of fn() (each from a cold start), per instant."""
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times) / n
+
+
+def scaling(table, W) -> None:
+    """solve_batch per instant as the batch grows, with and without out=, beside the Rust
+    walk on the same rows."""
+    solver = table.solver()
+    m = table.contacts
+    rng = np.random.default_rng(2026)
+    # Random directions with the trajectory's magnitudes (sigma about as large).
+    scale = np.abs(W).max(axis=0)
+    print(f"{'rows':>9} {'sequence':9} {'Rust walk':>10} {'default':>10} {'out= all':>10} "
+          f"{'sigma,vertex':>13}   ratios to the walk")
+    for n in (1_000, 100_000, 1_000_000):
+        repeats = {1_000: 301, 100_000: 11, 1_000_000: 5}[n]
+        tiled = np.ascontiguousarray(np.tile(W, (n // len(W), 1)))
+        random = np.ascontiguousarray(rng.normal(size=(n, 6)) * scale)
+        for name, rows in (("teapot", tiled), ("random", random)):
+            out_all = {
+                "sigma": np.empty(n), "vertex": np.empty(n, dtype=np.int64),
+                "forces": np.empty((n, m, 3)), "local_forces": np.empty((n, m, 3)),
+                "torsion": np.empty((n, m)),
+            }
+            out_two = {"sigma": out_all["sigma"], "vertex": out_all["vertex"]}
+
+            def cold(call):
+                def run():
+                    solver.reset()
+                    call()
+                return run
+
+            walk_times = []
+            for _ in range(repeats):
+                solver.reset()
+                walk_times.append(solver._time_walk(rows)[0])
+            walk = statistics.median(walk_times) / n
+            default = per_instant(cold(lambda: solver.solve_batch(rows)), n, repeats)
+            into = per_instant(cold(lambda: solver.solve_batch(rows, out=out_all)), n, repeats)
+            two = per_instant(cold(lambda: solver.solve_batch(rows, out=out_two)), n, repeats)
+            # The answers agree: the same rows give the same sigmas every way.
+            solver.reset()
+            assert np.array_equal(solver.solve_batch(rows, outputs="sigma")["sigma"], out_all["sigma"])
+            ns = 1e9
+            print(f"{n:9,} {name:9} {walk * ns:8.1f} ns {default * ns:7.1f} ns {into * ns:7.1f} ns "
+                  f"{two * ns:10.1f} ns   {default / walk:.2f}x {into / walk:.2f}x {two / walk:.2f}x")
+
+
 def main() -> None:
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--scaling", action="store_true", help="only the rows table")
+    args = parser.parse_args()
     print(f"machine: {machine()}")
     print(f"graspforce {gf.__version__}, numpy {np.__version__}")
     table = gf.Grasp.load(GRASP).build()
@@ -80,6 +149,9 @@ def main() -> None:
     _, W = gf.teapot_trajectory()
     n = len(W)
     print(f"grasp (a): {table.vertices} vertices, {table.bases} bases; {n} instants\n")
+    if args.scaling:
+        scaling(table, W)
+        return
 
     # Many short rounds, and their median: a round the machine's other work interrupts is
     # an outlier, not a shift (as `graspforce bench` times short batches of one instant).
@@ -138,7 +210,8 @@ def main() -> None:
     if walk:
         print(f"solve_batch / Rust walk: {batch_ns / walk['median_ns']:.2f}x the median, {batch_ns / walk['mean_ns']:.2f}x the mean")
     print(f"solve one call: {'under' if solve_ns < 1000 else 'over'} 1 us")
-    print(f"speed-up over linprog per instant: solve_batch {lp_ns / batch_ns:,.0f}x, solve {lp_ns / solve_ns:,.0f}x")
+    print(f"speed-up over linprog per instant: solve_batch {lp_ns / batch_ns:,.0f}x, solve {lp_ns / solve_ns:,.0f}x\n")
+    scaling(table, W)
 
 
 if __name__ == "__main__":

@@ -240,16 +240,16 @@ pub fn solve_rows(
         if let Some(f) = cols.forces.as_deref_mut() {
             let f = &mut f[row * 3 * m..(row + 1) * 3 * m];
             for (c, slot) in out.forces.iter().zip(f.chunks_exact_mut(3)) {
-                for a in 0..3 {
-                    slot[a].write(c.object[a]);
+                for (slot, x) in slot.iter_mut().zip(c.object) {
+                    slot.write(x);
                 }
             }
         }
         if let Some(f) = cols.local.as_deref_mut() {
             let f = &mut f[row * 3 * m..(row + 1) * 3 * m];
             for (c, slot) in out.forces.iter().zip(f.chunks_exact_mut(3)) {
-                for a in 0..3 {
-                    slot[a].write(c.local[a]);
+                for (slot, x) in slot.iter_mut().zip(c.local) {
+                    slot.write(x);
                 }
             }
         }
