@@ -84,14 +84,10 @@ def per_call(fn, calls: int, rounds: int) -> list[float]:
     return out
 
 
-def per_instant(fn, n: int, repeats: int) -> float:
-    """The median over `repeats` calls of fn() (each from a cold start), per instant."""
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times) / n
+def timed(fn) -> float:
+    start = time.perf_counter()
+    fn()
+    return time.perf_counter() - start
 
 
 def scaling(table, W) -> None:
@@ -105,7 +101,7 @@ def scaling(table, W) -> None:
     print(f"{'rows':>9} {'sequence':9} {'Rust walk':>10} {'default':>10} {'out= all':>10} "
           f"{'sigma,vertex':>13}   ratios to the walk")
     for n in (1_000, 100_000, 1_000_000):
-        repeats = {1_000: 301, 100_000: 11, 1_000_000: 5}[n]
+        repeats = {1_000: 501, 100_000: 21, 1_000_000: 7}[n]
         tiled = np.ascontiguousarray(np.tile(W, (n // len(W), 1)))
         random = np.ascontiguousarray(rng.normal(size=(n, 6)) * scale)
         for name, rows in (("teapot", tiled), ("random", random)):
@@ -116,20 +112,20 @@ def scaling(table, W) -> None:
             }
             out_two = {"sigma": out_all["sigma"], "vertex": out_all["vertex"]}
 
-            def cold(call):
-                def run():
-                    solver.reset()
-                    call()
-                return run
-
-            walk_times = []
+            # The four ways in turn, round after round (each call from a cold start), so
+            # that the machine's moods fall on all of them alike; the median of each.
+            ways = {
+                "walk": lambda: solver._time_walk(rows)[0],
+                "default": lambda: timed(lambda: solver.solve_batch(rows)),
+                "into": lambda: timed(lambda: solver.solve_batch(rows, out=out_all)),
+                "two": lambda: timed(lambda: solver.solve_batch(rows, out=out_two)),
+            }
+            times = {k: [] for k in ways}
             for _ in range(repeats):
-                solver.reset()
-                walk_times.append(solver._time_walk(rows)[0])
-            walk = statistics.median(walk_times) / n
-            default = per_instant(cold(lambda: solver.solve_batch(rows)), n, repeats)
-            into = per_instant(cold(lambda: solver.solve_batch(rows, out=out_all)), n, repeats)
-            two = per_instant(cold(lambda: solver.solve_batch(rows, out=out_two)), n, repeats)
+                for k, way in ways.items():
+                    solver.reset()
+                    times[k].append(way())
+            walk, default, into, two = (statistics.median(times[k]) / n for k in ways)
             # The answers agree: the same rows give the same sigmas every way.
             solver.reset()
             assert np.array_equal(solver.solve_batch(rows, outputs="sigma")["sigma"], out_all["sigma"])
