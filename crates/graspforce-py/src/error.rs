@@ -259,6 +259,7 @@ fn raise(e: &Error, message: String, row: Option<usize>) -> PyErr {
         Error::OverBudget { budget, .. }
         | Error::BudgetReached { budget, .. }
         | Error::PilotOverBudget { budget, .. }
+        | Error::OutOfMemory { budget, .. }
         | Error::TableTooLarge { budget, .. } => with(
             BudgetError::new_err(message),
             &[("budget", Value::Count(Some(*budget)))],
