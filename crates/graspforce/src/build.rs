@@ -20,17 +20,7 @@ mod screen;
 /// cone's subspace, leave vertices feasible to 1e-10 .. 2e-10.
 const STRICT: f64 = 1e-9;
 
-/// The weight `f_ref / f_i^U` of each primitive wrench of contact `i` for the whitening
-/// (eq. 9 scaled back to unit force bounds), `f_ref` the geometric mean of the bounds: the
-/// cone of the wrenches, and so force closure, does not depend on force bounds.
-pub(crate) fn whitening_weights(grasp: &Grasp, pw: &crate::grasp::PrimitiveWrenches) -> Vec<f64> {
-    let m = grasp.len().max(1) as f64;
-    let log_mean = grasp.contacts.iter().map(|c| c.max_force.ln()).sum::<f64>() / m;
-    pw.contact
-        .iter()
-        .map(|&c| (log_mean - grasp.contacts[c as usize].max_force.ln()).exp())
-        .collect()
-}
+pub(crate) use crate::grasp::whitening_weights;
 
 /// Options of the offline phase.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -104,7 +94,7 @@ fn table(
         let phi = *polytope.whitening();
         polytope.internal = wrenches.wrench.iter().map(|w| mat_vec6(&phi, w)).collect();
     }
-    let refuse = || screen::diagnose(grasp, &screened.features, &screened.snapped);
+    let refuse = || screen::diagnose(grasp, &screened.features);
     // A delicate grasp's table is checked before it is returned: consistent, and every
     // vertex feasible to 1e-9, so that sigma is within 1e-9 of the optimum (eq. 14).
     if screened.delicate {
@@ -113,7 +103,7 @@ fn table(
             return Err(refuse());
         }
     }
-    let maps = force_maps(grasp.len(), &wrenches, &polytope).map_err(|e| match e {
+    let maps = force_maps(grasp, &wrenches, &polytope).map_err(|e| match e {
         Error::Numerical(_) => refuse(),
         e => e,
     })?;
@@ -163,7 +153,7 @@ impl<'g> Hull<'g> {
     /// The library error for a failed hull.
     fn error(&self, e: BuildError, options: &BuildOptions) -> Error {
         let refuse =
-            || screen::diagnose(self.grasp, &self.screened.features, &self.screened.snapped);
+            || screen::diagnose(self.grasp, &self.screened.features);
         match e {
             BuildError::Numerical(_) => refuse(),
             BuildError::RankDeficient { .. } | BuildError::Unbounded { .. }

@@ -39,14 +39,22 @@ impl Certificate {
         let w = w_ext.map(|x| -x);
         let p = table.polytope();
         let u = table.vertices()[sol.vertex as usize];
-        let mut r = w.map(|x| -x);
+        // Measured on `w` and `λ` scaled by a power of two (exactly) to a largest component
+        // of `w` near 1: relative, and free of overflow in the squares at any finite scale.
+        let big = w.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let c = match big > 0.0 && big.is_finite() {
+            true => 2f64.powi(-(big.log2().floor() as i32).clamp(-1022, 1023)),
+            false => 1.0,
+        };
+        let unit = w.map(|x| x * c);
+        let mut r = unit.map(|x| -x);
         for (&k, &l) in sol.support.iter().zip(&sol.lambda) {
             let wk = &table.wrenches().wrench[k as usize];
             for (ri, x) in r.iter_mut().zip(wk) {
-                *ri += l * x;
+                *ri += l * c * x;
             }
         }
-        let scale = norm6(&mat_vec6(p.whitening(), &w)).max(f64::MIN_POSITIVE);
+        let scale = norm6(&mat_vec6(p.whitening(), &unit)).max(f64::MIN_POSITIVE);
         let primal_residual = norm6(&mat_vec6(p.whitening(), &r)) / scale;
         let dual_residual = table
             .wrenches()

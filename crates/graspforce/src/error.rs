@@ -2,6 +2,28 @@
 
 use std::path::PathBuf;
 
+/// One change to a grasp that a refusal as [`Error::Degenerate`] advises.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Remedy {
+    /// Set a field of a contact to this value.
+    Set {
+        /// The contact, 1-based.
+        contact: usize,
+        /// The field: `friction`, `torsional_friction` or `max_force`.
+        field: &'static str,
+        /// The value that builds; values beyond it (further from the refused one) build too.
+        value: f64,
+    },
+    /// Make a contact an exact copy of another (the same position, normal, frame, friction,
+    /// model and force bound): two contacts merged into one place.
+    Merge {
+        /// The contact to change, 1-based.
+        contact: usize,
+        /// The contact it becomes a copy of, 1-based.
+        of: usize,
+    },
+}
+
 /// Everything that can go wrong between a grasp file and a force.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
@@ -230,6 +252,10 @@ pub enum Error {
         reason: String,
         /// What would be valid.
         advice: String,
+        /// The changes that [`Error::Degenerate::advice`] names, to apply by program:
+        /// together they give a grasp that builds (or is refused only as not
+        /// force-closure, when the change takes away what held the grasp).
+        remedies: Vec<Remedy>,
     },
 
     /// Even the pilot build of [`crate::budget::estimate`], with few cone sides, outgrew the
@@ -355,5 +381,15 @@ pub fn human_bytes(bytes: usize) -> String {
         format!("{:.0} MiB", b / (1u64 << 20) as f64)
     } else {
         format!("{:.0} KiB", b / 1024.0)
+    }
+}
+
+impl Error {
+    /// The changes a refusal as [`Error::Degenerate`] advises (none for other errors).
+    pub fn remedies(&self) -> &[Remedy] {
+        match self {
+            Error::Degenerate { remedies, .. } => remedies,
+            _ => &[],
+        }
     }
 }

@@ -4,26 +4,33 @@
 //! torsion about its normal the same way.
 
 use crate::error::{Error, Result};
-use crate::grasp::PrimitiveWrenches;
+use crate::grasp::{Grasp, PrimitiveWrenches, whitening_weights};
 use crate::linalg::Vec6;
 use crate::polytope::Polytope;
 use crate::table::ForceMap;
 use nalgebra::{Matrix6, Vector6};
 
 /// `D_{i,l} = S_i C_{i,l}` with `C_l = I_{l,1} W_{l,1}^+` for every vertex `l` and contact
-/// `i`, vertex-major (`m` maps per vertex).
+/// `i` of `grasp`, vertex-major (`m` maps per vertex).
 ///
-/// `W_{l,1}` has full row rank, so `W_{l,1}^+ w` is the least-norm `λ` with
-/// `W_{l,1} λ = w`; that set does not change under the whitening `Φ`, so the
-/// pseudo-inverse is formed in whitened coordinates, `W^+ = W'ᵀ (W' W'ᵀ)^{-1} Φ`, where it
-/// is well conditioned: row `k` is `w'_kᵀ P` with `P = (W' W'ᵀ)^{-1} Φ`, one Cholesky
-/// solve per degenerate vertex. At a simplicial vertex `W^+` is its one basis's inverse.
+/// `W_{l,1}` has full row rank, so a pseudo-inverse gives a `λ` with `W_{l,1} λ = w`, and
+/// any such `λ` gives the same sigma `Σ λ_k = w·u_l` (every incident wrench has
+/// `w_k·u_l = 1`). The pseudo-inverse is formed in the frame the hull was built in, where
+/// every wrench is comparable: whitened by `Φ` and scaled by the whitening weight `a_k`
+/// of its contact (`f_ref / f_i^U`, so that force bounds of very different sizes do not
+/// make the normal equations ill-conditioned). With `v_k = a_k Φ w_k` and
+/// `G = Σ v_k v_kᵀ`, the least-norm split of the scaled wrenches is
+/// `λ_k = a_k v_kᵀ G^{-1} Φ w`: one Cholesky solve per degenerate vertex, refined once
+/// against its residual, so that `Σ_k λ_k w_k = w` holds to round-off. When every
+/// contact has the same force bound (`a_k = 1`) this is the paper's least-norm `λ`
+/// (eq. 10). At a simplicial vertex `W^+` is its one basis's inverse.
 pub(crate) fn force_maps(
-    contacts: usize,
+    grasp: &Grasp,
     pw: &PrimitiveWrenches,
     p: &Polytope,
 ) -> Result<Vec<ForceMap>> {
-    let m = contacts;
+    let m = grasp.len();
+    let weight = whitening_weights(grasp, pw);
     let mut out = vec![[[0.0; 6]; 4]; p.len() * m];
     let phi = Matrix6::from_fn(|r, c| p.whitening()[r][c]);
     for l in 0..p.len() {
@@ -45,17 +52,19 @@ pub(crate) fn force_maps(
             }
             continue;
         }
-        let internal = |k: u32| Vector6::from(p.internal[k as usize]);
+        let scaled = |k: u32| Vector6::from(p.internal[k as usize]) * weight[k as usize];
         let gram: Matrix6<f64> = inc
             .iter()
-            .map(|&k| internal(k) * internal(k).transpose())
+            .map(|&k| scaled(k) * scaled(k).transpose())
             .sum();
         let chol = gram.cholesky().ok_or_else(|| {
             Error::Numerical(format!("vertex {l}: W W^T is not positive definite"))
         })?;
-        let pinv = chol.solve(&phi);
+        let mut y = chol.solve(&phi);
+        let residual = phi - gram * y;
+        y += chol.solve(&residual);
         for &k in inc {
-            let row = internal(k).transpose() * pinv;
+            let row = scaled(k).transpose() * y * weight[k as usize];
             add(k as usize, &std::array::from_fn(|c| row[c]));
         }
     }

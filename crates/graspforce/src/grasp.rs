@@ -397,6 +397,18 @@ impl Grasp {
     }
 }
 
+/// The weight `f_ref / f_i^U` of each primitive wrench of contact `i` for the whitening
+/// (eq. 9 scaled back to unit force bounds), `f_ref` the geometric mean of the bounds: the
+/// cone of the wrenches, and so force closure, does not depend on force bounds.
+pub(crate) fn whitening_weights(grasp: &Grasp, pw: &PrimitiveWrenches) -> Vec<f64> {
+    let m = grasp.len().max(1) as f64;
+    let log_mean = grasp.contacts.iter().map(|c| c.max_force.ln()).sum::<f64>() / m;
+    pw.contact
+        .iter()
+        .map(|&c| (log_mean - grasp.contacts[c as usize].max_force.ln()).exp())
+        .collect()
+}
+
 pub(crate) fn validate_contact(c: &ContactSpec, number: usize, origin: &str) -> Result<Contact> {
     let err = |field: &'static str, problem: String| Error::Contact {
         origin: origin.to_owned(),

@@ -117,6 +117,7 @@ mod csr;
 mod error;
 pub mod exact;
 mod facets;
+mod force_check;
 mod force_map;
 mod grasp;
 mod linalg;
@@ -132,9 +133,12 @@ mod vertex_blocks;
 pub use batch::Evaluation;
 pub use build::BuildOptions;
 pub use certificate::Certificate;
-pub use error::{Error, Result};
+pub use error::{Error, Remedy, Result};
 pub use exact::{ExactSolution, ExactSolver};
 pub use facets::Facets;
+pub use force_check::{
+    CONE_TOLERANCE, EQUILIBRIUM_TOLERANCE, ForceFault, RowCheck, check_forces,
+};
 pub use grasp::model;
 pub use grasp::{
     ConeApproximation, Contact, ContactModel, ContactSpec, Grasp, GraspSpec, LARGEST_WRENCH,

@@ -12,7 +12,7 @@
 mod common;
 
 use common::*;
-use graspforce::{Error, ForceTable, Grasp, GraspSpec, Solution, Solver};
+use graspforce::{Error, ForceTable, Grasp, GraspSpec, Remedy, Solution, Solver};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use std::collections::BTreeMap;
@@ -351,4 +351,186 @@ fn run(full: bool, minimum: usize) {
 fn near_degenerate_grasps_build_exactly_or_are_refused_by_name() {
     // 714 grasps, about 5 s in the test profile.
     run(true, 200);
+}
+
+/// `spec` with a refusal's remedies applied (contacts 1-based).
+fn apply(spec: &GraspSpec, remedies: &[Remedy]) -> GraspSpec {
+    let mut s = spec.clone();
+    for r in remedies {
+        match *r {
+            Remedy::Set {
+                contact,
+                field,
+                value,
+            } => {
+                let c = &mut s.contacts[contact - 1];
+                match field {
+                    "friction" => c.friction = value,
+                    "torsional_friction" => c.torsional_friction = Some(value),
+                    "max_force" => c.max_force = value,
+                    other => panic!("a remedy for an unknown field {other}"),
+                }
+            }
+            Remedy::Merge { contact, of } => s.contacts[contact - 1] = s.contacts[of - 1].clone(),
+        }
+    }
+    s
+}
+
+/// Near-degenerate grasps of every kind the screen looks for, one kind at a time or
+/// mixed: tiny friction, near copies (moved in position, normal or both), near-parallel
+/// normals of neighbouring contacts, soft contacts with torsional friction tiny or huge
+/// beside the grasp's size, force bounds far apart.
+fn hostile_grasps(seed: u64, count: usize) -> Vec<(String, GraspSpec)> {
+    let mut rng = StdRng::seed_from_u64(seed);
+    let soft = [
+        Grasp::load(&example("teapot_a_soft.toml")).unwrap().to_spec(),
+        Grasp::load(&example("pinch_soft.toml")).unwrap().to_spec(),
+    ];
+    let point = [paper_a().to_spec(), paper_b().to_spec()];
+    let mut out = Vec::new();
+    for i in 0..count {
+        let kind = i % 6;
+        let mut s = match kind {
+            4 => soft[rng.random_range(0..2)].clone(),
+            _ if rng.random_bool(0.5) => point[rng.random_range(0..2)].clone(),
+            _ => {
+                let m = rng.random_range(4..=6);
+                let sides = rng.random_range(4..=10);
+                random_grasp(&mut rng, m, sides)
+            }
+        };
+        let m = s.contacts.len();
+        let len = grasp_length(&s);
+        let c = rng.random_range(0..m);
+        let what = match kind {
+            0 => {
+                let mu = 10f64.powf(-rng.random_range(4.7..11.5));
+                s.contacts[c].friction = mu;
+                format!("contact {} friction {mu:e}", c + 1)
+            }
+            1 | 2 => {
+                let d = 10f64.powf(-rng.random_range(3.5..11.5));
+                let mut extra = s.contacts[c].clone();
+                let how = rng.random_range(0..3);
+                if how != 1 {
+                    extra.position[rng.random_range(0..3)] += d * len;
+                }
+                if how != 0 || kind == 2 {
+                    // A near-parallel normal.
+                    extra.normal[rng.random_range(0..3)] += d;
+                }
+                s.contacts.push(extra);
+                format!("contact {} copied, moved by {d:e} ({how})", c + 1)
+            }
+            3 => {
+                let k = 10f64.powf(rng.random_range(3.0..10.0));
+                let k = if rng.random_bool(0.5) { k } else { 1.0 / k };
+                s.contacts[c].max_force *= k;
+                format!("contact {} max_force times {k:e}", c + 1)
+            }
+            4 => {
+                let e = if rng.random_bool(0.5) {
+                    rng.random_range(3.5..60.0)
+                } else {
+                    -rng.random_range(5.0..11.5)
+                };
+                let mu_tau = 10f64.powf(e) * len;
+                s.contacts[c].torsional_friction = Some(mu_tau);
+                format!("contact {} torsional_friction {mu_tau:e}", c + 1)
+            }
+            _ => {
+                // Several at once.
+                s.contacts[c].friction = 10f64.powf(-rng.random_range(5.0..11.0));
+                let d = rng.random_range(0..m);
+                let mut extra = s.contacts[d].clone();
+                extra.position[2] += 10f64.powf(-rng.random_range(5.0..11.0)) * len;
+                s.contacts.push(extra);
+                let e = rng.random_range(0..m);
+                s.contacts[e].max_force *= 10f64.powf(rng.random_range(-9.0..9.0));
+                format!("mixture at contacts {}, {}, {}", c + 1, d + 1, e + 1)
+            }
+        };
+        out.push((format!("grasp {i}: {what}"), s));
+    }
+    out
+}
+
+/// Every refusal as degenerate carries remedies in structured fields, its message names
+/// each remedy's contact and value, and the remedies applied give a grasp that builds (or
+/// is refused only as not force-closure); a grasp with several faults may take one round
+/// per screen check (at most four), each with new remedies. At least 200 refusals.
+#[test]
+fn every_refusals_advice_applied_builds() {
+    let grasps = hostile_grasps(22, 420);
+    let mut refusals = 0;
+    let mut built_after = 0;
+    let mut open_after = 0;
+    for (name, spec) in &grasps {
+        let mut current = spec.clone();
+        let mut seen: Vec<Vec<Remedy>> = Vec::new();
+        for round in 0.. {
+            assert!(round < 4, "{name}: still refused after {round} rounds of advice");
+            let grasp = Grasp::from_spec(&current, name)
+                .unwrap_or_else(|e| panic!("{name}: the advice gives an invalid grasp: {e}"));
+            match ForceTable::build(&grasp) {
+                Ok(_) => {
+                    if round > 0 {
+                        built_after += 1;
+                    }
+                    break;
+                }
+                Err(Error::NotForceClosure { .. }) => {
+                    if round > 0 {
+                        open_after += 1;
+                    }
+                    break;
+                }
+                Err(e @ Error::Degenerate { .. }) => {
+                    refusals += 1;
+                    let text = e.to_string();
+                    let Error::Degenerate { contacts, .. } = &e else {
+                        unreachable!()
+                    };
+                    let remedies = e.remedies().to_vec();
+                    assert!(!remedies.is_empty(), "{name}: a refusal without remedies: {text}");
+                    for r in &remedies {
+                        match *r {
+                            Remedy::Set { contact, value, .. } => {
+                                assert!(contacts.contains(&contact), "{name}: {r:?}: {text}");
+                                let said = match value {
+                                    0.0 => "exactly 0".to_owned(),
+                                    v => format!("{v:e}"),
+                                };
+                                assert!(
+                                    text.contains(&said),
+                                    "{name}: the message does not say the value of {r:?}: {text}"
+                                );
+                            }
+                            Remedy::Merge { contact, of } => {
+                                assert!(contacts.contains(&contact), "{name}: {r:?}: {text}");
+                                assert!(contacts.contains(&of), "{name}: {r:?}: {text}");
+                            }
+                        }
+                    }
+                    assert!(
+                        !seen.contains(&remedies),
+                        "{name}: the same advice twice, {remedies:?}: {text}"
+                    );
+                    if std::env::var_os("ADVICE_VERBOSE").is_some() {
+                        println!("{name}, round {round}: {text}");
+                    }
+                    seen.push(remedies.clone());
+                    current = apply(&current, &remedies);
+                }
+                Err(e) => panic!("{name}: an error other than a refusal: {e}"),
+            }
+        }
+    }
+    println!(
+        "{refusals} refusals of {} grasps; after their advice {built_after} built, \
+         {open_after} not force-closure",
+        grasps.len()
+    );
+    assert!(refusals >= 200, "only {refusals} refusals");
 }

@@ -4,22 +4,12 @@
 use crate::offline::is_soft;
 use crate::output::Num;
 use crate::{count, note};
-use graspforce::{ForceTable, MethodKind, Solution, Status, Vec6, WrenchSample};
+use graspforce::{
+    CONE_TOLERANCE, ForceFault, ForceTable, MethodKind, Solution, Status, WrenchSample,
+    check_forces,
+};
 use std::collections::BTreeMap;
 use std::time::Duration;
-
-/// The Euclidean norm, without overflow for components near the largest `f64`; NaN when a
-/// component is.
-fn norm(v: &[f64]) -> f64 {
-    if v.iter().any(|x| x.is_nan()) {
-        return f64::NAN;
-    }
-    let m = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    if m == 0.0 || !m.is_finite() {
-        return m;
-    }
-    m * v.iter().map(|x| (x / m) * (x / m)).sum::<f64>().sqrt()
-}
 
 /// A number for a person: six decimals (`0.150000`), or six significant digits with an
 /// exponent when that would hide it (`1.399441e307`).
@@ -33,11 +23,6 @@ impl std::fmt::Display for Short {
         }
     }
 }
-
-/// A force counts as outside its linearized cone when it is farther out than this, relative
-/// to the larger of its contact's `max_force` and its own magnitude (round-off grows with
-/// both).
-const CONE_TOLERANCE: f64 = 1e-9;
 
 /// What `solve` reports on standard error when it is done. Fixed size: it does not grow
 /// with the stream.
@@ -101,76 +86,25 @@ impl Stats {
         }
     }
 
-    /// The equilibrium residual of an answer, relative to the wrench, and its worst cone
-    /// violation, relative to the larger of `max_force` and the force; an error when they
-    /// cannot be computed in double precision (torques of huge forces overflow), as then
-    /// nothing shows the answer is right.
+    /// The library's check of an answer ([`check_forces`]): its equilibrium residual,
+    /// relative to the load (or the largest contact wrench when larger), and its worst cone
+    /// violation; an error for the instant when the forces fail it (equilibrium for every
+    /// method, the cones for every method but `paper` and `all-vertices`, whose departures
+    /// from the cones are counted instead) or cannot be checked.
     pub(super) fn measure(
         &mut self,
         table: &ForceTable,
         s: &WrenchSample,
         sol: &Solution,
     ) -> Result<(f64, f64), String> {
-        // Both measures are relative, so an answer too large for the torques of its forces
-        // is measured scaled down by a power of two (exact), as the methods solve it.
-        let big = s
-            .w_ext
-            .iter()
-            .chain(sol.forces.iter().flat_map(|f| f.numbers()))
-            .fold(0.0f64, |m, x| m.max(x.abs()));
-        if big > 1e150 && big.is_finite() {
-            let c = 2f64.powi(100 - big.log2().ceil() as i32);
-            let mut scaled = sol.clone();
-            for x in scaled.forces.iter_mut().flat_map(|f| f.numbers_mut()) {
-                *x *= c;
-            }
-            let sample = WrenchSample {
-                t: s.t,
-                w_ext: s.w_ext.map(|x| x * c),
-            };
-            return self.measure_exact(table, &sample, &scaled, sol.sigma);
-        }
-        self.measure_exact(table, s, sol, sol.sigma)
-    }
-
-    fn measure_exact(
-        &mut self,
-        table: &ForceTable,
-        s: &WrenchSample,
-        sol: &Solution,
-        sigma: f64,
-    ) -> Result<(f64, f64), String> {
-        let grasp = table.grasp();
-        // The resultant `Σ_i G_i f_i` (eq. 4), with a soft contact's torsion `tau_i n_i`.
-        let mut sum: Vec6 = s.w_ext;
-        for (f, c) in sol.forces.iter().zip(&grasp.contacts) {
-            let w = c.wrench_with_torsion(&f.object, f.torsion);
-            for (a, b) in sum.iter_mut().zip(w) {
-                *a += b;
-            }
-        }
-        let residual = norm(&sum) / norm(&s.w_ext).max(1e-300);
-
-        // Each contact's distance outside the set its generators span (its linearized cone,
-        // or a soft contact's limit surface), relative to the larger of its max_force and
-        // its force; NaN when any is.
-        let mut worst = 0.0f64;
-        for (i, (f, c)) in sol.forces.iter().zip(&grasp.contacts).enumerate() {
-            let v = grasp.violation(i, &f.local, f.torsion) / c.max_force.max(norm(&f.local));
-            worst = if worst.is_nan() || v.is_nan() {
-                f64::NAN
-            } else {
-                worst.max(v)
-            };
-        }
-        if residual.is_finite() && worst.is_finite() {
-            Ok((residual, worst))
-        } else {
-            Err(format!(
-                "the answer (sigma = {}) cannot be checked in double precision: the torques of \
-                 its forces overflow; give the wrench in larger units",
-                Num(sigma)
-            ))
+        match check_forces(table, &s.w_ext, sol) {
+            Ok(c) => Ok((c.residual, c.cone_violation)),
+            Err(ForceFault::NotFinite { .. }) => Err(format!(
+                "the answer (sigma = {}) cannot be checked in double precision; give the \
+                 wrench in larger units",
+                Num(sol.sigma)
+            )),
+            Err(fault) => Err(format!("{fault} (sigma = {})", Num(sol.sigma))),
         }
     }
 
@@ -241,7 +175,8 @@ impl Stats {
         );
         note!(
             "equilibrium residual at most {:.1e} (relative); {} a force outside its \
-             linearized friction cone{} (worst {:.1e} of the larger of max_force and the force)",
+             linearized friction cone{} (worst {:.1e} of the largest of max_force, the force and \
+             the load)",
             self.residual,
             count(self.outside, "instant puts", "instants put"),
             if self.soft {

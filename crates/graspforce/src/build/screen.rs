@@ -12,7 +12,7 @@
 //! contact has `n` of them). Between [`SNAP`] and the thresholds below, the grasp is
 //! refused with [`Error::Degenerate`], naming the contacts.
 
-use crate::error::Error;
+use crate::error::{Error, Remedy};
 use crate::grasp::model::torsion_levels;
 use crate::grasp::{ContactModel, Grasp, PrimitiveWrenches};
 use crate::linalg::{Vec6, norm6};
@@ -25,8 +25,9 @@ pub(super) const SNAP: f64 = 1e-11;
 /// between an edge of eq. 5 and the chord of its neighbours, relative to the normal force.
 /// Thinner cones put facets of conv{w_k} within round-off of each other: on the paper's
 /// grasps and random ones, one contact with ten sides and friction 1e-5 builds, 1e-6 does
-/// about half the time and 1e-7 .. 1e-10 rarely (a failed build is refused too, after it).
-const THIN: f64 = 1e-7;
+/// about half the time and 1e-7 .. 1e-10 rarely. The cut-off is where every such grasp
+/// built, so that the least friction the refusal advises builds too.
+const THIN: f64 = 2e-6;
 
 /// The least thinness of a soft contact's torsion rings: `mu_tau / L` times the sagitta
 /// `1 − cos Δφ` of their latitude step `Δφ` (the gap between a ring and the chord of its
@@ -39,8 +40,17 @@ const THIN: f64 = 1e-7;
 const THIN_TORSION: f64 = 4e-7;
 
 /// The least relative distance between wrenches of two contacts, unless they coincide:
-/// copies moved by 1e-5 of the grasp's size build, by 1e-6 .. 1e-9 rarely.
-const APART: f64 = 3e-6;
+/// copies moved by 1e-4 of the grasp's size build, by 1e-5 (the teapot's contact copied
+/// 1 µm away) not always, by 1e-6 .. 1e-9 rarely.
+const APART: f64 = 1e-4;
+
+/// The largest torsional friction of a soft contact relative to the grasp's size,
+/// `mu_tau / L`: its poles' torsion `mu_tau f^U` then dwarfs their moments `|r × f| <= L f^U`
+/// and forces, which keep only `1 / (mu_tau / L)` of their relative precision in the sum
+/// `r × f + tau n`. Past it the hull is built from wrenches whose force parts are round-off
+/// (the pinch with `mu_tau = 1e6` mm, 5e4 of its size, is not built; with 1e12 its forces
+/// miss equilibrium by 2e-5 of the load). Physical fingertips have `mu_tau / L` near 1e-2.
+const THICK_TORSION: f64 = 1e3;
 
 /// Below these a grasp counts as delicate: the build is validated before it is returned.
 const DELICATE_THIN: f64 = 1e-2;
@@ -67,10 +77,18 @@ pub(super) enum Feature {
     Thin(usize),
     /// A soft contact whose torsion is small beside the grasp's size.
     ThinTorsion(usize),
+    /// A soft contact whose torsion is large beside the grasp's size.
+    ThickTorsion(usize),
     /// Two contacts with close wrenches, and their relative distance.
     Close(usize, usize, f64),
     /// A contact whose force bound is far from the others' (ratio to the median).
     Bound(usize, f64),
+    /// A contact whose friction was within round-off of 0 (its cone made its axis).
+    SnappedFriction(usize),
+    /// A soft contact whose torsion was within round-off of 0 (made a point contact).
+    SnappedTorsion(usize),
+    /// A contact whose wrenches were made to coincide with those of an earlier one.
+    SnappedCopy(usize, usize),
 }
 
 /// `mu (1 − cos(2 pi / n))`.
@@ -78,10 +96,10 @@ fn thinness(friction: f64, sides: usize) -> f64 {
     friction * (1.0 - (TAU / sides as f64).cos())
 }
 
-/// The least friction that passes [`THIN`] with `sides` cone sides, rounded up to one
-/// significant digit.
-fn least_friction(sides: usize) -> f64 {
-    round_up(THIN / (1.0 - (TAU / sides as f64).cos()))
+/// The least friction whose thinness with `sides` cone sides reaches `cut`, rounded up
+/// to one significant digit.
+fn least_friction(cut: f64, sides: usize) -> f64 {
+    round_up(cut / (1.0 - (TAU / sides as f64).cos()))
 }
 
 /// The sagittas of a soft contact's generators with `sides` azimuths: between torsion
@@ -91,26 +109,60 @@ fn torsion_sagitta(sides: usize) -> f64 {
     (1.0 - step.cos()) * (1.0 - (TAU / sides as f64).cos())
 }
 
+/// The least torsional friction whose torsion rings pass `cut` with `sides` azimuths on a
+/// grasp of size `length`, rounded up to one significant digit.
+fn least_torsion(cut: f64, sides: usize, length: f64) -> f64 {
+    round_up(cut / torsion_sagitta(sides) * length.max(f64::MIN_POSITIVE))
+}
+
+/// The largest torsional friction [`THICK_TORSION`] takes on a grasp of size `length`,
+/// rounded down to one significant digit.
+fn most_torsion(length: f64) -> f64 {
+    round_down(THICK_TORSION * length.max(f64::MIN_POSITIVE))
+}
+
 /// `x` rounded up to one significant digit.
 fn round_up(x: f64) -> f64 {
     let p = 10f64.powf(x.log10().floor());
     (x / p).ceil() * p
 }
 
+/// `x` rounded down to one significant digit.
+fn round_down(x: f64) -> f64 {
+    let p = 10f64.powf(x.log10().floor());
+    (x / p).floor() * p
+}
+
+/// Several numbers for a message, each once.
+fn numbers(values: impl Iterator<Item = f64>) -> String {
+    let mut v: Vec<String> = values.map(|x| format!("{x:e}")).collect();
+    v.dedup();
+    v.join(", ")
+}
+
 /// Screens `grasp`, whose primitive wrenches are `pw`.
+///
+/// One rule per check, each refusing on the contacts whose own value caused it and
+/// advising a value that passes the same rule ([`Remedy`]): thin friction cones
+/// ([`THIN`]), soft contacts' torsion too small ([`THIN_TORSION`]) or too large
+/// ([`THICK_TORSION`]) beside the grasp's size, and wrenches of two contacts closer than
+/// [`APART`] unless within [`SNAP`].
 pub(super) fn screen(grasp: &Grasp, pw: &PrimitiveWrenches) -> Result<Screen, Error> {
-    let m = grasp.len();
     let length = grasp
         .contacts
         .iter()
         .map(|c| crate::linalg::norm3(&c.position))
         .fold(0.0f64, f64::max);
     let inv_length = if length > 0.0 { 1.0 / length } else { 1.0 };
+    // A grasp whose contacts all sit at the origin has no moments to compare a torsion
+    // with: its size is taken as 1, as the scaled wrenches below take it.
+    let size = if length > 0.0 { length } else { 1.0 };
     let mut wrenches = pw.wrench.clone();
     let mut snapped = Vec::new();
     let mut features = Vec::new();
     let mut thin = Vec::new();
     let mut thin_torsion = Vec::new();
+    let mut thick_torsion = Vec::new();
     for (i, c) in grasp.contacts.iter().enumerate() {
         let n = grasp.sides_of(i);
         let ks = pw.of_contact(i);
@@ -119,16 +171,21 @@ pub(super) fn screen(grasp: &Grasp, pw: &PrimitiveWrenches) -> Result<Screen, Er
             // grasp's moments.
             let relative = c.torsional_friction * inv_length;
             let t = relative * torsion_sagitta(n);
-            if relative <= SNAP {
+            if relative > THICK_TORSION {
+                thick_torsion.push(i);
+            } else if relative <= SNAP {
                 // Torsion within round-off of none: the point contact's generators.
                 for k in ks.clone() {
                     wrenches[k] = c.wrench_of(&pw.object[k]);
                 }
                 snapped.push(i);
+                features.push(Feature::SnappedTorsion(i));
             } else if t < THIN_TORSION {
                 thin_torsion.push(i);
             } else if t < DELICATE_THIN {
                 features.push(Feature::ThinTorsion(i));
+            } else if relative > THICK_TORSION / DELICATE_RATIO {
+                features.push(Feature::ThickTorsion(i));
             }
         }
         if c.friction == 0.0 || c.model == ContactModel::Frictionless {
@@ -145,49 +202,96 @@ pub(super) fn screen(grasp: &Grasp, pw: &PrimitiveWrenches) -> Result<Screen, Er
             if !snapped.contains(&i) {
                 snapped.push(i);
             }
+            features.push(Feature::SnappedFriction(i));
         } else if t < THIN {
             thin.push(i);
         } else if t < DELICATE_THIN {
             features.push(Feature::Thin(i));
         }
     }
-    if let Some(&i) = thin_torsion.first() {
-        let c = &grasp.contacts[i];
-        let n = grasp.sides_of(i);
+    if !thick_torsion.is_empty() {
+        let most = most_torsion(size);
+        return Err(Error::Degenerate {
+            contacts: thick_torsion.iter().map(|i| i + 1).collect(),
+            reason: format!(
+                "torsional friction {} is so large beside the grasp's size ({size:e}) that \
+                 the forces and moments of the soft contact's generators are lost in \
+                 round-off beside their torsion (more than {THICK_TORSION:e} times the size \
+                 is refused)",
+                numbers(thick_torsion.iter().map(|&i| grasp.contacts[i].torsional_friction))
+            ),
+            advice: format!(
+                "Use torsional_friction at most {most:e} (the same length unit as the \
+                 positions)"
+            ),
+            remedies: thick_torsion
+                .iter()
+                .map(|&i| Remedy::Set {
+                    contact: i + 1,
+                    field: "torsional_friction",
+                    value: most,
+                })
+                .collect(),
+        });
+    }
+    if !thin_torsion.is_empty() {
+        let least: Vec<f64> = thin_torsion
+            .iter()
+            .map(|&i| least_torsion(THIN_TORSION, grasp.sides_of(i), size))
+            .collect();
         return Err(Error::Degenerate {
             contacts: thin_torsion.iter().map(|i| i + 1).collect(),
             reason: format!(
-                "torsional friction {:e} is so small beside the grasp's size ({length:e}) that \
+                "torsional friction {} is so small beside the grasp's size ({size:e}) that \
                  the torsion levels of the soft contact's generators differ only within \
                  round-off",
-                c.torsional_friction
+                numbers(thin_torsion.iter().map(|&i| grasp.contacts[i].torsional_friction))
             ),
             advice: format!(
-                "Use model = \"point\" (no torsion), or torsional_friction at least {:e}",
-                round_up(THIN_TORSION / torsion_sagitta(n) * length.max(f64::MIN_POSITIVE))
+                "Use model = \"point\" (no torsion), or torsional_friction at least {}",
+                numbers(least.iter().copied())
             ),
+            remedies: thin_torsion
+                .iter()
+                .zip(&least)
+                .map(|(&i, &value)| Remedy::Set {
+                    contact: i + 1,
+                    field: "torsional_friction",
+                    value,
+                })
+                .collect(),
         });
     }
     if !thin.is_empty() {
-        let n = grasp.sides_of(thin[0]);
-        let mut frictions: Vec<String> = thin
+        let sides = |i: usize| grasp.sides_of(i);
+        let least: Vec<f64> = thin.iter().map(|&i| least_friction(THIN, sides(i))).collect();
+        let mut with: Vec<String> = thin
             .iter()
-            .map(|&i| format!("{:e}", grasp.contacts[i].friction))
+            .zip(&least)
+            .map(|(&i, x)| format!("{x:e} with {}-sided cones", sides(i)))
             .collect();
-        frictions.dedup();
+        with.dedup();
         return Err(Error::Degenerate {
             contacts: thin.iter().map(|i| i + 1).collect(),
             reason: format!(
-                "friction {} makes the {n} edges of a friction cone (eq. 5) so close that the \
+                "friction {} makes the edges of a friction cone (eq. 5) so close that the \
                  facets of the convex hull of the primitive wrenches they form differ only \
                  within round-off",
-                frictions.join(", ")
+                numbers(thin.iter().map(|&i| grasp.contacts[i].friction))
             ),
             advice: format!(
-                "Set `friction = 0` for a frictionless contact, or at least {:e} with \
-                 {n}-sided cones",
-                least_friction(n)
+                "Set `friction = 0` for a frictionless contact, or at least {}",
+                with.join(", ")
             ),
+            remedies: thin
+                .iter()
+                .zip(&least)
+                .map(|(&i, &value)| Remedy::Set {
+                    contact: i + 1,
+                    field: "friction",
+                    value,
+                })
+                .collect(),
         });
     }
     // Scaled copies: torques by 1/L, so that a relative distance means the same in any
@@ -207,8 +311,15 @@ pub(super) fn screen(grasp: &Grasp, pw: &PrimitiveWrenches) -> Result<Screen, Er
         .collect();
     let norms: Vec<f64> = scaled.iter().map(norm6).collect();
     let mut closest: Vec<(usize, usize, f64)> = Vec::new();
+    // Per wrench: the contacts with a wrench equal to it (or made equal), whose other
+    // wrenches it is then as close to as theirs are to each other (the thin-cone check's
+    // business, not this one's), and its close wrenches of other contacts.
+    let mut twins: Vec<usize> = Vec::new();
+    let mut near: Vec<(usize, f64)> = Vec::new();
     for l in 0..wrenches.len() {
         let cl = pw.contact[l] as usize;
+        twins.clear();
+        near.clear();
         for k in 0..l {
             let ck = pw.contact[k] as usize;
             if ck == cl {
@@ -216,7 +327,11 @@ pub(super) fn screen(grasp: &Grasp, pw: &PrimitiveWrenches) -> Result<Screen, Er
             }
             let size = norms[k].max(norms[l]);
             let d2: f64 = (0..6).map(|i| (scaled[k][i] - scaled[l][i]).powi(2)).sum();
-            if d2 == 0.0 || d2 >= (DELICATE_APART * size).powi(2) {
+            if d2 == 0.0 {
+                twins.push(ck);
+                continue;
+            }
+            if d2 >= (DELICATE_APART * size).powi(2) {
                 continue;
             }
             let d = d2.sqrt() / size;
@@ -224,14 +339,19 @@ pub(super) fn screen(grasp: &Grasp, pw: &PrimitiveWrenches) -> Result<Screen, Er
                 wrenches[l] = wrenches[k];
                 if !snapped.contains(&cl) {
                     snapped.push(cl);
+                    features.push(Feature::SnappedCopy(ck, cl));
                 }
+                twins.push(ck);
                 break;
             }
             if d < DELICATE_APART {
-                match closest.iter_mut().find(|e| (e.0, e.1) == (ck, cl)) {
-                    Some(e) => e.2 = e.2.min(d),
-                    None => closest.push((ck, cl, d)),
-                }
+                near.push((ck, d));
+            }
+        }
+        for &(ck, d) in near.iter().filter(|e| !twins.contains(&e.0)) {
+            match closest.iter_mut().find(|e| (e.0, e.1) == (ck, cl)) {
+                Some(e) => e.2 = e.2.min(d),
+                None => closest.push((ck, cl, d)),
             }
         }
     }
@@ -244,22 +364,24 @@ pub(super) fn screen(grasp: &Grasp, pw: &PrimitiveWrenches) -> Result<Screen, Er
             contacts,
             reason: format!(
                 "the primitive wrenches (eq. 9) of contacts {} and {} nearly coincide (relative \
-                 distance {:.1e}), so the facets of the convex hull they form differ only \
-                 within round-off",
+                 distance {:.1e}, below {APART:e}), so the facets of the convex hull they form \
+                 differ only within round-off",
                 worst.0 + 1,
                 worst.1 + 1,
                 worst.2
             ),
             advice: format!(
-                "Merge such contacts into one (same position, normal and friction), or place \
-                 them at least {APART:e} of the grasp's size apart"
+                "Merge such contacts into one (make contact {} an exact copy of contact {}), \
+                 or place them further apart, so that their wrenches differ by at least \
+                 {APART:e} relative",
+                worst.1 + 1,
+                worst.0 + 1
             ),
+            remedies: merges(refused.iter().map(|e| (e.0, e.1))),
         });
     }
     features.extend(closest.iter().map(|&(a, b, d)| Feature::Close(a, b, d)));
-    let mut bounds: Vec<f64> = grasp.contacts.iter().map(|c| c.max_force).collect();
-    bounds.sort_unstable_by(f64::total_cmp);
-    let median = bounds[m / 2];
+    let median = median_bound(grasp);
     for (i, c) in grasp.contacts.iter().enumerate() {
         let r = c.max_force / median;
         if r.max(1.0 / r) > DELICATE_RATIO {
@@ -275,41 +397,107 @@ pub(super) fn screen(grasp: &Grasp, pw: &PrimitiveWrenches) -> Result<Screen, Er
     })
 }
 
+/// The median force bound of `grasp`'s contacts.
+fn median_bound(grasp: &Grasp) -> f64 {
+    let mut bounds: Vec<f64> = grasp.contacts.iter().map(|c| c.max_force).collect();
+    bounds.sort_unstable_by(f64::total_cmp);
+    bounds[bounds.len() / 2]
+}
+
+/// Merges for pairs `(a, b)` (0-based, `a < b`): `b` becomes a copy of `a`, each contact
+/// changed once, into a contact that is not changed itself.
+fn merges(pairs: impl Iterator<Item = (usize, usize)>) -> Vec<Remedy> {
+    let mut into: Vec<(usize, usize)> = Vec::new();
+    for (a, b) in pairs {
+        // Follow a chain: a contact already merged into another stands for that one.
+        let a = into.iter().find(|e| e.0 == a).map_or(a, |e| e.1);
+        if a != b && !into.iter().any(|e| e.0 == b) {
+            into.push((b, a));
+        }
+    }
+    into.iter()
+        .map(|&(b, a)| Remedy::Merge {
+            contact: b + 1,
+            of: a + 1,
+        })
+        .collect()
+}
+
 /// The refusal for a build that failed numerically (or did not validate) on a grasp with
 /// the near-degenerate `features` (the contacts named are theirs; all when none was
-/// found).
-pub(super) fn diagnose(grasp: &Grasp, features: &[Feature], snapped: &[usize]) -> Error {
+/// found). Its remedies take every feature away: cones and torsions beyond the delicate
+/// range, near copies merged, force bounds at the median.
+pub(super) fn diagnose(grasp: &Grasp, features: &[Feature]) -> Error {
     let mut contacts: Vec<usize> = Vec::new();
     let mut reasons: Vec<String> = Vec::new();
-    let mut advice: Vec<&str> = Vec::new();
-    let mut advise = |a: &'static str| {
+    let mut advice: Vec<String> = Vec::new();
+    let mut remedies: Vec<Remedy> = Vec::new();
+    let mut advise = |a: String| {
         if !advice.contains(&a) {
             advice.push(a);
         }
     };
+    let size = grasp.torque_scale();
+    let mut pairs = Vec::new();
     for f in features {
         match *f {
             Feature::Thin(i) => {
                 contacts.push(i + 1);
+                let c = &grasp.contacts[i];
+                let value = least_friction(DELICATE_THIN, grasp.sides_of(i));
                 reasons.push(format!(
                     "contact {} has a thin friction cone (friction {:e})",
                     i + 1,
-                    grasp.contacts[i].friction,
+                    c.friction,
                 ));
+                advise(format!(
+                    "set the friction of contact {} to 0 or at least {value:e}",
+                    i + 1
+                ));
+                remedies.push(Remedy::Set {
+                    contact: i + 1,
+                    field: "friction",
+                    value,
+                });
             }
             Feature::ThinTorsion(i) => {
                 contacts.push(i + 1);
+                let value = least_torsion(DELICATE_THIN, grasp.sides_of(i), size);
                 reasons.push(format!(
                     "soft contact {} has a torsional friction {:e}, small beside the grasp's \
                      size",
                     i + 1,
                     grasp.contacts[i].torsional_friction
                 ));
-                advise(
-                    "use model = \"point\" for a contact without torsion, a larger \
-                     torsional_friction, or fewer friction_sides at the soft contact",
-                );
-                advise("use friction exactly 0 or at least 1e-3");
+                advise(format!(
+                    "use model = \"point\" at contact {} for a contact without torsion, or \
+                     torsional_friction at least {value:e}",
+                    i + 1
+                ));
+                remedies.push(Remedy::Set {
+                    contact: i + 1,
+                    field: "torsional_friction",
+                    value,
+                });
+            }
+            Feature::ThickTorsion(i) => {
+                contacts.push(i + 1);
+                let value = round_down(THICK_TORSION / DELICATE_RATIO * size);
+                reasons.push(format!(
+                    "soft contact {} has a torsional friction {:e}, large beside the grasp's \
+                     size",
+                    i + 1,
+                    grasp.contacts[i].torsional_friction
+                ));
+                advise(format!(
+                    "use a torsional_friction at most {value:e} at contact {}",
+                    i + 1
+                ));
+                remedies.push(Remedy::Set {
+                    contact: i + 1,
+                    field: "torsional_friction",
+                    value,
+                });
             }
             Feature::Close(a, b, d) => {
                 contacts.extend([a + 1, b + 1]);
@@ -318,37 +506,83 @@ pub(super) fn diagnose(grasp: &Grasp, features: &[Feature], snapped: &[usize]) -
                     a + 1,
                     b + 1
                 ));
-                advise(
-                    "merge contacts that are near copies into one, or keep them at least 1e-3 \
-                     of the grasp's size apart",
-                );
+                advise(format!(
+                    "make contact {} an exact copy of contact {}, or keep them at least \
+                     {DELICATE_APART:e} of the grasp's size apart",
+                    b + 1,
+                    a + 1
+                ));
+                pairs.push((a, b));
             }
             Feature::Bound(i, r) => {
                 contacts.push(i + 1);
+                let value = median_bound(grasp);
                 reasons.push(format!(
                     "the force bound of contact {} is {r:.1e} times the median",
                     i + 1
                 ));
-                advise("keep force bounds within a factor 1e5 of each other");
+                advise(format!(
+                    "keep force bounds within a factor {DELICATE_RATIO:e} of each other (the \
+                     median is {value:e})"
+                ));
+                remedies.push(Remedy::Set {
+                    contact: i + 1,
+                    field: "max_force",
+                    value,
+                });
+            }
+            Feature::SnappedFriction(i) => {
+                contacts.push(i + 1);
+                reasons.push(format!(
+                    "the friction of contact {} ({:e}) is within round-off of 0",
+                    i + 1,
+                    grasp.contacts[i].friction
+                ));
+                advise(format!("set the friction of contact {} exactly 0", i + 1));
+                remedies.push(Remedy::Set {
+                    contact: i + 1,
+                    field: "friction",
+                    value: 0.0,
+                });
+            }
+            Feature::SnappedTorsion(i) => {
+                contacts.push(i + 1);
+                reasons.push(format!(
+                    "the torsional friction of contact {} ({:e}) is within round-off of 0",
+                    i + 1,
+                    grasp.contacts[i].torsional_friction
+                ));
+                advise(format!(
+                    "set the torsional friction of contact {} exactly 0",
+                    i + 1
+                ));
+                remedies.push(Remedy::Set {
+                    contact: i + 1,
+                    field: "torsional_friction",
+                    value: 0.0,
+                });
+            }
+            Feature::SnappedCopy(a, b) => {
+                contacts.extend([a + 1, b + 1]);
+                reasons.push(format!(
+                    "contact {} coincides with contact {} within round-off",
+                    b + 1,
+                    a + 1
+                ));
+                advise(format!(
+                    "make contact {} an exact copy of contact {}",
+                    b + 1,
+                    a + 1
+                ));
+                pairs.push((a, b));
             }
         }
     }
-    for &i in snapped {
-        contacts.push(i + 1);
-        reasons.push(format!(
-            "contact {} coincides with another within round-off, or its friction or torsional \
-             friction is within round-off of 0",
-            i + 1
-        ));
-        advise(
-            "make such a contact an exact copy, or set its friction (or torsional friction) \
-             exactly 0",
-        );
-    }
+    remedies.extend(merges(pairs.into_iter()));
     if contacts.is_empty() {
         contacts.extend(1..=grasp.len());
         reasons.push("its primitive wrenches are nearly degenerate".to_owned());
-        advise("move a contact slightly");
+        advise("move a contact slightly".to_owned());
     }
     contacts.sort_unstable();
     contacts.dedup();
@@ -364,5 +598,6 @@ pub(super) fn diagnose(grasp: &Grasp, features: &[Feature], snapped: &[usize]) -
             reasons.join("; ")
         ),
         advice,
+        remedies,
     }
 }

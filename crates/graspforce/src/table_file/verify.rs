@@ -101,7 +101,7 @@ pub(super) fn assemble(d: TableData<'_>) -> std::result::Result<ForceTable, Stri
     check_numbers(&polytope, &wrenches.wrench)?;
     check_triangulation(&polytope, &wrenches.wrench)?;
     check_seeds(&polytope, &d.seeds)?;
-    let maps = check_force_maps(m, &wrenches, &polytope, &d.force_maps)?;
+    let maps = check_force_maps(&grasp, &wrenches, &polytope, &d.force_maps)?;
     Ok(ForceTable::assemble(
         grasp,
         wrenches,
@@ -361,12 +361,13 @@ fn check_seeds(p: &Polytope, seeds: &[Seed]) -> std::result::Result<(), String> 
 /// The force maps recomputed from their definition (eq. 11) and compared with the stored
 /// ones (each map's rows to 1e-9 of their size); the recomputed maps are returned.
 fn check_force_maps(
-    m: usize,
+    grasp: &crate::grasp::Grasp,
     pw: &crate::grasp::PrimitiveWrenches,
     p: &Polytope,
     stored: &[ForceMap],
 ) -> std::result::Result<Vec<ForceMap>, String> {
-    let maps = crate::force_map::force_maps(m, pw, p).map_err(|e| e.to_string())?;
+    let m = grasp.len();
+    let maps = crate::force_map::force_maps(grasp, pw, p).map_err(|e| e.to_string())?;
     for (i, (a, b)) in maps.iter().zip(stored).enumerate() {
         for (ra, rb) in a.iter().zip(b) {
             let size = ra.iter().fold(0.0f64, |s, x| s.max(x.abs()));
