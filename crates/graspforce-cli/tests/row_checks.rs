@@ -55,9 +55,12 @@ fn pinch_residual(header: &str, row: &str, w_ext: [f64; 6]) -> f64 {
     let values: Vec<f64> = row.split(',').map(|x| x.parse().unwrap()).collect();
     let get = |n: &str| values[names.iter().position(|h| *h == n).unwrap()];
     let mut total = w_ext;
-    for (i, (r, n)) in [([20.0, 0.0, 0.0], [-1.0, 0.0, 0.0]), ([-20.0, 0.0, 0.0], [1.0, 0.0, 0.0])]
-        .iter()
-        .enumerate()
+    for (i, (r, n)) in [
+        ([20.0, 0.0, 0.0], [-1.0, 0.0, 0.0]),
+        ([-20.0, 0.0, 0.0], [1.0, 0.0, 0.0]),
+    ]
+    .iter()
+    .enumerate()
     {
         let f = ["x", "y", "z"].map(|c| get(&format!("f{}_{c}", i + 1)));
         let tau = get(&format!("f{}_tau", i + 1));
@@ -72,8 +75,9 @@ fn pinch_residual(header: &str, row: &str, w_ext: [f64; 6]) -> f64 {
         }
     }
     let norm = |w: &[f64; 6]| {
-        (w[..3].iter().map(|x| x * x).sum::<f64>() + w[3..].iter().map(|x| x * x / 400.0).sum::<f64>())
-            .sqrt()
+        (w[..3].iter().map(|x| x * x).sum::<f64>()
+            + w[3..].iter().map(|x| x * x / 400.0).sum::<f64>())
+        .sqrt()
     };
     norm(&total) / norm(&w_ext)
 }
@@ -90,8 +94,16 @@ fn a_huge_torsional_friction_is_refused_by_its_contact_and_its_advice_builds() {
         let g = file(&format!("pinch_{mu_tau}.toml"), &pinch(mu_tau));
         let out = run(&["solve", s(&g), "--wrenches", s(&w)]);
         let err = text(&out.stderr);
-        assert_eq!(out.status.code(), Some(1), "torsional friction {mu_tau}: {err}");
-        assert!(out.stdout.is_empty(), "a row was written: {}", text(&out.stdout));
+        assert_eq!(
+            out.status.code(),
+            Some(1),
+            "torsional friction {mu_tau}: {err}"
+        );
+        assert!(
+            out.stdout.is_empty(),
+            "a row was written: {}",
+            text(&out.stdout)
+        );
         assert!(
             err.contains("contact 1:") && !err.contains("contact 2"),
             "torsional friction {mu_tau} is not refused by contact 1 alone: {err}"
@@ -101,19 +113,26 @@ fn a_huge_torsional_friction_is_refused_by_its_contact_and_its_advice_builds() {
     }
     let most = advised[0];
     assert!(advised.iter().all(|&a| a == most), "{advised:?}");
-    assert!(most >= 1e3 && most < 1e6, "advice {most:e}");
+    assert!((1e3..1e6).contains(&most), "advice {most:e}");
     // The advice, and a value below it, build; the row balances the load.
     for mu_tau in [most, most / 3.0] {
         let g = file("pinch_advised.toml", &pinch(&format!("{mu_tau:e}")));
         let out = run(&["solve", s(&g), "--wrenches", s(&w)]);
         let err = text(&out.stderr);
-        assert_eq!(out.status.code(), Some(0), "torsional friction {mu_tau:e}: {err}");
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "torsional friction {mu_tau:e}: {err}"
+        );
         let csv = text(&out.stdout);
         let mut lines = csv.lines();
         let header = lines.next().unwrap();
         let row = lines.next().unwrap();
         let r = pinch_residual(header, row, [0.0, 0.0, -2.0, 0.0, 0.0, 0.0]);
-        assert!(r <= 1e-9, "torsional friction {mu_tau:e}: residual {r:e}: {row}");
+        assert!(
+            r <= 1e-9,
+            "torsional friction {mu_tau:e}: residual {r:e}: {row}"
+        );
     }
 }
 
@@ -125,7 +144,10 @@ fn the_least_friction_advised_builds() {
     let out = run(&["info", s(&g)]);
     let err = text(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
-    assert!(err.contains("contact 1:") && err.contains("friction 1e-7"), "{err}");
+    assert!(
+        err.contains("contact 1:") && err.contains("friction 1e-7"),
+        "{err}"
+    );
     let least = number_after(&err, "or at least ");
     assert!(err.contains("with 10-sided cones"), "{err}");
     for mu in [least, least * 1.5, least * 3.0, least * 10.0] {
@@ -157,7 +179,10 @@ fn a_near_copy_is_refused_by_the_stated_rule() {
     let d = number_after(&err, "relative distance ");
     assert!((1e-11..1e-4).contains(&d), "{err}");
     assert!(err.contains("below 1e-4"), "{err}");
-    assert!(err.contains("make contact 5 an exact copy of contact 1"), "{err}");
+    assert!(
+        err.contains("make contact 5 an exact copy of contact 1"),
+        "{err}"
+    );
 }
 
 /// After a row at 1e200 N, the summary counts no force outside its cone (the cone check is
@@ -196,14 +221,7 @@ fn huge_wrenches_are_checked_relative_to_their_load() {
         assert!(r <= 1e-12, "{line}");
     }
     for method in ["paper", "all-vertices", "simplex"] {
-        let out = run(&[
-            "solve",
-            s(&a),
-            "--wrenches",
-            s(&w),
-            "--method",
-            method,
-        ]);
+        let out = run(&["solve", s(&a), "--wrenches", s(&w), "--method", method]);
         let err = text(&out.stderr);
         assert_eq!(out.status.code(), Some(0), "{method}: {err}");
         assert_eq!(text(&out.stdout).lines().count(), 6, "{method}");

@@ -152,8 +152,7 @@ impl<'g> Hull<'g> {
 
     /// The library error for a failed hull.
     fn error(&self, e: BuildError, options: &BuildOptions) -> Error {
-        let refuse =
-            || screen::diagnose(self.grasp, &self.screened.features);
+        let refuse = || screen::diagnose(self.grasp, &self.screened.features);
         match e {
             BuildError::Numerical(_) => refuse(),
             BuildError::RankDeficient { .. } | BuildError::Unbounded { .. }

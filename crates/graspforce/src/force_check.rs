@@ -51,7 +51,9 @@ pub struct RowCheck {
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 pub enum ForceFault {
     /// A number of the answer (sigma, a force or a torsion) is not finite.
-    #[error("the answer is not finite (sigma = {sigma:e}); the wrench is too large for double precision")]
+    #[error(
+        "the answer is not finite (sigma = {sigma:e}); the wrench is too large for double precision"
+    )]
     NotFinite {
         /// Sigma of the answer.
         sigma: f64,
@@ -170,9 +172,9 @@ pub fn check_forces(
         worst_contact,
         cones_required: sol.status != Status::ForceMap,
     };
-    if !(residual <= EQUILIBRIUM_TOLERANCE) {
+    if residual > EQUILIBRIUM_TOLERANCE || residual.is_nan() {
         Err(ForceFault::Unbalanced { check })
-    } else if check.cones_required && !(cone_violation <= CONE_TOLERANCE) {
+    } else if check.cones_required && (cone_violation > CONE_TOLERANCE || cone_violation.is_nan()) {
         Err(ForceFault::OutsideCone { check })
     } else {
         Ok(check)

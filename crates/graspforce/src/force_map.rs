@@ -53,10 +53,7 @@ pub(crate) fn force_maps(
             continue;
         }
         let scaled = |k: u32| Vector6::from(p.internal[k as usize]) * weight[k as usize];
-        let gram: Matrix6<f64> = inc
-            .iter()
-            .map(|&k| scaled(k) * scaled(k).transpose())
-            .sum();
+        let gram: Matrix6<f64> = inc.iter().map(|&k| scaled(k) * scaled(k).transpose()).sum();
         let chol = gram.cholesky().ok_or_else(|| {
             Error::Numerical(format!("vertex {l}: W W^T is not positive definite"))
         })?;

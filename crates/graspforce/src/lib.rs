@@ -136,9 +136,7 @@ pub use certificate::Certificate;
 pub use error::{Error, Remedy, Result};
 pub use exact::{ExactSolution, ExactSolver};
 pub use facets::Facets;
-pub use force_check::{
-    CONE_TOLERANCE, EQUILIBRIUM_TOLERANCE, ForceFault, RowCheck, check_forces,
-};
+pub use force_check::{CONE_TOLERANCE, EQUILIBRIUM_TOLERANCE, ForceFault, RowCheck, check_forces};
 pub use grasp::model;
 pub use grasp::{
     ConeApproximation, Contact, ContactModel, ContactSpec, Grasp, GraspSpec, LARGEST_WRENCH,

@@ -384,7 +384,9 @@ fn apply(spec: &GraspSpec, remedies: &[Remedy]) -> GraspSpec {
 fn hostile_grasps(seed: u64, count: usize) -> Vec<(String, GraspSpec)> {
     let mut rng = StdRng::seed_from_u64(seed);
     let soft = [
-        Grasp::load(&example("teapot_a_soft.toml")).unwrap().to_spec(),
+        Grasp::load(&example("teapot_a_soft.toml"))
+            .unwrap()
+            .to_spec(),
         Grasp::load(&example("pinch_soft.toml")).unwrap().to_spec(),
     ];
     let point = [paper_a().to_spec(), paper_b().to_spec()];
@@ -470,7 +472,10 @@ fn every_refusals_advice_applied_builds() {
         let mut current = spec.clone();
         let mut seen: Vec<Vec<Remedy>> = Vec::new();
         for round in 0.. {
-            assert!(round < 4, "{name}: still refused after {round} rounds of advice");
+            assert!(
+                round < 4,
+                "{name}: still refused after {round} rounds of advice"
+            );
             let grasp = Grasp::from_spec(&current, name)
                 .unwrap_or_else(|e| panic!("{name}: the advice gives an invalid grasp: {e}"));
             match ForceTable::build(&grasp) {
@@ -493,7 +498,10 @@ fn every_refusals_advice_applied_builds() {
                         unreachable!()
                     };
                     let remedies = e.remedies().to_vec();
-                    assert!(!remedies.is_empty(), "{name}: a refusal without remedies: {text}");
+                    assert!(
+                        !remedies.is_empty(),
+                        "{name}: a refusal without remedies: {text}"
+                    );
                     for r in &remedies {
                         match *r {
                             Remedy::Set { contact, value, .. } => {

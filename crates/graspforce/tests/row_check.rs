@@ -52,7 +52,11 @@ fn force_maps_keep_equilibrium_when_force_bounds_are_far_apart() {
     let mut checked = 0;
     for (gi, (spec, table)) in grasps.iter().enumerate() {
         let scale = oracle_scale(spec);
-        let f = spec.contacts.iter().map(|c| c.max_force).fold(0.0, f64::max);
+        let f = spec
+            .contacts
+            .iter()
+            .map(|c| c.max_force)
+            .fold(0.0, f64::max);
         let mut walk = Solver::new(table);
         let mut methods: Vec<Box<dyn Method>> = vec![
             Box::new(PaperWalk::new(table)),
@@ -66,7 +70,10 @@ fn force_maps_keep_equilibrium_when_force_bounds_are_far_apart() {
         for w_ext in random_wrenches(&mut rng, 60, f * 1e-3, grasp_length(spec)) {
             walk.solve(&w_ext, &mut exact).unwrap();
             let r = backward_residual(spec, &exact, &w_ext, &scale);
-            assert!(r <= 1e-9, "grasp {gi}: the walk misses equilibrium by {r:e}");
+            assert!(
+                r <= 1e-9,
+                "grasp {gi}: the walk misses equilibrium by {r:e}"
+            );
             check_forces(table, &w_ext, &exact).unwrap();
             for method in methods.iter_mut() {
                 method.solve(&w_ext, &mut sol).unwrap();
@@ -182,8 +189,8 @@ fn the_check_and_the_certificate_hold_at_any_wrench_scale() {
         let k = 10f64.powi(e);
         let w_ext = unit.map(|x| x * k);
         solver.solve(&w_ext, &mut sol).unwrap();
-        let check = check_forces(&table, &w_ext, &sol)
-            .unwrap_or_else(|f| panic!("scale 1e{e}: {f}"));
+        let check =
+            check_forces(&table, &w_ext, &sol).unwrap_or_else(|f| panic!("scale 1e{e}: {f}"));
         assert!(check.residual <= 1e-12, "scale 1e{e}: {check:?}");
         assert!(check.cone_violation <= 1e-12, "scale 1e{e}: {check:?}");
         let c = Certificate::of(&table, &w_ext, &sol).unwrap();

@@ -218,7 +218,11 @@ pub(super) fn screen(grasp: &Grasp, pw: &PrimitiveWrenches) -> Result<Screen, Er
                  the forces and moments of the soft contact's generators are lost in \
                  round-off beside their torsion (more than {THICK_TORSION:e} times the size \
                  is refused)",
-                numbers(thick_torsion.iter().map(|&i| grasp.contacts[i].torsional_friction))
+                numbers(
+                    thick_torsion
+                        .iter()
+                        .map(|&i| grasp.contacts[i].torsional_friction)
+                )
             ),
             advice: format!(
                 "Use torsional_friction at most {most:e} (the same length unit as the \
@@ -245,7 +249,11 @@ pub(super) fn screen(grasp: &Grasp, pw: &PrimitiveWrenches) -> Result<Screen, Er
                 "torsional friction {} is so small beside the grasp's size ({size:e}) that \
                  the torsion levels of the soft contact's generators differ only within \
                  round-off",
-                numbers(thin_torsion.iter().map(|&i| grasp.contacts[i].torsional_friction))
+                numbers(
+                    thin_torsion
+                        .iter()
+                        .map(|&i| grasp.contacts[i].torsional_friction)
+                )
             ),
             advice: format!(
                 "Use model = \"point\" (no torsion), or torsional_friction at least {}",
@@ -264,7 +272,10 @@ pub(super) fn screen(grasp: &Grasp, pw: &PrimitiveWrenches) -> Result<Screen, Er
     }
     if !thin.is_empty() {
         let sides = |i: usize| grasp.sides_of(i);
-        let least: Vec<f64> = thin.iter().map(|&i| least_friction(THIN, sides(i))).collect();
+        let least: Vec<f64> = thin
+            .iter()
+            .map(|&i| least_friction(THIN, sides(i)))
+            .collect();
         let mut with: Vec<String> = thin
             .iter()
             .zip(&least)
