@@ -12,6 +12,7 @@ mod bench;
 mod build;
 mod figure;
 mod info;
+mod num;
 mod offline;
 mod output;
 mod plot;

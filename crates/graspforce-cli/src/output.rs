@@ -17,7 +17,6 @@
 //!   SIGXFSZ that would end the program in the middle ([`file_size_limit_fails_writes`]).
 
 use crate::Failure;
-use std::fmt;
 use std::io::{self, BufWriter, IsTerminal, Write};
 use std::os::unix::fs::PermissionsExt;
 use std::path::{Path, PathBuf};
@@ -503,57 +502,11 @@ fn resolved(p: &Path) -> Option<PathBuf> {
     Some(std::fs::canonicalize(parent(p)).ok()?.join(p.file_name()?))
 }
 
-/// An `f64` printed in the shortest form that reads back to the same number: plain
-/// (`0.005`, `-20`) between 1e-4 and 1e16, with an exponent (`1.0622117761303837e-33`,
-/// `1e308`) outside.
-#[derive(Clone, Copy)]
-pub struct Num(pub f64);
-
-impl fmt::Display for Num {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let a = self.0.abs();
-        if self.0 == 0.0 || !a.is_finite() || (1e-4..1e16).contains(&a) {
-            write!(f, "{}", self.0)
-        } else {
-            write!(f, "{:e}", self.0)
-        }
-    }
-}
+pub use crate::num::Num;
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn numbers_read_back_exactly_in_short_form() {
-        for x in [
-            0.0,
-            -0.0,
-            0.005,
-            -20.0,
-            1.0622117761303837e-33,
-            1e308,
-            -1e-300,
-            f64::MIN_POSITIVE,
-            5e-324,
-            123456789.123,
-            1e16,
-            9.999999999999998e15,
-            1e-4,
-            9.9e-5,
-        ] {
-            let s = Num(x).to_string();
-            assert_eq!(s.parse::<f64>().unwrap().to_bits(), x.to_bits(), "{s}");
-            assert!(s.len() <= 24, "{s}");
-        }
-        assert_eq!(
-            Num(1.0622117761303837e-33).to_string(),
-            "1.0622117761303837e-33"
-        );
-        assert_eq!(Num(1e308).to_string(), "1e308");
-        assert_eq!(Num(0.005).to_string(), "0.005");
-        assert_eq!(Num(-20.0).to_string(), "-20");
-    }
 
     #[test]
     fn an_output_is_not_an_input() {

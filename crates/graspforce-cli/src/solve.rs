@@ -127,25 +127,30 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         }
         false => None,
     };
-    // Rows are flushed one by one when someone may be waiting for them: on standard output
-    // when the input is live (standard input, a pipe, a device) or standard output is a pipe
-    // or a terminal; always on a named pipe or a device given with --out. A regular file
-    // given with --out is invisible until it is complete, so it is not.
-    let per_row = samples.live() || !stdout_is_a_file();
-    let mut csv = Sink::open(csv_path, "the CSV", per_row)?;
-    let mut certificates = Sink::open(args.certificate.as_deref(), "the certificates", per_row)?;
+    // Rows are handed on one by one only when someone may be waiting for each of them: when
+    // the input is live (standard input, a pipe, a device: not a regular file), on standard
+    // output, a named pipe or a device, and then only when the next row is not already
+    // waiting in the input (before a read that may wait). A regular file given with --out is
+    // invisible until it is complete; every other output is written in large blocks.
+    let live = samples.live();
+    let mut csv = Sink::open(csv_path, "the CSV", live)?;
+    let mut certificates = Sink::open(args.certificate.as_deref(), "the certificates", live)?;
     let columns = Columns::of(table.grasp(), args.exact);
     let mut line = columns.header();
     line.push('\n');
     csv.write(&line)?;
-    csv.flush_live()?;
 
     let mut solver = args.method.solver(&table);
     let mut sol = Solution::new(&table);
     let mut stats = Stats::new(&table, args.exact);
     let mut failed = 0usize;
     let mut stopped = false;
-    while let Some(item) = samples.next() {
+    loop {
+        if live && !samples.row_waiting() {
+            csv.flush_live()?;
+            certificates.flush_live()?;
+        }
+        let Some(item) = samples.next() else { break };
         let s = match item {
             Ok(s) => s,
             Err(e) => {
@@ -184,9 +189,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         line.clear();
         columns.row(&mut line, s.t, &sol, sigma_exact);
         csv.write(&line)?;
-        csv.flush_live()?;
         certificates.write(&certificate)?;
-        certificates.flush_live()?;
     }
     stats.report(args.method);
 
@@ -240,12 +243,6 @@ fn problem(e: &Error) -> String {
     }
 }
 
-/// True when standard output is a regular file (`> out.csv`), not a pipe or a terminal.
-fn stdout_is_a_file() -> bool {
-    use std::os::fd::AsFd;
-    is_a_file(std::io::stdout().as_fd())
-}
-
 fn is_a_file(fd: std::os::fd::BorrowedFd<'_>) -> bool {
     fd.try_clone_to_owned()
         .map(File::from)
@@ -256,22 +253,20 @@ fn is_a_file(fd: std::os::fd::BorrowedFd<'_>) -> bool {
 /// An output of `solve`, or none.
 struct Sink {
     out: Option<Output>,
-    /// Flush after every row.
+    /// Rows are handed on as they are solved.
     per_row: bool,
 }
 
 impl Sink {
-    /// `path`, or nothing; `stdout_per_row` says whether standard output is flushed per row.
-    fn open(
-        path: Option<&Path>,
-        what: &'static str,
-        stdout_per_row: bool,
-    ) -> Result<Sink, Failure> {
-        let per_row = match path {
-            Some(p) if is_dash(p) => stdout_per_row,
-            Some(p) => std::fs::metadata(p).is_ok_and(|m| !m.is_file()),
-            None => false,
-        };
+    /// `path`, or nothing; with a `live` input, standard output, a named pipe or a device
+    /// gets its rows as they are solved.
+    fn open(path: Option<&Path>, what: &'static str, live: bool) -> Result<Sink, Failure> {
+        let per_row = live
+            && match path {
+                Some(p) if is_dash(p) => true,
+                Some(p) => std::fs::metadata(p).is_ok_and(|m| !m.is_file()),
+                None => false,
+            };
         Ok(Sink {
             out: path.map(|p| Output::create(p, what)).transpose()?,
             per_row,
@@ -357,6 +352,15 @@ impl Samples {
             }
             Samples::File(r, _) => r.next(),
             Samples::Stdin(r, _) => r.next(),
+        }
+    }
+
+    /// True when the next row is read and waiting: reading it does not wait for the input.
+    fn row_waiting(&self) -> bool {
+        match self {
+            Samples::Named { .. } => true,
+            Samples::File(r, _) => r.row_waiting(),
+            Samples::Stdin(r, _) => r.row_waiting(),
         }
     }
 

@@ -239,58 +239,130 @@ impl<R: BufRead> Reader<R> {
 
     /// The row in `buf`: a sample, `None` for a blank line, or what is wrong with it.
     fn row(&mut self) -> Result<Option<WrenchSample>> {
-        self.time = None;
-        let text = self.text()?;
-        let mut fields = [""; 7];
-        let mut count = 0;
-        let mut blank = true;
-        for f in text.split(',').map(field) {
-            if let Some(slot) = fields.get_mut(count) {
-                *slot = f;
-            }
-            blank &= f.is_empty();
-            count += 1;
-        }
-        if blank {
-            return Ok(None);
-        }
-        let time = fields[0].parse::<f64>().ok().filter(|t| t.is_finite());
-        if count != CSV_HEADER.len() {
-            let problem = format!(
-                "has {count} field{}; expected {} ({})",
-                if count == 1 { "" } else { "s" },
-                CSV_HEADER.len(),
-                CSV_HEADER.join(",")
-            );
-            self.time = time;
-            return Err(self.bad(problem));
-        }
-        let mut v = [0.0; 7];
-        let mut problem = None;
-        for (i, (f, x)) in fields.iter().zip(v.iter_mut()).enumerate() {
-            match f.parse::<f64>() {
-                Ok(y) if y.is_finite() => *x = y,
-                Ok(_) => {
-                    problem = Some(format!(
-                        "column `{}` is `{f}`; every value must be finite",
-                        CSV_HEADER[i]
-                    ));
-                    break;
-                }
-                Err(_) => {
-                    problem = Some(format!("column `{}` is `{f}`, not a number", CSV_HEADER[i]));
-                    break;
-                }
-            }
-        }
+        let (time, row) = parse_row(&self.buf);
         self.time = time;
-        match problem {
-            Some(p) => Err(self.bad(p)),
-            None => Ok(Some(WrenchSample {
-                t: v[0],
-                w_ext: [v[1], v[2], v[3], v[4], v[5], v[6]],
-            })),
+        row.map_err(|problem| self.bad(problem))
+    }
+
+    /// The next line when it lies whole in the input's buffer, parsed where it lies (the
+    /// common case, without a copy), as [`Reader::read_line`] and [`Reader::row`] would
+    /// read it; `None` when it does not lie whole there (`read_line` then gathers it) or
+    /// the read was interrupted (`read_line` tries again).
+    fn row_in_place(&mut self) -> Option<Result<Option<WrenchSample>>> {
+        let chunk = match self.input.fill_buf() {
+            Ok(chunk) => chunk,
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => return None,
+            Err(e) => {
+                self.line += 1;
+                self.ended = true;
+                self.time = None;
+                return Some(Err(self.bad(format!("cannot read: {e}"))));
+            }
+        };
+        if chunk.is_empty() {
+            // The end, read once (a terminal would wait for more if read again).
+            self.line += 1;
+            self.ended = true;
+            return Some(Ok(None));
         }
+        let end = chunk.iter().position(|&b| b == b'\n')?;
+        if end > MAX_LINE_BYTES {
+            return None;
+        }
+        let (time, row) = parse_row(&chunk[..=end]);
+        self.input.consume(end + 1);
+        self.line += 1;
+        self.time = time;
+        Some(row.map_err(|problem| self.bad(problem)))
+    }
+}
+
+/// One line of a wrench stream, its line end included: its `t` when that is a finite
+/// number (even if another field is wrong), and its sample, `None` for a blank line, or
+/// what is wrong with it.
+fn parse_row(line: &[u8]) -> (Option<f64>, std::result::Result<Option<WrenchSample>, String>) {
+    let Ok(text) = std::str::from_utf8(line) else {
+        return (None, Err("the line is not text (UTF-8)".to_owned()));
+    };
+    let text = text.strip_suffix('\n').unwrap_or(text);
+    let text = text.strip_suffix('\r').unwrap_or(text);
+    let mut fields = [""; 7];
+    let mut count = 0;
+    let mut blank = true;
+    let mut rest = Some(text);
+    // The fields between commas (a byte search: faster than `split` on short fields).
+    while let Some(line) = rest {
+        let f = match line.bytes().position(|b| b == b',') {
+            Some(comma) => {
+                rest = Some(&line[comma + 1..]);
+                field(&line[..comma])
+            }
+            None => {
+                rest = None;
+                field(line)
+            }
+        };
+        if let Some(slot) = fields.get_mut(count) {
+            *slot = f;
+        }
+        blank &= f.is_empty();
+        count += 1;
+    }
+    if blank {
+        return (None, Ok(None));
+    }
+    let t = fields[0].parse::<f64>();
+    let time = t.clone().ok().filter(|t| t.is_finite());
+    if count != CSV_HEADER.len() {
+        let problem = format!(
+            "has {count} field{}; expected {} ({})",
+            if count == 1 { "" } else { "s" },
+            CSV_HEADER.len(),
+            CSV_HEADER.join(",")
+        );
+        return (time, Err(problem));
+    }
+    let mut v = [0.0; 7];
+    for (i, (f, x)) in fields.iter().zip(v.iter_mut()).enumerate() {
+        let parsed = match i {
+            0 => t.clone(),
+            _ => f.parse::<f64>(),
+        };
+        match parsed {
+            Ok(y) if y.is_finite() => *x = y,
+            Ok(_) => {
+                let problem = format!(
+                    "column `{}` is `{f}`; every value must be finite",
+                    CSV_HEADER[i]
+                );
+                return (time, Err(problem));
+            }
+            Err(_) => {
+                let problem = format!("column `{}` is `{f}`, not a number", CSV_HEADER[i]);
+                return (time, Err(problem));
+            }
+        }
+    }
+    let sample = WrenchSample {
+        t: v[0],
+        w_ext: [v[1], v[2], v[3], v[4], v[5], v[6]],
+    };
+    (time, Ok(Some(sample)))
+}
+
+impl<R: Read> Reader<BufReader<R>> {
+    /// True when the next row is already read from the input, whole, and waits in the
+    /// buffer, so that the next [`Iterator::next`] does not wait for the input (false when
+    /// in doubt, as for a blank line). A program answering a live stream hands its answers
+    /// on when this is false, before a read that may wait: each row is then answered at
+    /// once, and rows that arrive faster than they are answered go out in large blocks.
+    pub fn row_waiting(&self) -> bool {
+        let buffer = self.input.buffer();
+        buffer.iter().position(|&b| b == b'\n').is_some_and(|end| {
+            buffer[..end]
+                .iter()
+                .any(|&b| b.is_ascii_alphanumeric() || b == b'-' || b == b'+' || b == b'.')
+        })
     }
 }
 
@@ -299,6 +371,12 @@ impl<R: BufRead> Iterator for Reader<R> {
 
     fn next(&mut self) -> Option<Result<WrenchSample>> {
         while !self.ended {
+            match self.row_in_place() {
+                Some(Ok(None)) => continue,
+                Some(Ok(Some(s))) => return Some(Ok(s)),
+                Some(Err(e)) => return Some(Err(e)),
+                None => {}
+            }
             match self.read_line() {
                 Ok(false) => self.ended = true,
                 Ok(true) => match self.row() {

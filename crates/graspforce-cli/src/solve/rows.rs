@@ -67,20 +67,46 @@ impl Columns {
     /// One CSV row, with its line end, every number in its shortest exact form;
     /// `sigma_exact` is written when the columns have it.
     pub(super) fn row(&self, r: &mut String, t: f64, sol: &Solution, sigma_exact: Option<f64>) {
-        let _ = write!(r, "{},{}", Num(t), Num(sol.sigma));
+        Num(t).push_to(r);
+        field(r, sol.sigma);
         if self.exact {
-            let _ = write!(r, ",{}", Num(sigma_exact.unwrap_or(f64::NAN)));
+            field(r, sigma_exact.unwrap_or(f64::NAN));
         }
-        let _ = write!(r, ",{}", sol.vertex);
+        r.push(',');
+        push_integer(r, sol.vertex);
         for (f, &torsion) in sol.forces.iter().zip(&self.torsion) {
             for &x in f.local.iter().chain(&f.object) {
-                let _ = write!(r, ",{}", Num(x));
+                field(r, x);
             }
             if torsion {
-                let _ = write!(r, ",{}", Num(f.torsion));
+                field(r, f.torsion);
             }
         }
         r.push('\n');
+    }
+}
+
+/// `,x`, the number in its shortest exact form.
+fn field(r: &mut String, x: f64) {
+    r.push(',');
+    Num(x).push_to(r);
+}
+
+/// `n` in decimal, without the formatting machinery.
+fn push_integer(r: &mut String, n: u32) {
+    let mut digits = [0u8; 10];
+    let mut start = digits.len();
+    let mut n = n;
+    loop {
+        start -= 1;
+        digits[start] = b'0' + (n % 10) as u8;
+        n /= 10;
+        if n == 0 {
+            break;
+        }
+    }
+    for &d in &digits[start..] {
+        r.push(char::from(d));
     }
 }
 
@@ -129,4 +155,18 @@ pub(super) fn certificate_line(
     .to_string();
     line.push('\n');
     Ok(line)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::push_integer;
+
+    #[test]
+    fn integers_are_written_as_display_writes_them() {
+        for n in [0, 1, 9, 10, 99, 100, 4_294_967_295, 1_000_000_007, 12_345] {
+            let mut s = String::from("x");
+            push_integer(&mut s, n);
+            assert_eq!(s, format!("x{n}"));
+        }
+    }
 }
