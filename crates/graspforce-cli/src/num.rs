@@ -33,8 +33,8 @@ impl Num {
             out.push_str(if x.is_sign_negative() { "-0" } else { "0" });
             return;
         }
-        if !x.is_finite() {
-            let _ = write!(out, "{x}");
+        if !x.is_finite() || may_tie(x) {
+            let _ = write!(out, "{self}");
             return;
         }
         let mut buffer = ryu::Buffer::new();
@@ -58,6 +58,29 @@ impl Num {
             out.push_str(text);
         }
     }
+}
+
+/// True when the shortest digits of `x` may be a tie between two (1 + 2^-17 is
+/// 1.00000762939453125, between 1.0000076293945312 and ...313 at the same distance): Ryu
+/// then takes the even one, the standard library the larger, so such a number is left to
+/// the standard library.
+///
+/// A tie needs the exact decimal value of `x` to have one digit more than the shortest
+/// form, at most 18, and that digit to be 5. With `x = M 2^-K`, `M` odd, the exact value
+/// is `M 5^K 10^-K`: not an integer (`K >= 1`; an integer's candidates are farther apart
+/// than its half ulp), with more than `0.69 K` digits, so `K <= 25`. Random low bits give
+/// `K` near 52 less the binary exponent: the standard library writes few numbers.
+fn may_tie(x: f64) -> bool {
+    let bits = x.to_bits();
+    let biased = ((bits >> 52) & 0x7ff) as i32;
+    if biased == 0 {
+        // Subnormal: K is over 1000.
+        return false;
+    }
+    let significand = (bits & ((1 << 52) - 1)) | (1 << 52);
+    // x = significand 2^(biased - 1075).
+    let k = 1075 - biased - significand.trailing_zeros() as i32;
+    (1..=25).contains(&k)
 }
 
 #[cfg(test)]
@@ -102,21 +125,43 @@ mod tests {
     }
 
     /// The fast path against the formatter of the standard library, on the numbers at and
-    /// beside every power of ten, on special values, and on a million random bit patterns
+    /// beside every power of ten, on special values, and on dyadic numbers near the ties, and on random bit patterns
     /// (every exponent) and random numbers of the magnitudes of forces.
     #[test]
     fn pushed_numbers_are_the_displayed_ones() {
-        let check = |x: f64| assert_eq!(pushed(x), Num(x).to_string(), "{:e} ({:#x})", x, x.to_bits());
-        for x in [0.0, -0.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, f64::MAX, f64::MIN] {
+        let check = |x: f64| {
+            assert_eq!(pushed(x), Num(x).to_string(), "{x:e} ({:#x})", x.to_bits());
+        };
+        for x in [
+            0.0,
+            -0.0,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MAX,
+            f64::MIN,
+        ] {
             check(x);
         }
-        for x in [f64::MIN_POSITIVE, 5e-324, 1.5, 20.0, 123456789.123, 0.1, 0.3] {
+        for x in [
+            f64::MIN_POSITIVE,
+            5e-324,
+            1.5,
+            20.0,
+            123456789.123,
+            0.1,
+            0.3,
+        ] {
             check(x);
             check(-x);
         }
         for e in -323..=308 {
             let p: f64 = format!("1e{e}").parse().unwrap();
-            for x in [p, f64::from_bits(p.to_bits() + 1), f64::from_bits(p.to_bits() - 1)] {
+            for x in [
+                p,
+                f64::from_bits(p.to_bits() + 1),
+                f64::from_bits(p.to_bits() - 1),
+            ] {
                 check(x);
                 check(-x);
                 check(x * 1.5);
@@ -131,8 +176,27 @@ mod tests {
             state ^= state >> 27;
             state.wrapping_mul(0x2545_f491_4f6c_dd1d)
         };
-        for _ in 0..1_000_000 {
+        // Dyadic numbers with K fractional bits: those that may be ties (K <= 25) and, from
+        // K = 26 on, numbers whose digits come from Ryu although they are short and exact.
+        for k in 1..=60 {
+            for bits in [1, 2, 8, 20, 30, 40, 53] {
+                for _ in 0..200 {
+                    let m = (next() >> (64 - bits)) | 1;
+                    let x = m as f64 / 2f64.powi(k);
+                    check(x);
+                    check(-x);
+                }
+            }
+        }
+        check(1.0 + 2f64.powi(-17));
+        check(1500000000000000.25);
+        for _ in 0..300_000 {
             check(f64::from_bits(next()));
+            // Numbers of the size of those that may be ties.
+            let mantissa = next() >> 12;
+            for exponent in [1023 + 40, 1023 + 43, 1023 + 54, 1023 + 56] {
+                check(f64::from_bits((exponent << 52) | mantissa));
+            }
             let u = (next() >> 11) as f64 / (1u64 << 53) as f64;
             check((u - 0.5) * 40.0);
             check(u * 1e-3);

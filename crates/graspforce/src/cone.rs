@@ -95,8 +95,14 @@ mod tests {
                     scale * (2.0 * uniform() - 1.0),
                     scale * (2.0 * uniform() - 1.0),
                 ];
-                let (got, want) = (violation(mu, sides, &f), violation_plane_by_plane(mu, sides, &f));
-                assert!((got - want).abs() <= 1e-12 * scale, "{sides} sides, mu {mu}, {f:?}: {got} vs {want}");
+                let (got, want) = (
+                    violation(mu, sides, &f),
+                    violation_plane_by_plane(mu, sides, &f),
+                );
+                assert!(
+                    (got - want).abs() <= 1e-12 * scale,
+                    "{sides} sides, mu {mu}, {f:?}: {got} vs {want}"
+                );
             }
             // On the edges and along the planes' normals, exactly as far as the definition.
             for j in 1..=sides {

@@ -280,7 +280,12 @@ impl<R: BufRead> Reader<R> {
 /// One line of a wrench stream, its line end included: its `t` when that is a finite
 /// number (even if another field is wrong), and its sample, `None` for a blank line, or
 /// what is wrong with it.
-fn parse_row(line: &[u8]) -> (Option<f64>, std::result::Result<Option<WrenchSample>, String>) {
+fn parse_row(
+    line: &[u8],
+) -> (
+    Option<f64>,
+    std::result::Result<Option<WrenchSample>, String>,
+) {
     let Ok(text) = std::str::from_utf8(line) else {
         return (None, Err("the line is not text (UTF-8)".to_owned()));
     };
