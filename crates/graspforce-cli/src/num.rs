@@ -124,9 +124,9 @@ mod tests {
         assert_eq!(Num(-20.0).to_string(), "-20");
     }
 
-    /// The fast path against the formatter of the standard library, on the numbers at and
-    /// beside every power of ten, on special values, and on dyadic numbers near the ties, and on random bit patterns
-    /// (every exponent) and random numbers of the magnitudes of forces.
+    /// The fast path against the formatter of the standard library: on the numbers at and
+    /// beside every power of ten, on special values, on dyadic numbers near the ties, on
+    /// random bit patterns (every exponent) and on random numbers of the size of forces.
     #[test]
     fn pushed_numbers_are_the_displayed_ones() {
         let check = |x: f64| {
