@@ -189,7 +189,7 @@ mod tests {
             }
         }
         check(1.0 + 2f64.powi(-17));
-        check(1500000000000000.25);
+        check(1.5e15 + 0.25);
         for _ in 0..300_000 {
             check(f64::from_bits(next()));
             // Numbers of the size of those that may be ties.
