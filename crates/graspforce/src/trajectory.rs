@@ -523,6 +523,23 @@ mod tests {
     }
 
     #[test]
+    fn a_row_is_waiting_only_when_it_lies_whole_in_the_buffer() {
+        let text = "t,fx,fy,fz,tx,ty,tz\n0,1,2,3,4,5,6\n\n1,1,2,3,4,5,6\n2,1,2";
+        let mut r = Reader::new(BufReader::new(text.as_bytes()), "w").unwrap();
+        assert!(r.row_waiting());
+        assert_eq!(r.next().unwrap().unwrap().t, 0.0);
+        // A blank line next: in doubt, not waiting.
+        assert!(!r.row_waiting());
+        assert_eq!(r.next().unwrap().unwrap().t, 1.0);
+        assert_eq!(r.line(), 4);
+        // A line without its end: the next read may wait for the rest.
+        assert!(!r.row_waiting());
+        let e = r.next().unwrap().unwrap_err().to_string();
+        assert!(e.contains("line 5: has 3 fields"), "{e}");
+        assert!(r.next().is_none() && !r.row_waiting());
+    }
+
+    #[test]
     fn bytes_that_are_not_text_are_an_error_for_their_line() {
         let mut bytes = b"t,fx,fy,fz,tx,ty,tz\n0,1,2,3,4,5,\xff\n1,1,2,3,4,5,6\n".to_vec();
         let rows: Vec<_> = Reader::new(bytes.as_slice(), "w").unwrap().collect();
