@@ -13,6 +13,7 @@ mod build;
 mod figure;
 mod info;
 mod input;
+mod num;
 mod offline;
 mod output;
 mod plot;
