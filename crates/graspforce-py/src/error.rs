@@ -272,7 +272,9 @@ fn raise(e: &Error, message: String, row: Option<usize>) -> PyErr {
             what: "table file", ..
         } => BudgetError::new_err(message),
         Error::TableFile { .. } => TableFileError::new_err(message),
-        Error::NonFiniteWrench(w) | Error::ResultNotFinite { w_ext: w, .. } => with(
+        Error::NonFiniteWrench(w)
+        | Error::ResultNotFinite { w_ext: w, .. }
+        | Error::Inaccurate { w_ext: w, .. } => with(
             WrenchError::new_err(message),
             &[
                 ("wrench", Value::Wrench(Some(*w))),

@@ -225,9 +225,15 @@ pub fn solve_rows(
     let mut solver = graspforce::Solver::new(table);
     solver.set_warm_start(*warm);
     let mut out = graspforce::Solution::new(table);
+    // Rows that report forces are checked as the command line checks them.
+    let forces = cols.forces.is_some() || cols.local.is_some() || cols.torsion.is_some();
     for (row, w) in w_ext.chunks_exact(6).enumerate() {
         let w: &Vec6 = w.try_into().expect("six numbers a row");
-        if let Err(e) = solver.solve(w, &mut out) {
+        let solved = solver.solve(w, &mut out).and_then(|()| match forces {
+            true => checked(table, w, &out),
+            false => Ok(()),
+        });
+        if let Err(e) = solved {
             *warm = solver.warm_start();
             return Err((row, e));
         }
@@ -300,4 +306,21 @@ pub fn into_array<'py, T: numpy::Element>(
     a.reshape(shape(k, n, m))
         .map(|r| r.into_any())
         .map_err(|e| grasp_error(format!("{}: {e}", NAMES[k])))
+}
+
+/// The library's check of an answer's forces ([`graspforce::check_forces`]: equilibrium
+/// and cones, relative to the instant), as an error of the instant when it fails.
+pub fn checked(
+    table: &ForceTable,
+    w_ext: &Vec6,
+    sol: &graspforce::Solution,
+) -> graspforce::Result<()> {
+    match graspforce::check_forces(table, w_ext, sol) {
+        Ok(_) => Ok(()),
+        Err(fault) => Err(graspforce::Error::Inaccurate {
+            method: "walk",
+            w_ext: *w_ext,
+            problem: fault.to_string(),
+        }),
+    }
 }

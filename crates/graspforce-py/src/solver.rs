@@ -170,7 +170,8 @@ impl Solver {
         let mut out = graspforce::Solution::new(table);
         let result = solver.solve(w_ext, &mut out);
         *warm = solver.warm_start();
-        result.map(|()| out)
+        result.and_then(|()| crate::outputs::checked(table, w_ext, &out))?;
+        Ok(out)
     }
 }
 

@@ -59,7 +59,9 @@ class TableFileError(GraspError):
     """Not a table file, another version, or damaged."""
 
 class WrenchError(GraspError):
-    """A non-finite external wrench, or one too large for the grasp's force bounds."""
+    """A non-finite external wrench, one too large for the grasp's force bounds, or an
+    instant whose forces fail their check (equilibrium and linearized cones, relative to
+    the instant, as the command line checks every row that reports forces)."""
 
     wrench: npt.NDArray[np.float64] | None
     """The wrench, shape (6,)."""
