@@ -28,9 +28,11 @@ def test_saved_table_answers_bit_identically(name, tables, teapot, tmp_path):
     loaded = gf.Table.load(path)
     assert same_answers(table, loaded, W)
     assert loaded.to_bytes() == table.to_bytes() == path.read_bytes()
-    # The same figures, but for table_bytes, which counts the memory each one holds.
+    # The same figures, but for table_bytes, which counts the memory each one holds, and
+    # offline_ms: a file does not store its build time (the same grasp, the same bytes).
     info, loaded_info = table.info(), loaded.info()
     assert info.pop("table_bytes") > 0 and loaded_info.pop("table_bytes") > 0
+    assert info.pop("offline_ms") > 0 and loaded_info.pop("offline_ms") == 0
     assert loaded_info == info
     assert loaded.grasp == table.grasp
     s1, s2 = table.solver().solve(W[3]), loaded.solver().solve(W[3])

@@ -191,6 +191,7 @@ class _Info(TypedDict):
     adjacency_histogram: dict[str, int]
     force_closure: bool
     offline_ms: float
+    """The build's time; 0 for a table loaded from a file (files do not store it)."""
     degenerate_vertices: int
     bases: int
     unmatched_faces: int
