@@ -25,6 +25,11 @@ use crate::table::ForceTable;
 /// and the largest contact wrench (the 1e-9 to which the online answers keep sigma).
 pub const EQUILIBRIUM_TOLERANCE: f64 = 1e-9;
 
+/// The instant's size below which the equilibrium residual is measured against this size
+/// rather than the instant's own: the smallest normal `f64` over the tolerance, so that the
+/// few digits of subnormal numbers (a wrench of 5e-324) do not count as a fault.
+const SMALLEST_NORMAL_SIZE: f64 = f64::MIN_POSITIVE / EQUILIBRIUM_TOLERANCE;
+
 /// The farthest a force may lie outside its linearized cone, relative to the largest of its
 /// contact's `f_i^U`, its own size and the instant's.
 pub const CONE_TOLERANCE: f64 = 1e-9;
@@ -151,8 +156,12 @@ pub fn check_forces(
             *s += x;
         }
     }
-    let residual = match size > 0.0 {
-        true => norm(&sum) / size,
+    // Below `SMALLEST_NORMAL_SIZE` the numbers are subnormal or near it and keep fewer
+    // digits than the tolerance asks: the residual is measured against that size instead
+    // (an answer that small is zero to double precision).
+    let floor = SMALLEST_NORMAL_SIZE * a * b;
+    let residual = match size.max(floor) > 0.0 {
+        true => norm(&sum) / size.max(floor),
         false => 0.0,
     };
     let mut cone_violation = 0.0f64;

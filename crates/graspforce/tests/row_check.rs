@@ -213,3 +213,24 @@ fn the_check_and_the_certificate_hold_at_any_wrench_scale() {
     }
     assert_eq!(rows, 10);
 }
+
+/// Wrenches down to the smallest subnormal `f64` are answered and pass the check: their
+/// forces keep only the few digits subnormal numbers have, which is zero to double
+/// precision, not a fault; a force off by a tenth of the load at the smallest normal scale
+/// still fails.
+#[test]
+fn subnormal_wrenches_pass_the_check_and_a_wrong_force_near_them_fails() {
+    let table = ForceTable::build(&paper_a()).unwrap();
+    let mut solver = Solver::new(&table);
+    let mut sol = Solution::new(&table);
+    for k in [5e-324, 1e-320, 1e-315, 1e-310] {
+        let w_ext = [0.3, -1.0, 0.7, 12.0, -20.0, 3.0].map(|x| x * k);
+        solver.solve(&w_ext, &mut sol).unwrap();
+        check_forces(&table, &w_ext, &sol).unwrap_or_else(|f| panic!("scale {k:e}: {f}"));
+    }
+    let w_ext = [0.0, 0.0, -1.0, 0.0, 0.0, 0.0].map(|x| x * 1e-290);
+    solver.solve(&w_ext, &mut sol).unwrap();
+    check_forces(&table, &w_ext, &sol).unwrap();
+    sol.forces[0].object[2] += 0.1e-290;
+    assert!(check_forces(&table, &w_ext, &sol).is_err());
+}
