@@ -363,9 +363,28 @@ fn a_run_that_fails_leaves_the_old_output_as_it_was() {
 
     // Started with SIGHUP and SIGINT ignored (`nohup`, a script's background job): they
     // stay ignored, and the run ends as its input ends, its rows all written.
-    let (mut child, mut stdin) = writing(&grasp, &dir, &old, &[libc::SIGHUP, libc::SIGINT]);
-    signal_to(&child, "HUP");
-    signal_to(&child, "INT");
+    keeps_running_through(
+        &grasp,
+        &dir,
+        &old,
+        &[libc::SIGHUP, libc::SIGINT],
+        &["HUP", "INT"],
+    );
+}
+
+/// A `solve -o` run started with `ignored` ignored, sent `names`: it goes on, and ends
+/// as its input ends, its rows all written and no temporary left.
+fn keeps_running_through(
+    grasp: &Path,
+    dir: &Path,
+    old: &Path,
+    ignored: &'static [i32],
+    names: &[&str],
+) {
+    let (mut child, mut stdin) = writing(grasp, dir, old, ignored);
+    for name in names {
+        signal_to(&child, name);
+    }
     std::thread::sleep(Duration::from_millis(200));
     assert!(
         child.try_wait().unwrap().is_none(),
@@ -375,9 +394,9 @@ fn a_run_that_fails_leaves_the_old_output_as_it_was() {
     drop(stdin);
     let status = common::finish(child, Duration::from_secs(60), "signals ignored").status;
     assert_eq!(status.code(), Some(0), "{status:?}");
-    let rows = std::fs::read_to_string(&old).unwrap();
+    let rows = std::fs::read_to_string(old).unwrap();
     assert_eq!(rows.lines().count(), 3002, "the header and 3001 rows");
-    assert!(others(&dir, "old.csv").is_empty());
+    assert!(others(dir, "old.csv").is_empty());
 }
 
 /// The signals whose default action ends the program and that a program can catch, but
@@ -427,22 +446,8 @@ fn every_signal_that_would_end_the_program_removes_the_temporary_first() {
         libc::SIGPROF,
         libc::SIGXCPU,
     ];
-    let (mut child, mut stdin) = writing(&grasp, &dir, &old, ignored);
-    for (_, name) in &ENDING[4..] {
-        signal_to(&child, name);
-    }
-    std::thread::sleep(Duration::from_millis(200));
-    assert!(
-        child.try_wait().unwrap().is_none(),
-        "an ignored signal ended it"
-    );
-    writeln!(stdin, "3,0.1,0.2,-3,0.3,0.2,0.1").unwrap();
-    drop(stdin);
-    let status = common::finish(child, Duration::from_secs(60), "signals ignored").status;
-    assert_eq!(status.code(), Some(0), "{status:?}");
-    let rows = std::fs::read_to_string(&old).unwrap();
-    assert_eq!(rows.lines().count(), 3002, "the header and 3001 rows");
-    assert!(others(&dir, "old.csv").is_empty());
+    let names: Vec<&str> = ENDING[4..].iter().map(|&(_, name)| name).collect();
+    keeps_running_through(&grasp, &dir, &old, ignored, &names);
 }
 
 #[test]
