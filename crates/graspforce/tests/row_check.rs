@@ -89,12 +89,7 @@ fn force_maps_keep_equilibrium_when_force_bounds_are_far_apart() {
                     sol.sigma,
                     exact.sigma
                 );
-                let sum: f64 = sol
-                    .forces
-                    .iter()
-                    .zip(&spec.contacts)
-                    .map(|(f, c)| f.local[0] / c.max_force)
-                    .sum();
+                let sum = sigma_of_forces(&spec, &sol);
                 assert!(
                     rel(sum, sol.sigma) <= 1e-9,
                     "grasp {gi}, {name}: sigma {} but its forces sum to {sum}",

@@ -465,6 +465,16 @@ pub fn backward_residual(spec: &GraspSpec, sol: &Solution, w_ext: &W6, s: &W6) -
     norm(&total) / size.max(1e-300)
 }
 
+/// Sigma as the answer's forces give it, `Σ f_in / f_i^U` (eq. 3), for a check against the
+/// sigma the method reports.
+pub fn sigma_of_forces(spec: &GraspSpec, sol: &Solution) -> f64 {
+    sol.forces
+        .iter()
+        .zip(&spec.contacts)
+        .map(|(f, c)| f.local[0] / c.max_force)
+        .sum()
+}
+
 /// `|a - b| / max(|b|, tiny)`.
 pub fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs().max(1e-300)
