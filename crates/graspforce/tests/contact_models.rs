@@ -170,7 +170,7 @@ fn check_grasp(
             sol.sigma
         );
         t.sigma[0] = t.sigma[0].max(e);
-        let from_forces = sigma_of_forces(&spec, &sol);
+        let from_forces = sigma_of_forces(spec, &sol);
         assert!(
             rel(from_forces, sol.sigma) <= 1e-9,
             "{name}: sigma {} but the forces' Σ f_n / f^U is {from_forces}",

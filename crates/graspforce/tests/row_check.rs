@@ -89,7 +89,7 @@ fn force_maps_keep_equilibrium_when_force_bounds_are_far_apart() {
                     sol.sigma,
                     exact.sigma
                 );
-                let sum = sigma_of_forces(&spec, &sol);
+                let sum = sigma_of_forces(spec, &sol);
                 assert!(
                     rel(sum, sol.sigma) <= 1e-9,
                     "grasp {gi}, {name}: sigma {} but its forces sum to {sum}",
