@@ -1,5 +1,6 @@
 //! The manual's relative links resolve: every `[text](path)`, `![alt](path)` and
-//! `[label]: path` in README.md and docs/*.md names a file or folder of the repository,
+//! `[label]: path` in README.md, CHANGELOG.md and docs/*.md names a file or folder of the
+//! repository,
 //! and a `path#anchor` (or a bare `#anchor`) into a Markdown file names one of its
 //! headings (GitHub's heading ids). README.md stays the front door: at most 200 lines.
 //!
@@ -17,16 +18,25 @@ fn repo_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-/// README.md, then every `docs/*.md` in name order.
-fn manual_files(root: &Path) -> Vec<PathBuf> {
-    let mut files = vec![root.join("README.md")];
+/// Every `docs/*.md`, in name order.
+fn docs_files(root: &Path) -> Vec<PathBuf> {
     let mut docs: Vec<PathBuf> = std::fs::read_dir(root.join("docs"))
         .expect("docs/ can be listed")
         .map(|entry| entry.expect("a docs/ entry").path())
         .filter(|path| path.extension().is_some_and(|ext| ext == "md"))
         .collect();
     docs.sort();
-    files.extend(docs);
+    docs
+}
+
+/// README.md, CHANGELOG.md (where there is one), then every `docs/*.md`.
+fn manual_files(root: &Path) -> Vec<PathBuf> {
+    let mut files = vec![root.join("README.md")];
+    let changelog = root.join("CHANGELOG.md");
+    if changelog.exists() {
+        files.push(changelog);
+    }
+    files.extend(docs_files(root));
     files
 }
 
@@ -273,11 +283,11 @@ fn readme_and_docs_links_resolve() {
     }
     assert!(
         checked > 0,
-        "no link found in README.md and docs/: the reader is broken"
+        "no link found in the manual: the reader is broken"
     );
     assert!(
         problems.is_empty(),
-        "{} broken link(s) in README.md and docs/:\n{}",
+        "{} broken link(s) in the manual:\n{}",
         problems.len(),
         problems.join("\n")
     );
@@ -301,9 +311,8 @@ fn every_docs_file_is_reached_from_the_readme() {
         .into_iter()
         .map(|link| link.target.split('#').next().unwrap_or("").to_string())
         .collect();
-    let missing: Vec<String> = manual_files(&root)
+    let missing: Vec<String> = docs_files(&root)
         .into_iter()
-        .skip(1)
         .map(|file| {
             format!(
                 "docs/{}",
@@ -349,19 +358,21 @@ fn the_checker_finds_broken_links_and_passes_good_ones() {
         .collect();
     assert_eq!(
         lines,
-        [
-            "sample.md:7",
-            "sample.md:8",
-            "sample.md:9",
-            "sample.md:16"
-        ],
+        ["sample.md:7", "sample.md:8", "sample.md:9", "sample.md:16"],
         "{problems:#?}"
     );
-    assert!(problems[0].contains("docs/no-such-file.md"), "{}", problems[0]);
+    assert!(
+        problems[0].contains("docs/no-such-file.md"),
+        "{}",
+        problems[0]
+    );
     assert!(problems[2].contains("no-such-heading"), "{}", problems[2]);
 
     // GitHub's heading ids.
-    assert_eq!(heading_id("Speed: Table I, side by side"), "speed-table-i-side-by-side");
+    assert_eq!(
+        heading_id("Speed: Table I, side by side"),
+        "speed-table-i-side-by-side"
+    );
     assert_eq!(heading_id("The `walk` method"), "the-walk-method");
     let ids = anchors("# A\n## A\n```\n# not a heading\n```\n### B `c` d\n");
     let expected: HashSet<String> = ["a", "a-1", "b-c-d"].map(String::from).into();
