@@ -15,7 +15,8 @@ const README_MAX_LINES: usize = 200;
 
 /// The repository's root, two folders above this crate.
 fn repo_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    root.canonicalize().unwrap_or(root)
 }
 
 /// Every `docs/*.md`, in name order.
