@@ -17,9 +17,13 @@
 //! unit Euclidean length, as `info --json` gives it in `unresisted_wrench`), when the
 //! offline phase found one.
 
-use crate::Failure;
+use crate::failure::{Failure, phrase};
+use crate::flags::whole_number;
+use crate::io::load::{load_grasp, not_stdin};
+use crate::io::output::Output;
+use crate::num::Num;
 use crate::offline::BuildArgs;
-use crate::output::{Num, Output};
+use crate::words::count;
 use graspforce::{BuildOptions, Evaluation, Vec6};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde_json::{Value, json};
@@ -59,7 +63,7 @@ pub struct Args {
     json: bool,
     /// Grasps evaluated at once (default: one per core; 1 evaluates them one after another).
     #[arg(long, short, value_name = "N", allow_negative_numbers = true,
-          value_parser = |s: &str| crate::whole_number(s, 1, 1024).map(|n| n as u16))]
+          value_parser = |s: &str| whole_number(s, 1, 1024).map(|n| n as u16))]
     jobs: Option<u16>,
     #[command(flatten)]
     build: BuildArgs,
@@ -72,7 +76,7 @@ const HEADER: &str = "grasp,force_closure,epsilon,vertices,sigma,error,\
 
 pub fn run(args: &Args) -> Result<(), Failure> {
     for g in &args.grasps {
-        crate::offline::not_stdin("GRASP", g, "a grasp")?;
+        not_stdin("GRASP", g, "a grasp")?;
     }
     let mut grasps = args.grasps.clone();
     if let Some(path) = &args.files_from {
@@ -197,11 +201,11 @@ fn evaluate(
     wrench: Option<&Vec6>,
     options: &BuildOptions,
 ) -> Result<Evaluation, String> {
-    let grasp = crate::offline::load_grasp(path).map_err(|f| match f {
+    let grasp = load_grasp(path).map_err(|f| match f {
         Failure::Bad(m) | Failure::Usage(m) => one_line(&m),
         Failure::ReaderGone => String::new(),
     })?;
-    Evaluation::of(&grasp, wrench, options).map_err(|e| one_line(&crate::phrase(&e)))
+    Evaluation::of(&grasp, wrench, options).map_err(|e| one_line(&phrase(&e)))
 }
 
 /// A message on one line, for a row: a parser's picture of the source (`2 | [[contacts]`
@@ -307,7 +311,7 @@ fn parse_wrench(s: &str) -> Result<Vec6, String> {
         return Err(format!("the wrench is empty; {valid}"));
     }
     if parts.len() != 6 {
-        let n = crate::count(parts.len(), "component", "components");
+        let n = count(parts.len(), "component", "components");
         return Err(format!("`{s}` has {n}; {valid}"));
     }
     let mut w = [0.0; 6];

@@ -7,8 +7,8 @@
 //! skipped. A path that names no readable grasp file, `-` included, is an error in its own
 //! row, as a missing file on the command line is.
 
-use crate::Failure;
-use crate::output::is_dash;
+use crate::failure::Failure;
+use crate::io::paths::is_dash;
 use std::ffi::OsStr;
 use std::io::{BufRead, BufReader, Read};
 use std::os::unix::ffi::OsStrExt;

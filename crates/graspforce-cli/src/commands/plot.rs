@@ -1,9 +1,18 @@
 //! `graspforce plot`: contact forces over time, or the grasp itself, as SVG or PNG.
 
-use crate::figure::{self, Format, Instant, Units};
-use crate::offline::{BuildArgs, is_soft, refused};
-use crate::output::{self, Num, Output};
-use crate::{Failure, WrenchSource, note};
+mod figure;
+
+use crate::contact::is_soft;
+use crate::failure::Failure;
+use crate::io::load::load_grasp;
+use crate::io::output::{Output, write_file};
+use crate::io::paths::distinct;
+use crate::io::source::{WrenchSource, stream_name};
+use crate::io::stdio::note;
+use crate::num::Num;
+use crate::offline::{BuildArgs, refused};
+use crate::words::count;
+use figure::{Format, Instant, Units};
 use graspforce::{MethodKind, Solution, WrenchSample};
 use std::path::PathBuf;
 
@@ -100,9 +109,9 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     if let Some(w) = &args.wrenches {
         inputs.push(("--wrenches", w.as_path()));
     }
-    output::distinct(&inputs, &[("--out", &args.out)])?;
+    distinct(&inputs, &[("--out", &args.out)])?;
     Output::check(&args.out, "the figure")?;
-    let grasp = crate::offline::load_grasp(&args.grasp)?;
+    let grasp = load_grasp(&args.grasp)?;
     let units = Units {
         force: drawable(&args.force_unit),
         length: drawable(&args.length_unit),
@@ -227,7 +236,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
             |a| figure::forces(a, &title, &grasp, &series, &units),
             |a| figure::forces(a, &title, &grasp, &series, &units),
         )?;
-        crate::count(series.len(), "instant", "instants")
+        count(series.len(), "instant", "instants")
     };
     note!("wrote {}: {written}", args.out.display());
     Ok(())
@@ -243,7 +252,7 @@ fn drawable(s: &str) -> String {
 
 /// What the stream is, for titles and notes.
 fn what_of(args: &Args) -> String {
-    crate::stream_name(args.trajectory.as_ref(), args.wrenches.as_ref())
+    stream_name(args.trajectory.as_ref(), args.wrenches.as_ref())
 }
 
 /// Renders the figure in memory and writes it whole, or leaves the old file as it was.
@@ -261,5 +270,5 @@ fn write(
     let format = Format::of(path).expect("--out is checked to end in .svg or .png");
     let bytes = figure::render(format, size, svg, png)
         .map_err(|e| Failure::Bad(format!("{}: cannot draw the figure: {e}", path.display())))?;
-    output::write_file(path, &bytes, "the figure")
+    write_file(path, &bytes, "the figure")
 }

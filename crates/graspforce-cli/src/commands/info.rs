@@ -1,8 +1,11 @@
 //! `graspforce info`: the offline table of a grasp, summarized.
 
-use crate::Failure;
-use crate::offline::{BuildArgs, contact_list, refused};
-use crate::output::{self, Num};
+use crate::failure::Failure;
+use crate::io::load::load_grasp;
+use crate::io::stdio::print;
+use crate::num::Num;
+use crate::offline::{BuildArgs, refused};
+use crate::words::contact_list;
 use graspforce::{Error, ForceTable, Grasp, Quality};
 
 use serde_json::{Value, json};
@@ -21,7 +24,7 @@ pub struct Args {
 }
 
 pub fn run(args: &Args) -> Result<(), Failure> {
-    let grasp = crate::offline::load_grasp(&args.grasp)?;
+    let grasp = load_grasp(&args.grasp)?;
     let contacts = Contacts::of(&grasp);
     let table = match args.build.build(&grasp) {
         Ok(t) => t,
@@ -41,7 +44,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
                 });
                 contacts.add_json(&mut v);
                 // The grasp's verdict is the exit code, whether or not anyone read the JSON.
-                match output::print(&json_text(&v)) {
+                match print(&json_text(&v)) {
                     Ok(()) | Err(Failure::ReaderGone) => {}
                     Err(other) => return Err(other),
                 }
@@ -52,9 +55,9 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     };
     let summary = Summary::of(&table, contacts);
     if args.json {
-        output::print(&json_text(&summary.json()))
+        print(&json_text(&summary.json()))
     } else {
-        output::print(&summary.text(&args.grasp))
+        print(&summary.text(&args.grasp))
     }
 }
 

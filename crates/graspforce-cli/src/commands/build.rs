@@ -1,8 +1,11 @@
 //! `graspforce build`: the offline table of a grasp, written to a file.
 
+use crate::failure::Failure;
+use crate::io::load::load_grasp;
+use crate::io::output::{Output, write_file};
+use crate::io::paths::{distinct, is_dash};
+use crate::io::stdio::note;
 use crate::offline::BuildArgs;
-use crate::output::{self, Output};
-use crate::{Failure, note};
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -19,8 +22,8 @@ pub struct Args {
 }
 
 pub fn run(args: &Args) -> Result<(), Failure> {
-    output::distinct(&[("GRASP", &args.grasp)], &[("--out", &args.out)])?;
-    if output::is_dash(&args.out) && Output::stdout("the table").is_terminal() {
+    distinct(&[("GRASP", &args.grasp)], &[("--out", &args.out)])?;
+    if is_dash(&args.out) && Output::stdout("the table").is_terminal() {
         return Err(Failure::Usage(
             "--out - would write a binary table to the terminal; give a file name or \
              redirect standard output"
@@ -28,14 +31,14 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         ));
     }
     Output::check(&args.out, "the table file")?;
-    let grasp = crate::offline::load_grasp(&args.grasp)?;
+    let grasp = load_grasp(&args.grasp)?;
     let table = args
         .build
         .build(&grasp)
         .map_err(|e| Failure::about(&args.grasp, e))?;
     let bytes = table.to_bytes();
-    output::write_file(&args.out, &bytes, "the table file")?;
-    let place = match output::is_dash(&args.out) {
+    write_file(&args.out, &bytes, "the table file")?;
+    let place = match is_dash(&args.out) {
         true => "the table to standard output".to_owned(),
         false => args.out.display().to_string(),
     };

@@ -1,8 +1,8 @@
 //! The figures `graspforce plot` draws, with plotters: contact forces over time, and the
 //! grasp in three orthographic views.
 
-use crate::offline::is_soft;
-use crate::output::Num;
+use crate::contact::is_soft;
+use crate::num::Num;
 use graspforce::{ContactForce, Grasp};
 use image::ImageEncoder;
 use plotters::coord::Shift;

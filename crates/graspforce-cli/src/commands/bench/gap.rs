@@ -5,8 +5,12 @@
 //! the relative gaps; the bracket `circumscribed <= exact <= inscribed` is checked on every
 //! instant, and a violation is an error.
 
-use super::{machine, progress};
-use crate::{Failure, output};
+use super::machine::machine;
+use super::progress::progress;
+use crate::failure::Failure;
+use crate::io::stdio::print;
+use crate::offline::BuildArgs;
+use crate::words::count;
 use graspforce::ConeApproximation;
 use graspforce::exact::{ExactSolver, LinearizedSolver};
 use graspforce::{BuildOptions, Error, ForceTable, Grasp, Solution, Solver, Vec6};
@@ -175,17 +179,20 @@ fn gaps(exact: &[f64], linearized: &[f64], inscribed: bool) -> Vec<f64> {
         .collect()
 }
 
-/// Runs the gap table for `grasp` on `wrenches` (times `times`) with the cone sides
-/// `sides`, and prints it (JSON with `json`).
+/// Runs the gap table for `grasp` (read from `path`) on `wrenches` (times `times`) with the
+/// cone sides `sides` and the budget and progress bar of `build`, and prints it (JSON with
+/// `json`).
 pub fn run(
-    args: &super::Args,
+    path: &Path,
+    json: bool,
+    build: &BuildArgs,
     grasp: &Grasp,
     times: &[f64],
     wrenches: &[Vec6],
     sides: &[u16],
 ) -> Result<(), Failure> {
-    let (path, json, quiet) = (args.grasp.as_path(), args.json, args.build.quiet);
-    let options = args.build.options();
+    let quiet = build.quiet;
+    let options = build.options();
     let about = |e: Error| Failure::about(path, e);
     let bar = progress(sides.len() + 1, quiet);
     bar.set_message("exact sigma (Clarabel)".to_owned());
@@ -233,7 +240,7 @@ pub fn run(
     } else {
         gap_text(path, wrenches.len(), &machine, &exact, &rows)
     };
-    output::print(&text)?;
+    print(&text)?;
     let bad: usize = rows.iter().map(|r| r.violations.len()).sum();
     if bad == 0 {
         return Ok(());
@@ -339,7 +346,7 @@ fn gap_text(path: &Path, instants: usize, machine: &Value, exact: &[f64], rows: 
         out,
         "graspforce bench --gap: {}, {}",
         path.display(),
-        crate::count(instants, "instant", "instants")
+        count(instants, "instant", "instants")
     );
     let _ = writeln!(
         out,

@@ -2,24 +2,31 @@
 //! instant, the cold start, and the offline phase; with `--gap`, the linearization gap
 //! instead ([`gap`]).
 
+use crate::failure::Failure;
+use crate::flags::whole_number;
+use crate::io::load::load_grasp;
+use crate::io::source::{WrenchSource, stream_name};
+use crate::io::stdio::print;
 use crate::offline::BuildArgs;
-use crate::output;
-use crate::timing::{self, Budget, Replay, Timing, Workload};
-use crate::{Failure, WrenchSource};
+use crate::words::count;
 use graspforce::{
     AllVertices, BuildOptions, ForceTable, Grasp, MethodKind, PaperWalk, Simplex, Solution, Solver,
     Vec6,
 };
-use indicatif::{ProgressBar, ProgressStyle};
+use machine::machine;
+use progress::progress;
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use serde_json::{Value, json};
 use std::fmt::Write as _;
-use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::Duration;
+use timing::{Budget, Replay, Timing, Workload};
 
 mod gap;
+mod machine;
+mod progress;
+mod timing;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -33,7 +40,7 @@ pub struct Args {
     /// Repeat for each of these cone sizes (comma-separated, each 3 to 1000), one row each
     /// (with --gap, default 4,6,8,12,16,32).
     #[arg(long, value_delimiter = ',', value_name = "N,N,...", allow_negative_numbers = true,
-          value_parser = |s: &str| crate::whole_number(s, 3, MAX_SIDES as u64).map(|n| n as u16))]
+          value_parser = |s: &str| whole_number(s, 3, MAX_SIDES as u64).map(|n| n as u16))]
     sides: Option<Vec<u16>>,
     /// Measure the linearization gap instead of time: per cone size, sigma with inscribed
     /// generators, the exact sigma (circular cones and elliptic limit surfaces, by a conic
@@ -50,7 +57,7 @@ pub struct Args {
     time: u64,
     /// Random wrenches for the cold-start measurement (1 to 1000000).
     #[arg(long, default_value_t = 1000, value_name = "N", allow_negative_numbers = true,
-          value_parser = |s: &str| crate::whole_number(s, 1, MAX_COLD as u64).map(|n| n as u32))]
+          value_parser = |s: &str| whole_number(s, 1, MAX_COLD as u64).map(|n| n as u32))]
     cold: u32,
     /// The memory budget of each build and the progress bar (`--max-memory`, `--quiet`).
     #[command(flatten)]
@@ -102,7 +109,7 @@ impl Source {
 
     /// What the stream is, for messages: its file, or the trajectory's name.
     fn origin(&self) -> String {
-        match crate::stream_name(self.trajectory.as_ref(), self.wrenches.as_ref()) {
+        match stream_name(self.trajectory.as_ref(), self.wrenches.as_ref()) {
             none if none.is_empty() => "trajectory teapot".to_owned(),
             name => name,
         }
@@ -129,18 +136,6 @@ const MAX_SIDES: i64 = 1000;
 
 /// The most random wrenches `--cold` takes.
 const MAX_COLD: i64 = 1_000_000;
-
-/// A progress bar over the grasps measured, on standard error when it is a terminal.
-fn progress(len: usize, quiet: bool) -> ProgressBar {
-    if quiet || !std::io::stderr().is_terminal() {
-        return ProgressBar::hidden();
-    }
-    let style = ProgressStyle::with_template("{spinner} bench {pos}/{len} [{elapsed}] {msg}")
-        .expect("a valid template");
-    let bar = ProgressBar::new(len as u64).with_style(style);
-    bar.enable_steady_tick(Duration::from_millis(200));
-    bar
-}
 
 /// Everything measured for one grasp.
 struct Row {
@@ -193,7 +188,7 @@ fn label(kind: MethodKind) -> &'static str {
 
 pub fn run(args: &Args) -> Result<(), Failure> {
     args.source.check(args.gap)?;
-    let grasp = crate::offline::load_grasp(&args.grasp)?;
+    let grasp = load_grasp(&args.grasp)?;
     let samples = args.source.load(args.gap)?;
     let wrenches: Vec<Vec6> = samples.iter().map(|s| s.w_ext).collect();
     let origin = args.source.origin();
@@ -217,7 +212,15 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     if args.gap {
         let times: Vec<f64> = samples.iter().map(|s| s.t).collect();
         let sides = args.sides.as_deref().unwrap_or(&gap::DEFAULT_SIDES);
-        return gap::run(args, &grasp, &times, &wrenches, sides);
+        return gap::run(
+            &args.grasp,
+            args.json,
+            &args.build,
+            &grasp,
+            &times,
+            &wrenches,
+            sides,
+        );
     }
     let budget = Budget {
         time: Duration::from_millis(args.time),
@@ -266,11 +269,11 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         };
         let mut text = serde_json::to_string_pretty(&v).expect("JSON of plain values");
         text.push('\n');
-        output::print(&text)
+        print(&text)
     } else if sizes.is_some() {
-        output::print(&sizes_text(args, &machine, wrenches.len(), &rows))
+        print(&sizes_text(args, &machine, wrenches.len(), &rows))
     } else {
-        output::print(&table_text(args, &machine, wrenches.len(), &rows[0]))
+        print(&table_text(args, &machine, wrenches.len(), &rows[0]))
     }
 }
 
@@ -453,7 +456,7 @@ fn table_text(args: &Args, machine: &Value, instants: usize, r: &Row) -> String 
         out,
         "graspforce bench: {}, {}",
         args.grasp.display(),
-        crate::count(instants, "instant", "instants")
+        count(instants, "instant", "instants")
     );
     let _ = writeln!(
         out,
@@ -514,7 +517,7 @@ fn sizes_text(args: &Args, machine: &Value, instants: usize, rows: &[Row]) -> St
         out,
         "graspforce bench: {}, {}, per cone size",
         args.grasp.display(),
-        crate::count(instants, "instant", "instants")
+        count(instants, "instant", "instants")
     );
     let _ = writeln!(
         out,
@@ -572,24 +575,4 @@ fn sizes_text(args: &Args, machine: &Value, instants: usize, rows: &[Row]) -> St
         args.cold
     );
     out
-}
-
-/// What the numbers were measured on.
-fn machine() -> Value {
-    let cpu = std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|s| {
-            s.lines()
-                .find(|l| l.starts_with("model name"))
-                .and_then(|l| l.split(':').nth(1))
-                .map(|m| m.trim().to_owned())
-        })
-        .unwrap_or_else(|| std::env::consts::ARCH.to_owned());
-    let cpus = std::thread::available_parallelism().map_or(1, |n| n.get());
-    json!({
-        "cpu": cpu,
-        "logical_cpus": cpus,
-        "os": std::env::consts::OS,
-        "description": format!("{cpu}, {cpus} logical CPUs, {}", std::env::consts::OS),
-    })
 }
