@@ -3,51 +3,11 @@
 
 mod common;
 
-use common::run;
-use std::path::PathBuf;
-
-fn scratch(name: &str) -> PathBuf {
-    common::scratch_in("bad_input", name)
-}
+use common::{SQUARE_PRISM, expect_run as expect, run, scratch};
 
 fn example(name: &str) -> String {
     common::example(name).display().to_string()
 }
-
-/// Expects `code` and a message on standard error containing every one of `words`.
-fn expect(args: &[&str], code: i32, words: &[&str]) {
-    let out = run(args);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(code), "{args:?}: {err}");
-    for w in words {
-        assert!(err.contains(w), "{args:?}: `{w}` not in: {err}");
-    }
-    assert!(!err.contains("panicked"), "{args:?}: {err}");
-}
-
-/// Four fingers around a square prism: force-closure.
-const GOOD: &str = "friction_sides = 6
-[[contacts]]
-position = [1.0, 0.0, 0.0]
-normal = [-1.0, 0.0, 0.0]
-friction = 0.5
-max_force = 10.0
-[[contacts]]
-position = [-1.0, 0.0, 0.0]
-normal = [1.0, 0.0, 0.0]
-friction = 0.5
-max_force = 10.0
-[[contacts]]
-position = [0.0, 1.0, 0.0]
-normal = [0.0, -1.0, 0.0]
-friction = 0.5
-max_force = 10.0
-[[contacts]]
-position = [0.0, -1.0, 0.0]
-normal = [0.0, 1.0, 0.0]
-friction = 0.5
-max_force = 10.0
-";
 
 /// Writes `text` as a grasp file and runs `info` on it.
 fn grasp(name: &str, text: &str, code: i32, words: &[&str]) {
@@ -61,7 +21,7 @@ fn grasp(name: &str, text: &str, code: i32, words: &[&str]) {
 #[test]
 fn the_reference_grasp_is_fine() {
     let path = scratch("good.toml");
-    std::fs::write(&path, GOOD).unwrap();
+    std::fs::write(&path, SQUARE_PRISM).unwrap();
     let out = run(&["info", path.to_str().unwrap()]);
     assert!(
         out.status.success(),
@@ -92,7 +52,7 @@ fn empty_and_unparsable_grasp_files() {
 fn missing_unknown_and_mistyped_keys() {
     grasp(
         "missing.toml",
-        &GOOD.replacen("friction = 0.5\n", "", 1),
+        &SQUARE_PRISM.replacen("friction = 0.5\n", "", 1),
         1,
         &[
             "contact 1: `friction` is missing",
@@ -101,31 +61,31 @@ fn missing_unknown_and_mistyped_keys() {
     );
     grasp(
         "nosides.toml",
-        &GOOD.replace("friction_sides = 6\n", ""),
+        &SQUARE_PRISM.replace("friction_sides = 6\n", ""),
         1,
         &["missing field `friction_sides`"],
     );
     grasp(
         "typo.toml",
-        &GOOD.replacen("friction = 0.5", "fricton = 0.5", 1),
+        &SQUARE_PRISM.replacen("friction = 0.5", "fricton = 0.5", 1),
         1,
         &["unknown field `fricton`"],
     );
     grasp(
         "toplevel.toml",
-        &format!("sides = 3\n{GOOD}"),
+        &format!("sides = 3\n{SQUARE_PRISM}"),
         1,
         &["unknown field `sides`"],
     );
     grasp(
         "type.toml",
-        &GOOD.replacen("friction = 0.5", "friction = \"high\"", 1),
+        &SQUARE_PRISM.replacen("friction = 0.5", "friction = \"high\"", 1),
         1,
         &["invalid type"],
     );
     grasp(
         "short.toml",
-        &GOOD.replacen("[1.0, 0.0, 0.0]", "[1.0, 0.0]", 1),
+        &SQUARE_PRISM.replacen("[1.0, 0.0, 0.0]", "[1.0, 0.0]", 1),
         1,
         &["position"],
     );
@@ -147,25 +107,25 @@ fn missing_unknown_and_mistyped_keys() {
 fn numbers_that_are_not_finite() {
     grasp(
         "nan.toml",
-        &GOOD.replacen("max_force = 10.0", "max_force = nan", 1),
+        &SQUARE_PRISM.replacen("max_force = 10.0", "max_force = nan", 1),
         1,
         &["contact 1", "`max_force`", "finite"],
     );
     grasp(
         "inf.toml",
-        &GOOD.replacen("[0.0, 1.0, 0.0]", "[0.0, inf, 0.0]", 1),
+        &SQUARE_PRISM.replacen("[0.0, 1.0, 0.0]", "[0.0, inf, 0.0]", 1),
         1,
         &["contact 3", "`position`", "finite"],
     );
     grasp(
         "ninf.toml",
-        &GOOD.replacen("friction = 0.5", "friction = -inf", 1),
+        &SQUARE_PRISM.replacen("friction = 0.5", "friction = -inf", 1),
         1,
         &["`friction`"],
     );
     grasp(
         "nan_normal.toml",
-        &GOOD.replacen("[-1.0, 0.0, 0.0]", "[nan, 0.0, 0.0]", 1),
+        &SQUARE_PRISM.replacen("[-1.0, 0.0, 0.0]", "[nan, 0.0, 0.0]", 1),
         1,
         &["`normal`", "finite"],
     );
@@ -175,13 +135,13 @@ fn numbers_that_are_not_finite() {
 fn invalid_contact_fields() {
     grasp(
         "zero_normal.toml",
-        &GOOD.replacen("[-1.0, 0.0, 0.0]", "[0.0, 0.0, 0.0]", 1),
+        &SQUARE_PRISM.replacen("[-1.0, 0.0, 0.0]", "[0.0, 0.0, 0.0]", 1),
         1,
         &["contact 1", "`normal`", "nonzero"],
     );
     grasp(
         "parallel.toml",
-        &GOOD.replacen(
+        &SQUARE_PRISM.replacen(
             "max_force = 10.0\n",
             "max_force = 10.0\ntangent = [2.0, 0.0, 0.0]\n",
             1,
@@ -191,25 +151,25 @@ fn invalid_contact_fields() {
     );
     grasp(
         "negative_mu.toml",
-        &GOOD.replacen("friction = 0.5", "friction = -0.2", 1),
+        &SQUARE_PRISM.replacen("friction = 0.5", "friction = -0.2", 1),
         1,
         &["`friction`", ">= 0"],
     );
     grasp(
         "zero_force.toml",
-        &GOOD.replacen("max_force = 10.0", "max_force = 0.0", 1),
+        &SQUARE_PRISM.replacen("max_force = 10.0", "max_force = 0.0", 1),
         1,
         &["`max_force`", "> 0"],
     );
     grasp(
         "negative_force.toml",
-        &GOOD.replacen("max_force = 10.0", "max_force = -3.0", 1),
+        &SQUARE_PRISM.replacen("max_force = 10.0", "max_force = -3.0", 1),
         1,
         &["`max_force`", "> 0"],
     );
     grasp(
         "two_sides.toml",
-        &GOOD.replace("friction_sides = 6", "friction_sides = 2"),
+        &SQUARE_PRISM.replace("friction_sides = 6", "friction_sides = 2"),
         1,
         &["`friction_sides`", "at least 3"],
     );
@@ -219,14 +179,14 @@ fn invalid_contact_fields() {
 fn sizes_too_big_to_build_are_refused_before_work_starts() {
     grasp(
         "huge.toml",
-        &GOOD.replace("friction_sides = 6", "friction_sides = 2000"),
+        &SQUARE_PRISM.replace("friction_sides = 6", "friction_sides = 2000"),
         1,
         &["8000 primitive wrenches", "nothing was built"],
     );
     // A contact with more sides than a build takes is refused by its field.
     grasp(
         "huger.toml",
-        &GOOD.replace("friction_sides = 6", "friction_sides = 100000"),
+        &SQUARE_PRISM.replace("friction_sides = 6", "friction_sides = 100000"),
         1,
         &["`friction_sides` is 100000", "from 3 to 4096"],
     );
@@ -250,14 +210,14 @@ fn grasps_that_are_not_force_closure() {
     }
     grasp("frictionless.toml", &cube, 1, &["not force-closure"]);
     // Two fingers pinching: no torque about the line between them.
-    let pinch: String = GOOD
+    let pinch: String = SQUARE_PRISM
         .split("[[contacts]]")
         .take(3)
         .collect::<Vec<_>>()
         .join("[[contacts]]");
     grasp("pinch.toml", &pinch, 1, &["not force-closure"]);
     // One contact.
-    let one: String = GOOD
+    let one: String = SQUARE_PRISM
         .split("[[contacts]]")
         .take(2)
         .collect::<Vec<_>>()

@@ -2,12 +2,7 @@
 
 mod common;
 
-use common::{example, run, text};
-use std::path::PathBuf;
-
-fn scratch(name: &str) -> PathBuf {
-    common::scratch_in("cli", name)
-}
+use common::{PUSHING_UP, SQUARE_PRISM, example, file, run, scratch, text};
 
 #[test]
 fn info_json_has_the_contract_keys_and_the_paper_counts() {
@@ -106,14 +101,7 @@ fn solve_reads_a_wrench_csv_and_every_method_agrees() {
 #[test]
 fn a_grasp_that_is_not_force_closure_is_refused() {
     // Four contacts pushing up: nothing can pull the object down.
-    let path = scratch("up.toml");
-    let mut s = String::from("friction_sides = 6\n");
-    for (x, y) in [(1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0)] {
-        s.push_str(&format!(
-            "[[contacts]]\nposition = [{x}, {y}, 0.0]\nnormal = [0.0, 0.0, 1.0]\nfriction = 0.5\nmax_force = 10.0\n"
-        ));
-    }
-    std::fs::write(&path, s).unwrap();
+    let path = file("up.toml", PUSHING_UP);
     for args in [
         vec!["info", path.to_str().unwrap()],
         vec!["solve", path.to_str().unwrap(), "--trajectory", "teapot"],
@@ -186,19 +174,10 @@ fn a_certificate_needs_the_walk() {
 
 #[test]
 fn solve_reports_forces_outside_the_cones_for_the_paper_method() {
-    let grasp = scratch("square.toml");
-    let mut s = String::from("friction_sides = 4\n");
-    for (p, n) in [
-        ("1,0,0", "-1,0,0"),
-        ("-1,0,0", "1,0,0"),
-        ("0,1,0", "0,-1,0"),
-        ("0,-1,0", "0,1,0"),
-    ] {
-        s.push_str(&format!(
-            "[[contacts]]\nposition = [{p}]\nnormal = [{n}]\nfriction = 0.5\nmax_force = 10.0\n"
-        ));
-    }
-    std::fs::write(&grasp, s).unwrap();
+    let grasp = file(
+        "square.toml",
+        SQUARE_PRISM.replace("friction_sides = 6", "friction_sides = 4"),
+    );
     let wrenches = scratch("square_w.csv");
     let mut w = String::from("t,fx,fy,fz,tx,ty,tz\n");
     for i in 0..200 {

@@ -5,32 +5,13 @@
 
 mod common;
 
-use common::{bin, example, run, text};
+use common::{bin, example, file, run, s, scratch, text};
 use graspforce::{Grasp, trajectory};
 use serde_json::Value;
 use std::collections::HashMap;
 use std::io::{BufRead, BufReader, Write};
 use std::path::{Path, PathBuf};
 use std::process::Stdio;
-
-fn scratch(name: &str) -> PathBuf {
-    common::scratch_in("contact_models", name)
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
-
-/// Writes `text` to the scratch file `name`, whole: tests running at once write the same
-/// files, so each writes a copy of its own and renames it into place, and a reader never
-/// sees a file half written.
-fn file(name: &str, text: &str) -> PathBuf {
-    let path = scratch(name);
-    let own = scratch(&format!("{name}.{:?}.part", std::thread::current().id()));
-    std::fs::write(&own, text).unwrap();
-    std::fs::rename(&own, &path).unwrap();
-    path
-}
 
 /// A mixed grasp: a frictionless support (contact 1), a point contact with its own five
 /// cone sides (2), a soft fingertip (3) and a point contact with the grasp's eight (4).

@@ -4,11 +4,7 @@
 
 mod common;
 
-use common::{example, run, text};
-
-fn scratch(name: &str) -> std::path::PathBuf {
-    common::scratch_in("degenerate_grasps", name)
-}
+use common::{example, run, scratch, text};
 
 /// Grasp (a) as its four `[[contacts]]` tables, and the file's header.
 fn grasp_a() -> (String, Vec<String>) {

@@ -7,35 +7,15 @@
 
 mod common;
 
-use common::{bin, example, text};
+use common::{PUSHING_UP, bin, example, file, s, scratch, text, wrenches};
 use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, ExitStatus, Stdio};
 use std::time::Duration;
 
-fn scratch(name: &str) -> PathBuf {
-    common::scratch_in("edges", name)
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
-
 /// The paper's grasp (a), built in a few milliseconds.
 fn grasp() -> PathBuf {
     example("teapot_a.toml")
-}
-
-/// Writes a wrench CSV with these rows (`t,fx,fy,fz,tx,ty,tz`) under `name`.
-fn wrenches(name: &str, rows: &[&str]) -> PathBuf {
-    let p = scratch(name);
-    let mut t = String::from("t,fx,fy,fz,tx,ty,tz\n");
-    for r in rows {
-        t.push_str(r);
-        t.push('\n');
-    }
-    std::fs::write(&p, t).unwrap();
-    p
 }
 
 /// Three instants, so that `bench` measures little.
@@ -48,20 +28,6 @@ fn short_stream(name: &str) -> PathBuf {
             "0.2,0,0.5,-4,0.1,0,0",
         ],
     )
-}
-
-/// Four contacts pushing up: not force-closure, so `info` fails with a message.
-fn not_force_closure(name: &str) -> PathBuf {
-    let up = scratch(name);
-    let mut t = String::from("friction_sides = 4\n");
-    for (x, y) in [(1, 0), (-1, 0), (0, 1), (0, -1)] {
-        t.push_str(&format!(
-            "[[contacts]]\nposition = [{x}, {y}, 0]\nnormal = [0, 0, 1]\nfriction = 0.5\n\
-             max_force = 1\n"
-        ));
-    }
-    std::fs::write(&up, t).unwrap();
-    up
 }
 
 /// What a finished child left: its status and both streams (empty where not piped).
@@ -162,7 +128,7 @@ fn a_reader_that_goes_away_ends_each_command_quietly_with_0() {
     }
     // A grasp that is not force-closure still exits 1, read or not.
     let child = bin()
-        .args(["info", s(&not_force_closure("up_reader.toml")), "--json"])
+        .args(["info", s(&file("up_reader.toml", PUSHING_UP)), "--json"])
         .stdout(reader_gone())
         .stderr(Stdio::piped())
         .spawn()
@@ -222,7 +188,7 @@ fn closed_or_full_or_broken_standard_error_is_not_a_crash() {
     let g = grasp();
     let table = scratch("stderr.table");
     let view = scratch("stderr_view.svg");
-    let up = not_force_closure("up_stderr.toml");
+    let up = file("up_stderr.toml", PUSHING_UP);
     let cases: [(Vec<&str>, i32); 5] = [
         (vec!["build", s(&g), "-o", s(&table)], 0),
         (vec!["plot", s(&g), "--view", "-o", s(&view)], 0),
@@ -638,7 +604,7 @@ fn plot_view_draws_any_valid_grasp_even_huge_or_not_force_closure() {
     std::fs::write(&huge_path, huge).unwrap();
     for (g, label) in [
         (huge_path, Some("×1e96")),
-        (not_force_closure("up_view.toml"), None),
+        (file("up_view.toml", PUSHING_UP), None),
     ] {
         let out = scratch(&format!("{}.svg", g.file_stem().unwrap().to_str().unwrap()));
         let d = run(&["plot", s(&g), "--view", "-o", s(&out)]);

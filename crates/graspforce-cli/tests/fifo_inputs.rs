@@ -6,44 +6,18 @@
 
 mod common;
 
-use common::{bin, example, text};
+use common::{HANG, bin, example, finish_command, folder, run, s, text};
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
 
 /// A new FIFO `name` in a clean scratch folder `dir`.
 fn fifo(dir: &str, name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
-        .join("fifo_inputs")
-        .join(dir);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name);
+    let p = folder(dir).join(name);
     let made = Command::new("mkfifo").arg(&p).status().unwrap();
     assert!(made.success());
     p
-}
-
-/// Runs `cmd` to its end, killing it after `limit` (a hang fails the test).
-fn finish(mut cmd: Command, limit: Duration, what: &str) -> Output {
-    let child = cmd
-        .stdin(Stdio::null())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("the binary runs");
-    common::finish(child, limit, what)
-}
-
-fn run(args: &[&str]) -> Output {
-    let mut c = bin();
-    c.args(args);
-    finish(c, Duration::from_secs(60), &format!("{args:?}"))
 }
 
 /// A thread that writes `bytes` into the FIFO `path` once a reader opens it.
@@ -107,8 +81,9 @@ fn a_fifo_with_a_writer_and_process_substitution_are_read() {
     // `<(cat g.toml)`, a pipe whose writer may finish before it is opened.
     let script = "exec \"$0\" quality <(cat \"$1\") \"$1\" <(sleep 1; cat \"$1\")";
     let mut c = Command::new("bash");
-    c.args(["-c", script, env!("CARGO_BIN_EXE_graspforce"), s(&a)]);
-    let out = finish(c, Duration::from_secs(60), "<(cat g.toml)");
+    c.args(["-c", script, env!("CARGO_BIN_EXE_graspforce"), s(&a)])
+        .stdin(Stdio::null());
+    let out = finish_command(c, HANG, "<(cat g.toml)");
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
     let csv = text(&out.stdout);
     assert_eq!(

@@ -15,72 +15,24 @@
 
 mod common;
 
-use common::{bin, example, text};
-use std::path::{Path, PathBuf};
+use common::{
+    HANG, PUSHING_UP, bin, example, file, finish_command, folder, run, s, scratch, text,
+    unprivileged, wrenches,
+};
+use std::path::PathBuf;
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
-
-fn scratch(name: &str) -> PathBuf {
-    common::scratch_in("hostile", name)
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
 
 /// The paper's grasp (a).
 fn grasp_a() -> String {
     example("teapot_a.toml").display().to_string()
 }
 
-/// Writes `text` whole under `name` and returns its path.
-fn file(name: &str, text: impl AsRef<[u8]>) -> PathBuf {
-    let p = scratch(name);
-    std::fs::write(&p, text).unwrap();
-    p
-}
-
-/// A wrench CSV with the header and `rows`.
-fn wrenches(name: &str, rows: &[&str]) -> PathBuf {
-    let mut t = String::from("t,fx,fy,fz,tx,ty,tz\n");
-    for r in rows {
-        t.push_str(r);
-        t.push('\n');
-    }
-    file(name, t)
-}
-
-/// Runs `cmd` to its end, killing it after a minute (a hang fails the test).
-fn finish(mut cmd: Command, what: &str) -> Output {
-    let child = cmd
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("the binary runs");
-    common::finish(child, Duration::from_secs(60), what)
-}
-
-/// Runs the binary with `args` and no standard input.
-fn run(args: &[&str]) -> Output {
-    let mut c = bin();
-    c.args(args).stdin(Stdio::null());
-    finish(c, &format!("{args:?}"))
-}
-
-/// Expects exit `code`, every one of `words` on standard error, and none of what a crash
-/// or a raw library message would print.
+/// Expects what [`common::expect`] does, and none of what a raw library or clap message
+/// would print.
 fn expect(out: &Output, code: i32, words: &[&str], what: &str) -> String {
-    let err = text(&out.stderr);
-    assert_eq!(out.status.code(), Some(code), "{what}: {err}");
-    for w in words {
-        assert!(err.contains(w), "{what}: `{w}` not in: {err}");
-    }
-    for bad in [
-        "panicked",
-        "RUST_BACKTRACE",
-        "invalid digit",
-        "tip: to pass",
-    ] {
+    let err = common::expect(out, code, words, what);
+    for bad in ["RUST_BACKTRACE", "invalid digit", "tip: to pass"] {
         assert!(!err.contains(bad), "{what}: `{bad}` in: {err}");
     }
     err
@@ -103,39 +55,10 @@ fn close(a: f64, b: f64, rel: f64) -> bool {
     (a - b).abs() <= rel * b.abs()
 }
 
-/// The process's effective user id, from `/proc/self/status`.
-fn euid() -> Option<u32> {
-    let status = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = status.lines().find(|l| l.starts_with("Uid:"))?;
-    line.split_whitespace().nth(2)?.parse().ok()
-}
-
-/// The binary run as a user without special rights over files: directly, or as `nobody`
-/// through `setpriv` when the tests run as root (root reads and writes any file, whatever
-/// its mode). `None` when neither is possible.
-fn unprivileged(args: &[&str]) -> Option<Command> {
-    if euid()? != 0 {
-        let mut c = bin();
-        c.args(args);
-        return Some(c);
-    }
-    let mut c = Command::new("setpriv");
-    c.args(["--reuid=65534", "--regid=65534", "--clear-groups"])
-        .arg(env!("CARGO_BIN_EXE_graspforce"))
-        .args(args);
-    let works = Command::new("setpriv")
-        .args(["--reuid=65534", "--regid=65534", "--clear-groups", "true"])
-        .status()
-        .is_ok_and(|s| s.success());
-    works.then_some(c)
-}
-
 /// A folder anyone may write, for runs as another user.
 fn open_folder(name: &str) -> PathBuf {
     use std::os::unix::fs::PermissionsExt;
-    let dir = scratch(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = folder(name);
     std::fs::set_permissions(&dir, std::fs::Permissions::from_mode(0o777)).unwrap();
     dir
 }
@@ -256,7 +179,7 @@ fn a_read_only_output_file_is_not_replaced() {
         let Some(cmd) = unprivileged(&args) else {
             return; // Root without setpriv: every file is writable.
         };
-        let out = finish(cmd, &format!("{args:?}"));
+        let out = finish_command(cmd, HANG, &format!("{args:?}"));
         expect(
             &out,
             1,
@@ -275,14 +198,7 @@ fn a_read_only_output_file_is_not_replaced() {
 fn solve_checks_its_outputs_before_it_builds() {
     // Four contacts pushing up: not force-closure, refused by the build. An --out in a
     // folder that does not exist is refused first, as build and plot refuse it.
-    let mut up = String::from("friction_sides = 4\n");
-    for (x, y) in [(1, 0), (-1, 0), (0, 1), (0, -1)] {
-        up.push_str(&format!(
-            "[[contacts]]\nposition = [{x}, {y}, 0]\nnormal = [0, 0, 1]\nfriction = 0.5\n\
-             max_force = 1\n"
-        ));
-    }
-    let up = file("pushing_up.toml", up);
+    let up = file("pushing_up.toml", PUSHING_UP);
     let out = scratch("no_such_folder/x.csv");
     let err = expect_run(
         &["solve", s(&up), "--trajectory", "teapot", "-o", s(&out)],
@@ -419,7 +335,7 @@ fn dash_is_refused_where_a_file_is_read() {
     let mut c = bin();
     c.args(["info", "/dev/stdin", "--json"])
         .stdin(std::fs::File::open(example("teapot_a.toml")).unwrap());
-    let out = finish(c, "info /dev/stdin");
+    let out = finish_command(c, HANG, "info /dev/stdin");
     expect(&out, 0, &[], "info /dev/stdin");
     assert!(text(&out.stdout).contains("\"force_closure\": true"));
 }
@@ -542,7 +458,7 @@ fn an_unreadable_grasp_file_is_refused_by_name() {
     let Some(cmd) = unprivileged(&["info", s(&g)]) else {
         return;
     };
-    let out = finish(cmd, "info locked.toml");
+    let out = finish_command(cmd, HANG, "info locked.toml");
     expect(&out, 1, &["locked.toml", "Permission denied"], "info");
 }
 

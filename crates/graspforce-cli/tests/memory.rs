@@ -6,14 +6,10 @@
 
 mod common;
 
-use common::{example, finish, scratch_in, text};
+use common::{example, finish, scratch, text};
 use std::path::PathBuf;
 use std::process::{Command, Output, Stdio};
 use std::time::Duration;
-
-fn scratch(name: &str) -> PathBuf {
-    scratch_in("memory", name)
-}
 
 /// The paper's grasp (a) at 100 cone sides: a four-contact grasp whose table needs well
 /// over a gigabyte.

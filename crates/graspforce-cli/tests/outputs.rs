@@ -8,51 +8,9 @@
 
 mod common;
 
-use common::{bin, example, text};
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
-use std::time::Duration;
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
-
-/// A clean folder `name` in this test binary's scratch folder.
-fn folder(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
-        .join("outputs")
-        .join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn finish(mut cmd: Command, what: &str) -> Output {
-    let child = cmd
-        .stdin(Stdio::null())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("the binary runs");
-    common::finish(child, Duration::from_secs(120), what)
-}
-
-fn run(args: &[&str]) -> Output {
-    let mut c = bin();
-    c.args(args);
-    finish(c, &format!("{args:?}"))
-}
-
-/// Expects exit `code` and every one of `words` on standard error, and no crash.
-fn expect(out: &Output, code: i32, words: &[&str], what: &str) -> String {
-    let err = text(&out.stderr);
-    assert_eq!(out.status.code(), Some(code), "{what}: {err}");
-    for w in words {
-        assert!(err.contains(w), "{what}: `{w}` not in: {err}");
-    }
-    assert!(!err.contains("panicked"), "{what}: {err}");
-    err
-}
+use common::{HANG, example, expect, finish_command, folder, run, s, unprivileged};
+use std::path::Path;
+use std::process::Stdio;
 
 /// The names in `dir`, sorted.
 fn names(dir: &Path) -> Vec<String> {
@@ -294,27 +252,6 @@ fn a_folder_that_is_a_file_is_refused_before_the_work() {
     assert_eq!(names(&dir), ["link.svg", "somefile"]);
 }
 
-/// The binary run as `nobody` through `setpriv` when the tests run as root (root writes
-/// any folder), or directly; `None` when neither runs without the rights of root.
-fn unprivileged(args: &[&str]) -> Option<Command> {
-    let status = std::fs::read_to_string("/proc/self/status").ok()?;
-    let uid = status.lines().find(|l| l.starts_with("Uid:"))?;
-    if uid.split_whitespace().nth(2)? != "0" {
-        let mut c = bin();
-        c.args(args);
-        return Some(c);
-    }
-    let ids = ["--reuid=65534", "--regid=65534", "--clear-groups"];
-    let works = Command::new("setpriv")
-        .args(ids)
-        .arg("true")
-        .status()
-        .is_ok_and(|s| s.success());
-    let mut c = Command::new("setpriv");
-    c.args(ids).arg(env!("CARGO_BIN_EXE_graspforce")).args(args);
-    works.then_some(c)
-}
-
 #[test]
 fn a_folder_that_cannot_be_written_is_refused_before_the_work() {
     use std::os::unix::fs::PermissionsExt;
@@ -353,10 +290,11 @@ fn a_folder_that_cannot_be_written_is_refused_before_the_work() {
     ] {
         for grasp in [&missing, &grasp] {
             for args in writers(s(grasp), s(&target)) {
-                let Some(cmd) = unprivileged(&args) else {
+                let Some(mut cmd) = unprivileged(&args) else {
                     return; // Root without setpriv: every folder may be written.
                 };
-                let out = finish(cmd, &format!("{args:?}"));
+                cmd.stdin(Stdio::null());
+                let out = finish_command(cmd, HANG, &format!("{args:?}"));
                 let err = expect(&out, 1, words, &format!("{args:?}"));
                 assert!(err.contains("choose a folder you may write"), "{err}");
                 assert!(!err.contains("no_such_grasp"), "{err}");

@@ -7,37 +7,9 @@
 
 mod common;
 
-use common::{example, run, scratch_in, text};
+use common::{SQUARE_PRISM, example, file, run, scratch, text, wrench_text};
 use serde_json::Value;
 use std::path::PathBuf;
-
-fn scratch(name: &str) -> PathBuf {
-    scratch_in("quality", name)
-}
-
-/// Four fingers around a square prism: force-closure.
-const PRISM: &str = "friction_sides = 6
-[[contacts]]
-position = [1.0, 0.0, 0.0]
-normal = [-1.0, 0.0, 0.0]
-friction = 0.5
-max_force = 10.0
-[[contacts]]
-position = [-1.0, 0.0, 0.0]
-normal = [1.0, 0.0, 0.0]
-friction = 0.5
-max_force = 10.0
-[[contacts]]
-position = [0.0, 1.0, 0.0]
-normal = [0.0, -1.0, 0.0]
-friction = 0.5
-max_force = 10.0
-[[contacts]]
-position = [0.0, -1.0, 0.0]
-normal = [0.0, 1.0, 0.0]
-friction = 0.5
-max_force = 10.0
-";
 
 /// Three fingers pushing from below: they cannot pull the object down.
 const FROM_BELOW: &str = "friction_sides = 4
@@ -61,12 +33,13 @@ max_force = 10.0
 /// The files of the mixed list, in order, with what each is: good, missing, malformed,
 /// not force-closure.
 fn mixed_list() -> Vec<(String, &'static str)> {
-    let prism = scratch("prism.toml");
-    std::fs::write(&prism, PRISM).unwrap();
-    let below = scratch("below.toml");
-    std::fs::write(&below, FROM_BELOW).unwrap();
-    let broken = scratch("broken, \"quoted\".toml");
-    std::fs::write(&broken, "friction_sides = 6\n[[contacts]\nposition = [").unwrap();
+    // Written whole (tests running at once read them).
+    let prism = file("prism.toml", SQUARE_PRISM);
+    let below = file("below.toml", FROM_BELOW);
+    let broken = file(
+        "broken, \"quoted\".toml",
+        "friction_sides = 6\n[[contacts]\nposition = [",
+    );
     let missing = scratch("no_such_grasp.toml");
     let _ = std::fs::remove_file(&missing);
     let s = |p: PathBuf| p.display().to_string();
@@ -108,8 +81,7 @@ fn info(path: &str) -> Value {
 
 /// sigma by `solve` for one external wrench.
 fn solve_sigma(path: &str, w: &str) -> f64 {
-    let csv = scratch("one_wrench.csv");
-    std::fs::write(&csv, format!("t,fx,fy,fz,tx,ty,tz\n0,{w}\n")).unwrap();
+    let csv = wrench_text("one_wrench.csv", &format!("0,{w}\n"));
     let out = run(&["solve", path, "--wrenches", csv.to_str().unwrap()]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     let stdout = text(&out.stdout);
@@ -122,13 +94,12 @@ fn solve_sigma(path: &str, w: &str) -> f64 {
 
 /// sigma by `solve` for each of `wrenches`, in order (`name` names the scratch file).
 fn solve_sigmas(path: &str, name: &str, wrenches: &[[f64; 6]]) -> Vec<f64> {
-    let csv = scratch(name);
-    let mut body = String::from("t,fx,fy,fz,tx,ty,tz\n");
+    let mut body = String::new();
     for (t, w) in wrenches.iter().enumerate() {
         let w: Vec<String> = w.iter().map(|x| format!("{x:?}")).collect();
         body.push_str(&format!("{t},{}\n", w.join(",")));
     }
-    std::fs::write(&csv, body).unwrap();
+    let csv = wrench_text(name, &body);
     let out = run(&["solve", path, "--wrenches", csv.to_str().unwrap()]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     let stdout = text(&out.stdout);
@@ -341,8 +312,7 @@ fn directions(count: usize) -> Vec<[f64; 6]> {
 /// is nearer), and more than 1 beyond epsilon along it.
 #[test]
 fn the_hardest_wrench_is_unit_and_the_nearest_facet_lies_epsilon_along_it() {
-    let prism = scratch("prism_hardest.toml");
-    std::fs::write(&prism, PRISM).unwrap();
+    let prism = file("prism_hardest.toml", SQUARE_PRISM);
     let files = [
         prism.display().to_string(),
         example("teapot_a.toml").display().to_string(),
@@ -412,10 +382,8 @@ fn one_worker_and_every_core_give_the_same_output() {
 
 #[test]
 fn good_files_only_exit_0() {
-    let prism = scratch("prism_only.toml");
-    std::fs::write(&prism, PRISM).unwrap();
-    let below = scratch("below_only.toml");
-    std::fs::write(&below, FROM_BELOW).unwrap();
+    let prism = file("prism_only.toml", SQUARE_PRISM);
+    let below = file("below_only.toml", FROM_BELOW);
     // A grasp that is not force-closure is an answer, not a failure.
     let out = run(&["quality", prism.to_str().unwrap(), below.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));

@@ -7,18 +7,7 @@
 
 mod common;
 
-use common::{example, run, scratch_in, text};
-use std::path::PathBuf;
-
-fn file(name: &str, body: &str) -> PathBuf {
-    let p = scratch_in("row_checks", name);
-    std::fs::write(&p, body).unwrap();
-    p
-}
-
-fn s(p: &std::path::Path) -> &str {
-    p.to_str().unwrap()
-}
+use common::{example, file, run, s, scratch, text};
 
 /// `examples/pinch_soft.toml` with contact 1's torsional friction `mu_tau`.
 fn pinch(mu_tau: &str) -> String {
@@ -195,8 +184,8 @@ fn huge_wrenches_are_checked_relative_to_their_load() {
         "t,fx,fy,fz,tx,ty,tz\n0,0,0,-1,0,0,0\n1,1e200,-2e200,-3e200,1e201,2e200,0\n\
          2,0.3,-0.2,-1,5,-4,0.5\n3,1e155,2e154,-3e155,1e156,0,2e156\n4,0,1,-2,3,0,0\n",
     );
-    let csv = scratch_in("row_checks", "huge_out.csv");
-    let cert = scratch_in("row_checks", "huge_cert.jsonl");
+    let csv = scratch("huge_out.csv");
+    let cert = scratch("huge_cert.jsonl");
     let a = example("teapot_a.toml");
     let out = run(&[
         "solve",

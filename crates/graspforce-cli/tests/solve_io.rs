@@ -5,30 +5,13 @@
 
 mod common;
 
-use common::{bin, example, run, solve_live, text};
+use common::{WRENCH_HEADER, bin, example, run, s, scratch, solve_live, text, wrench_text};
 use graspforce::{ForceTable, Grasp, MethodKind, Solution};
 use std::io::{BufRead, BufReader, Read, Write};
 use std::os::unix::process::ExitStatusExt;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Child, Stdio};
 use std::time::{Duration, Instant};
-
-fn scratch(name: &str) -> PathBuf {
-    common::scratch_in("solve_io", name)
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
-
-const HEADER: &str = "t,fx,fy,fz,tx,ty,tz\n";
-
-/// Writes a wrench file `name` with `rows` after the header.
-fn wrenches(name: &str, rows: &str) -> PathBuf {
-    let path = scratch(name);
-    std::fs::write(&path, format!("{HEADER}{rows}")).unwrap();
-    path
-}
 
 /// The data rows of a CSV (after the header), split into fields.
 fn rows(csv: &str) -> Vec<Vec<String>> {
@@ -49,7 +32,7 @@ fn no_panic(err: &str) {
 
 #[test]
 fn a_bad_instant_is_left_out_and_the_others_are_written() {
-    let w = wrenches(
+    let w = wrench_text(
         "mid.csv",
         "0,0,0,-3,0,0,0\n\
          0.1,0,0,three,0,0,0\n\
@@ -97,7 +80,7 @@ fn a_bad_instant_is_left_out_and_the_others_are_written() {
 fn an_output_that_is_an_input_is_refused_before_anything_is_read() {
     let grasp = scratch("g.toml");
     std::fs::copy(example("teapot_a.toml"), &grasp).unwrap();
-    let w = wrenches("in.csv", "0,0,0,-3,0,0,0\n");
+    let w = wrench_text("in.csv", "0,0,0,-3,0,0,0\n");
     let table = scratch("t.gft");
     let out = run(&["build", s(&grasp), "-o", s(&table)]);
     assert!(out.status.success(), "{}", text(&out.stderr));
@@ -241,7 +224,7 @@ fn a_reader_that_goes_away_ends_the_run_quietly() {
     for i in 0..5000 {
         many.push_str(&format!("{},0.1,0.2,-3,0.3,0.2,0.1\n", i as f64 * 0.001));
     }
-    let w = wrenches("many.csv", &many);
+    let w = wrench_text("many.csv", &many);
     let mut child = bin()
         .args(["solve", s(&grasp), "--wrenches", s(&w)])
         .stdin(Stdio::null())
@@ -260,7 +243,7 @@ fn a_reader_that_goes_away_ends_the_run_quietly() {
     let mut child = solve_live(&grasp);
     let mut stdin = child.stdin.take().unwrap();
     let mut stdout = BufReader::new(child.stdout.take().unwrap());
-    writeln!(stdin, "{HEADER}0,0,0,-3,0,0,0").unwrap();
+    writeln!(stdin, "{WRENCH_HEADER}0,0,0,-3,0,0,0").unwrap();
     stdin.flush().unwrap();
     let mut line = String::new();
     for _ in 0..2 {
@@ -313,7 +296,7 @@ fn a_run_that_fails_leaves_the_old_output_as_it_was() {
     let old = dir.join("old.csv");
     std::fs::write(&old, "the old answers\n").unwrap();
     // Every instant bad: nothing to write.
-    let w = wrenches("all_bad.csv", "0,x,0,0,0,0,0\n1,0,0,0\n");
+    let w = wrench_text("all_bad.csv", "0,x,0,0,0,0,0\n1,0,0,0\n");
     let out = run(&["solve", s(&grasp), "--wrenches", s(&w), "-o", s(&old)]);
     let err = text(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
@@ -462,7 +445,7 @@ fn the_cpu_time_limit_ends_a_run_without_leaving_its_temporary() {
     let old = dir.join("old.csv");
     std::fs::write(&old, "the old answers\n").unwrap();
     let w = scratch("cpu_limit_wrenches.csv");
-    let mut rows = String::from(HEADER);
+    let mut rows = String::from(WRENCH_HEADER);
     for i in 0..100_000 {
         rows.push_str(&format!(
             "{i},0.1,0.2,-3,0.3,0.2,{}\n",
@@ -546,7 +529,7 @@ fn writing(
     }
     let mut child = cmd.spawn().unwrap();
     let mut stdin = child.stdin.take().unwrap();
-    write!(stdin, "{HEADER}").unwrap();
+    write!(stdin, "{WRENCH_HEADER}").unwrap();
     for i in 0..3000 {
         writeln!(stdin, "{},0.1,0.2,-3,0.3,0.2,0.1", i as f64 * 0.001).unwrap();
     }
@@ -579,7 +562,7 @@ fn a_line_too_long_ends_the_stream_with_a_message() {
         err.contains("/dev/zero: line 1: the line is longer than"),
         "{err}"
     );
-    let long = wrenches(
+    let long = wrench_text(
         "long.csv",
         &format!(
             "0,0,0,-3,0,0,0\n1,{}\n2,0,0,-3,0,0,0\n",
@@ -639,7 +622,7 @@ fn numbers_print_in_the_shortest_form_that_reads_back_exactly() {
             f.join(",") + "\n"
         })
         .collect();
-    let w = wrenches("tiny_and_huge.csv", &text_rows);
+    let w = wrench_text("tiny_and_huge.csv", &text_rows);
     let out = run(&["solve", s(&grasp), "--wrenches", s(&w)]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     let got = rows(&text(&out.stdout));
@@ -667,7 +650,7 @@ fn numbers_print_in_the_shortest_form_that_reads_back_exactly() {
 #[test]
 fn sigma_over_one_is_counted_and_flagged() {
     let grasp = example("teapot_a.toml");
-    let w = wrenches(
+    let w = wrench_text(
         "over.csv",
         "0,0,0,-3,0,0,0\n0.1,0,0,-3000,0,0,0\n0.2,0,0,-30,0,0,0\n0.3,0.5,0.2,-4,1,-2,0.5\n",
     );
@@ -716,7 +699,7 @@ fn the_cone_check_is_relative_to_the_forces() {
         let f: Vec<String> = std::iter::once(t).chain(w).map(|x| x.to_string()).collect();
         big.push_str(&(f.join(",") + "\n"));
     }
-    let w = wrenches("huge.csv", &big);
+    let w = wrench_text("huge.csv", &big);
     let out = run(&[
         "solve",
         s(&grasp),
@@ -737,7 +720,7 @@ fn the_cone_check_is_relative_to_the_forces() {
 #[test]
 fn a_closed_standard_error_is_no_panic() {
     let grasp = example("teapot_a.toml");
-    let w = wrenches("closed_err.csv", "0,0,0,-3,0,0,0\n0.1,x,0,0,0,0,0\n");
+    let w = wrench_text("closed_err.csv", "0,0,0,-3,0,0,0\n0.1,x,0,0,0,0,0\n");
     let out = std::process::Command::new("sh")
         .args([
             "-c",
@@ -779,7 +762,7 @@ fn a_named_pipe_given_with_out_gets_each_row_as_it_is_solved() {
             }
         })
     };
-    write!(stdin, "{HEADER}").unwrap();
+    write!(stdin, "{WRENCH_HEADER}").unwrap();
     stdin.flush().unwrap();
     let wait = Duration::from_secs(30);
     assert!(rx.recv_timeout(wait).unwrap().starts_with("t,sigma"));

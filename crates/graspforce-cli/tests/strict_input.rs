@@ -5,30 +5,9 @@
 
 mod common;
 
-use common::{bin, example, run, text};
+use common::{example, run, run_within, s, scratch, text, wrenches};
 use std::path::{Path, PathBuf};
-use std::process::{Output, Stdio};
 use std::time::Duration;
-
-fn scratch(name: &str) -> PathBuf {
-    common::scratch_in("strict_input", name)
-}
-
-fn path_str(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
-
-/// Runs the binary, killing it after `limit` (a failure of the test).
-fn run_within(args: &[&str], limit: Duration) -> Output {
-    let child = bin()
-        .args(args)
-        .stdin(Stdio::null())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("the binary runs");
-    common::finish(child, limit, &format!("graspforce {args:?}"))
-}
 
 /// The paper's grasp (a) with its first contact's `normal` line replaced.
 fn grasp_a_with(first: &str, name: &str) -> PathBuf {
@@ -50,7 +29,7 @@ fn an_array_with_extra_elements_is_refused_naming_contact_and_field() {
     let g = grasp_a_with("position = [0, 0, -20, 999, \"junk\", true]", "junk.toml");
     for cmd in [&["info"][..], &["solve", "--trajectory", "teapot"][..]] {
         let mut args = cmd.to_vec();
-        args.insert(1, path_str(&g));
+        args.insert(1, s(&g));
         let out = run(&args);
         assert_eq!(out.status.code(), Some(1), "{cmd:?}");
         let e = text(&out.stderr);
@@ -72,7 +51,7 @@ fn an_array_with_extra_elements_is_refused_naming_contact_and_field() {
             "normal": [0, 0, 1], "friction": 0.2, "max_force": 20}]}"#,
     )
     .unwrap();
-    let out = run(&["info", path_str(&json)]);
+    let out = run(&["info", s(&json)]);
     assert_eq!(out.status.code(), Some(1));
     let e = text(&out.stderr);
     assert!(e.contains("contact 1") && e.contains("`position`"), "{e}");
@@ -90,21 +69,14 @@ fn a_normal_of_1e308_builds_the_grasp_of_the_unit_normal() {
             .unwrap()
             .replacen("normal = [0.0, 0.0, 1.0]\n", "", 1);
     std::fs::write(&huge, text_huge).unwrap();
-    let out = run(&["info", path_str(&huge), "--json"]);
+    let out = run(&["info", s(&huge), "--json"]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["force_closure"], true);
     assert_eq!(v["vertices"], 861);
     let solve = |g: &Path, csv: &str| {
         let path = scratch(csv);
-        let out = run(&[
-            "solve",
-            path_str(g),
-            "--trajectory",
-            "teapot",
-            "--out",
-            path_str(&path),
-        ]);
+        let out = run(&["solve", s(g), "--trajectory", "teapot", "--out", s(&path)]);
         assert!(out.status.success(), "{}", text(&out.stderr));
         std::fs::read_to_string(path).unwrap()
     };
@@ -114,21 +86,10 @@ fn a_normal_of_1e308_builds_the_grasp_of_the_unit_normal() {
     assert_eq!(a, b, "the same grasp gives the same forces");
 }
 
-fn wrench_file(name: &str, rows: &[&str]) -> PathBuf {
-    let path = scratch(name);
-    let mut s = String::from("t,fx,fy,fz,tx,ty,tz\n");
-    for r in rows {
-        s.push_str(r);
-        s.push('\n');
-    }
-    std::fs::write(&path, s).unwrap();
-    path
-}
-
 #[test]
 fn a_wrench_whose_answer_overflows_is_an_error_for_its_instant_and_never_inf() {
     // Grasp (b) needs forces of 2.7 times the wrench: at 1e308 they pass f64::MAX.
-    let w = wrench_file(
+    let w = wrenches(
         "huge_b.csv",
         &[
             "0,0,0,-3,0,0,0",
@@ -138,8 +99,8 @@ fn a_wrench_whose_answer_overflows_is_an_error_for_its_instant_and_never_inf() {
     );
     let out_csv = scratch("huge_b_out.csv");
     let grasp = example("teapot_b.toml");
-    for extra in [&[][..], &["--out", path_str(&out_csv)][..]] {
-        let mut args = vec!["solve", path_str(&grasp), "--wrenches", path_str(&w)];
+    for extra in [&[][..], &["--out", s(&out_csv)][..]] {
+        let mut args = vec!["solve", s(&grasp), "--wrenches", s(&w)];
         args.extend_from_slice(extra);
         let out = run(&args);
         assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
@@ -154,13 +115,13 @@ fn a_wrench_whose_answer_overflows_is_an_error_for_its_instant_and_never_inf() {
         }
     }
     // Grasp (a) needs less: at 1e308 its answer is representable, and it is given.
-    let w = wrench_file("huge_a.csv", &["0,1e308,1e308,1e308,1e308,1e308,1e308"]);
+    let w = wrenches("huge_a.csv", &["0,1e308,1e308,1e308,1e308,1e308,1e308"]);
     for method in ["walk", "paper", "all-vertices", "simplex"] {
         let out = run(&[
             "solve",
-            path_str(&example("teapot_a.toml")),
+            s(&example("teapot_a.toml")),
             "--wrenches",
-            path_str(&w),
+            s(&w),
             "--method",
             method,
         ]);
@@ -192,7 +153,7 @@ const WIDE: &str = r#"{"friction_sides":11,"contacts":[{"position":[-0.003525472
 fn the_simplex_method_gives_no_wrong_optimal_row() {
     let g = scratch("wide.json");
     std::fs::write(&g, WIDE).unwrap();
-    let w = wrench_file(
+    let w = wrenches(
         "wide.csv",
         &[
             "0,647.0423454268839,343.7932611695429,-500.5483409116762,0.6291312881798634,-2.003055495631587,-0.9078988893573746",
@@ -200,14 +161,7 @@ fn the_simplex_method_gives_no_wrong_optimal_row() {
         ],
     );
     let sigmas = |method: &str| -> Vec<f64> {
-        let out = run(&[
-            "solve",
-            path_str(&g),
-            "--wrenches",
-            path_str(&w),
-            "--method",
-            method,
-        ]);
+        let out = run(&["solve", s(&g), "--wrenches", s(&w), "--method", method]);
         assert!(out.status.success(), "{method}: {}", text(&out.stderr));
         text(&out.stdout)
             .lines()
@@ -230,7 +184,7 @@ fn the_simplex_method_gives_no_wrong_optimal_row() {
         let run_m = |m: &str| {
             let out = run(&[
                 "solve",
-                path_str(&example(grasp)),
+                s(&example(grasp)),
                 "--trajectory",
                 "teapot",
                 "--method",
@@ -298,12 +252,7 @@ fn crc32(bytes: &[u8]) -> u32 {
 #[test]
 fn a_forged_table_with_a_recomputed_checksum_is_refused() {
     let table = scratch("a.gft");
-    let out = run(&[
-        "build",
-        path_str(&example("teapot_a.toml")),
-        "-o",
-        path_str(&table),
-    ]);
+    let out = run(&["build", s(&example("teapot_a.toml")), "-o", s(&table)]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     let mut bytes = std::fs::read(&table).unwrap();
     // A force map entry D_(1,l) of eq. 11 (the paper's and the all-vertices methods' forces),
@@ -332,7 +281,7 @@ fn a_forged_table_with_a_recomputed_checksum_is_refused() {
         let out = run(&[
             "solve",
             "--table",
-            path_str(&forged),
+            s(&forged),
             "--trajectory",
             "teapot",
             "--method",

@@ -1,4 +1,5 @@
-//! What the binary's tests share: running it, and the paths they read and write.
+//! What the binary's tests share: running it, the paths they read and write, and the
+//! grasp and wrench fixtures more than one test file uses.
 #![allow(dead_code)]
 
 use std::io::Read;
@@ -6,18 +7,101 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
+/// How long a run may take before it counts as a hang: generous for a loaded machine.
+pub const HANG: Duration = Duration::from_secs(120);
+
+/// Four fingers around a square prism, pushing inward: force-closure.
+pub const SQUARE_PRISM: &str = "friction_sides = 6
+[[contacts]]
+position = [1.0, 0.0, 0.0]
+normal = [-1.0, 0.0, 0.0]
+friction = 0.5
+max_force = 10.0
+[[contacts]]
+position = [-1.0, 0.0, 0.0]
+normal = [1.0, 0.0, 0.0]
+friction = 0.5
+max_force = 10.0
+[[contacts]]
+position = [0.0, 1.0, 0.0]
+normal = [0.0, -1.0, 0.0]
+friction = 0.5
+max_force = 10.0
+[[contacts]]
+position = [0.0, -1.0, 0.0]
+normal = [0.0, 1.0, 0.0]
+friction = 0.5
+max_force = 10.0
+";
+
+/// Four contacts in a square, all pushing up: nothing can pull the object down, so the
+/// grasp is not force-closure.
+pub const PUSHING_UP: &str = "friction_sides = 4
+[[contacts]]
+position = [1, 0, 0]
+normal = [0, 0, 1]
+friction = 0.5
+max_force = 1
+[[contacts]]
+position = [-1, 0, 0]
+normal = [0, 0, 1]
+friction = 0.5
+max_force = 1
+[[contacts]]
+position = [0, 1, 0]
+normal = [0, 0, 1]
+friction = 0.5
+max_force = 1
+[[contacts]]
+position = [0, -1, 0]
+normal = [0, 0, 1]
+friction = 0.5
+max_force = 1
+";
+
+/// The header of a wrench stream.
+pub const WRENCH_HEADER: &str = "t,fx,fy,fz,tx,ty,tz\n";
+
 /// The `graspforce` binary, ready for arguments.
 pub fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_graspforce"))
 }
 
-/// Runs the binary to completion with no standard input, capturing both streams.
+/// Runs the binary to completion with no standard input, capturing both streams; a run
+/// still going after [`HANG`] is killed and fails the test.
 pub fn run(args: &[&str]) -> Output {
-    bin()
-        .args(args)
-        .stdin(Stdio::null())
-        .output()
-        .expect("the binary runs")
+    run_within(args, HANG)
+}
+
+/// Runs the binary with no standard input, capturing both streams, killing it after
+/// `limit` (a failure of the test).
+pub fn run_within(args: &[&str], limit: Duration) -> Output {
+    let mut c = bin();
+    c.args(args).stdin(Stdio::null());
+    finish_command(c, limit, &format!("graspforce {args:?}"))
+}
+
+/// Runs `cmd` (its standard input as set) with both outputs captured, killing it after
+/// `limit` (a hang fails the test).
+pub fn finish_command(mut cmd: Command, limit: Duration, what: &str) -> Output {
+    let child = cmd
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the binary runs");
+    finish(child, limit, what)
+}
+
+/// Expects exit `code`, every one of `words` on standard error, and no panic; the
+/// standard error.
+pub fn expect(out: &Output, code: i32, words: &[&str], what: &str) -> String {
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(code), "{what}: {err}");
+    for w in words {
+        assert!(err.contains(w), "{what}: `{w}` not in: {err}");
+    }
+    assert!(!err.contains("panicked"), "{what}: {err}");
+    err
 }
 
 /// `graspforce solve GRASP --wrenches -` started as in a pipeline between a sensor and a
@@ -44,6 +128,83 @@ pub fn scratch_in(dir: &str, name: &str) -> PathBuf {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir.join(name)
+}
+
+/// Runs the binary with `args` and expects what [`expect`] does; the standard error.
+pub fn expect_run(args: &[&str], code: i32, words: &[&str]) -> String {
+    expect(&run(args), code, words, &format!("{args:?}"))
+}
+
+/// A path in the scratch folder of this test binary (named after its file).
+pub fn scratch(name: &str) -> PathBuf {
+    scratch_in(env!("CARGO_CRATE_NAME"), name)
+}
+
+/// A clean folder `name` (emptied if it was there) in this test binary's scratch folder.
+pub fn folder(name: &str) -> PathBuf {
+    let dir = scratch(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// A path as an argument.
+pub fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// Writes `text` to the scratch file `name`, whole: tests running at once may write the
+/// same file, so each writes a copy of its own and renames it into place, and a reader
+/// never sees a file half written.
+pub fn file(name: &str, text: impl AsRef<[u8]>) -> PathBuf {
+    let path = scratch(name);
+    let own = scratch(&format!("{name}.{:?}.part", std::thread::current().id()));
+    std::fs::write(&own, text).unwrap();
+    std::fs::rename(&own, &path).unwrap();
+    path
+}
+
+/// Writes the wrench stream `name`: the header, then `rows` (`t,fx,fy,fz,tx,ty,tz`), one
+/// a line.
+pub fn wrenches(name: &str, rows: &[&str]) -> PathBuf {
+    let mut t = String::new();
+    for r in rows {
+        t.push_str(r);
+        t.push('\n');
+    }
+    wrench_text(name, &t)
+}
+
+/// Writes the wrench stream `name`: the header, then `rows` as they are.
+pub fn wrench_text(name: &str, rows: &str) -> PathBuf {
+    file(name, format!("{WRENCH_HEADER}{rows}"))
+}
+
+/// The process's effective user id, from `/proc/self/status`.
+pub fn euid() -> Option<u32> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("Uid:"))?;
+    line.split_whitespace().nth(2)?.parse().ok()
+}
+
+/// The binary run as a user without special rights over files: directly, or as `nobody`
+/// through `setpriv` when the tests run as root (root reads and writes any file, whatever
+/// its mode). `None` when neither is possible.
+pub fn unprivileged(args: &[&str]) -> Option<Command> {
+    if euid()? != 0 {
+        let mut c = bin();
+        c.args(args);
+        return Some(c);
+    }
+    let mut c = Command::new("setpriv");
+    c.args(["--reuid=65534", "--regid=65534", "--clear-groups"])
+        .arg(env!("CARGO_BIN_EXE_graspforce"))
+        .args(args);
+    let works = Command::new("setpriv")
+        .args(["--reuid=65534", "--regid=65534", "--clear-groups", "true"])
+        .status()
+        .is_ok_and(|s| s.success());
+    works.then_some(c)
 }
 
 /// Output bytes as text.
