@@ -356,7 +356,7 @@ fn exact_column_is_bounded_by_the_inscribed_sigma_on_the_teapot() {
     let text = std::fs::read_to_string(&grasp).unwrap();
     let outer = file(
         "teapot_a_outer.toml",
-        &format!("cone_approximation = \"circumscribed\"\n{text}"),
+        format!("cone_approximation = \"circumscribed\"\n{text}"),
     );
     let circumscribed = sigmas(&[s(&outer), "--trajectory", "teapot"]);
     for (k, (&(lower, exact), &(_, exact_too))) in circumscribed.iter().zip(&inscribed).enumerate()
@@ -469,7 +469,7 @@ fn info_reports_models_generators_and_the_approximation() {
 
     let outer = file(
         "mixed_outer.toml",
-        &format!("cone_approximation = \"circumscribed\"\n{MIXED}"),
+        format!("cone_approximation = \"circumscribed\"\n{MIXED}"),
     );
     let out = run(&["info", s(&outer), "--json"]);
     let v: Value = serde_json::from_slice(&out.stdout).unwrap();
@@ -588,7 +588,7 @@ fn refused(name: &str, after: &str, from: &str, to: &str, words: &[&str]) {
     let at = MIXED.find(after).expect("the anchor") + after.len();
     let (head, tail) = MIXED.split_at(at);
     assert!(tail.contains(from), "{from}");
-    let bad = file(name, &format!("{head}{}", tail.replacen(from, to, 1)));
+    let bad = file(name, format!("{head}{}", tail.replacen(from, to, 1)));
     let out = run(&["info", s(&bad)]);
     let err = text(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{name}: {err}");

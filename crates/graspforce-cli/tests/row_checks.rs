@@ -80,7 +80,7 @@ fn a_huge_torsional_friction_is_refused_by_its_contact_and_its_advice_builds() {
     let w = file("pinch_row.csv", "t,fx,fy,fz,tx,ty,tz\n1,0,0,-2,0,0,0\n");
     let mut advised = Vec::new();
     for mu_tau in ["1e6", "1e10", "1e12", "1e50", "1e98"] {
-        let g = file(&format!("pinch_{mu_tau}.toml"), &pinch(mu_tau));
+        let g = file(&format!("pinch_{mu_tau}.toml"), pinch(mu_tau));
         let out = run(&["solve", s(&g), "--wrenches", s(&w)]);
         let err = text(&out.stderr);
         assert_eq!(
@@ -105,7 +105,7 @@ fn a_huge_torsional_friction_is_refused_by_its_contact_and_its_advice_builds() {
     assert!((1e3..1e6).contains(&most), "advice {most:e}");
     // The advice, and a value below it, build; the row balances the load.
     for mu_tau in [most, most / 3.0] {
-        let g = file("pinch_advised.toml", &pinch(&format!("{mu_tau:e}")));
+        let g = file("pinch_advised.toml", pinch(&format!("{mu_tau:e}")));
         let out = run(&["solve", s(&g), "--wrenches", s(&w)]);
         let err = text(&out.stderr);
         assert_eq!(
@@ -129,7 +129,7 @@ fn a_huge_torsional_friction_is_refused_by_its_contact_and_its_advice_builds() {
 /// and that friction (and more) builds: no second check refuses what the first advised.
 #[test]
 fn the_least_friction_advised_builds() {
-    let g = file("teapot_thin.toml", &teapot_friction("1e-7"));
+    let g = file("teapot_thin.toml", teapot_friction("1e-7"));
     let out = run(&["info", s(&g)]);
     let err = text(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
@@ -140,7 +140,7 @@ fn the_least_friction_advised_builds() {
     let least = number_after(&err, "or at least ");
     assert!(err.contains("with 10-sided cones"), "{err}");
     for mu in [least, least * 1.5, least * 3.0, least * 10.0] {
-        let g = file("teapot_least.toml", &teapot_friction(&format!("{mu:e}")));
+        let g = file("teapot_least.toml", teapot_friction(&format!("{mu:e}")));
         let out = run(&["info", s(&g)]);
         assert_eq!(
             out.status.code(),
