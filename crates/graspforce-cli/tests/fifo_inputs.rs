@@ -3,10 +3,13 @@
 //! (5) when nothing does, so that no input hangs a run; `quality` then gives that file an
 //! error row and writes the others. A wrench stream through a FIFO is live: it waits for
 //! its writer and each of its rows as long as they take.
+//! A device is read no further than a bound, and a grasp through a FIFO is read.
 
 mod common;
 
-use common::{HANG, bin, example, finish_command, folder, run, s, text};
+use common::{
+    HANG, bin, example, expect_strict, finish_command, folder, run, run_within, s, scratch, text,
+};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -189,4 +192,47 @@ fn a_wrench_fifo_is_live_and_waits_for_its_writer_longer_than_a_file_would() {
         .collect();
     assert!((sigmas[0] - 2.94 / 20.0).abs() < 1e-12, "{csv}");
     assert!((sigmas[1] - 5.88 / 20.0).abs() < 1e-12, "{csv}");
+}
+
+#[test]
+fn a_grasp_through_a_fifo_is_read() {
+    let fifo = scratch("grasp.fifo");
+    let _ = std::fs::remove_file(&fifo);
+    let made = Command::new("mkfifo").arg(&fifo).status().unwrap();
+    assert!(made.success());
+    let writer = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || {
+            std::fs::write(&fifo, std::fs::read(example("teapot_a.toml")).unwrap()).unwrap()
+        })
+    };
+    let out = run(&["info", s(&fifo), "--json"]);
+    writer.join().unwrap();
+    expect_strict(&out, 0, &[], "info FIFO");
+    assert!(text(&out.stdout).contains("\"vertices\": 861"));
+}
+
+#[cfg(unix)]
+#[test]
+fn devices_are_read_only_up_to_a_bound() {
+    let limit = Duration::from_secs(60);
+    let out = run_within(&["info", "/dev/zero"], limit);
+    assert_eq!(out.status.code(), Some(1));
+    let e = text(&out.stderr);
+    assert!(e.contains("/dev/zero") && e.contains("larger than"), "{e}");
+    // As a table, whatever the budget: refused after its header, not read to the budget.
+    for budget in [&["--max-memory", "1M"][..], &[]] {
+        let args = [
+            &["solve", "--table", "/dev/zero", "--trajectory", "teapot"][..],
+            budget,
+        ];
+        let out = run_within(&args.concat(), Duration::from_secs(5));
+        assert_eq!(out.status.code(), Some(1));
+        let e = text(&out.stderr);
+        assert!(
+            e.contains("/dev/zero") && e.contains("not a graspforce table file"),
+            "{e}"
+        );
+        assert!(out.stdout.is_empty());
+    }
 }

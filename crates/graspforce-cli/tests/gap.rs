@@ -1,5 +1,6 @@
 //! `graspforce bench --gap`: the linearization gap table, its JSON keys, the bracket on
 //! every instant, and the LP that answers for a table too large to build.
+//! Its sigmas print readably at any magnitude.
 
 mod common;
 
@@ -164,4 +165,27 @@ fn bench_without_a_stream_needs_gap_and_gap_does_not_time() {
     let out = run(&["bench", g.to_str().unwrap(), "--gap", "--time", "5"]);
     assert_eq!(out.status.code(), Some(2), "{}", text(&out.stderr));
     assert!(text(&out.stderr).contains("--time"));
+}
+
+#[test]
+fn bench_gap_prints_sigmas_of_any_magnitude_readably() {
+    let g = grasp_a();
+    for (name, load) in [("gap_huge.csv", 1e300), ("gap_tiny.csv", 1e-9)] {
+        let w = wrenches(name, &[&format!("0,0,0,{},0,0,0", -load)]);
+        let out = run(&["bench", &g, "--gap", "--sides", "4", "--wrenches", s(&w)]);
+        expect_strict(&out, 0, &[], name);
+        let table = text(&out.stdout);
+        let row = (table.lines())
+            .find(|l| l.trim_start().starts_with("4 "))
+            .unwrap_or_else(|| panic!("{name}: no row for 4 sides in:\n{table}"));
+        assert!(row.len() < 200, "{name}: {row}");
+        // sigma median and max for inscribed, exact and circumscribed: all S / 20.
+        let numbers: Vec<f64> = (row.split_whitespace())
+            .filter_map(|x| x.parse().ok())
+            .collect();
+        assert!(numbers.len() >= 8, "{name}: {row}");
+        for &x in &numbers[2..8] {
+            assert!(close(x, load / 20.0, 1e-3), "{name}: {x} in {row}");
+        }
+    }
 }

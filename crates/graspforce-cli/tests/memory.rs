@@ -3,10 +3,15 @@
 //! other row, instead of an allocation failure that aborts the program and loses every
 //! row; a grasp file with more contacts than the offline phase takes is refused before it
 //! is parsed, quickly and in little memory.
+//!
+//! The memory budget (`--max-memory`): a build estimated over it is refused before it
+//! starts, one that outgrows it stops, and `bench` takes it and names it in its refusals.
 
 mod common;
 
-use common::{example, finish, scratch, text};
+use common::{
+    SQUARE_PRISM, example, expect_run_strict, finish, grasp_a, info_and_solve, run, scratch, text,
+};
 use std::path::PathBuf;
 use std::process::{Command, Output, Stdio};
 use std::time::Duration;
@@ -198,5 +203,92 @@ fn a_long_string_in_a_field_is_cut_in_the_message() {
     assert!(
         stderr.contains("xxxx… (20971520 bytes)") && stderr.contains("friction"),
         "{stderr}"
+    );
+}
+
+/// A grasp of `m` contacts spread over a sphere of radius 40, pushing inward.
+fn sphere_grasp(m: usize, sides: usize) -> String {
+    let mut s = format!("friction_sides = {sides}\n");
+    for i in 0..m {
+        let z = 1.0 - 2.0 * (i as f64 + 0.5) / m as f64;
+        let r = (1.0 - z * z).sqrt();
+        let phi = i as f64 * std::f64::consts::PI * (3.0 - 5f64.sqrt());
+        let p = [40.0 * r * phi.cos(), 40.0 * r * phi.sin(), 40.0 * z];
+        s.push_str(&format!(
+            "[[contacts]]\nposition = [{}, {}, {}]\nnormal = [{}, {}, {}]\nfriction = 0.5\nmax_force = 10.0\n",
+            p[0], p[1], p[2], -p[0], -p[1], -p[2]
+        ));
+    }
+    s
+}
+
+#[test]
+fn a_build_too_large_for_the_budget_is_refused_before_it_starts() {
+    let path = scratch("big.toml");
+    std::fs::write(&path, sphere_grasp(10, 64)).unwrap();
+    let out = run(&["info", path.to_str().unwrap(), "--max-memory", "64M"]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = text(&out.stderr);
+    assert!(err.contains("nothing was built"), "{err}");
+    assert!(err.contains("vertices") && err.contains("GiB"), "{err}");
+    assert!(
+        err.contains("friction cone sides") && err.contains("--max-memory"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_build_that_outgrows_the_budget_stops() {
+    // Too small a budget for even a modest table: the vertex limit stops the build.
+    let path = scratch("mid.toml");
+    std::fs::write(&path, sphere_grasp(6, 6)).unwrap();
+    let out = run(&["info", path.to_str().unwrap(), "--max-memory", "1M"]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = text(&out.stderr);
+    assert!(
+        err.contains("stopped at") && err.contains("memory budget"),
+        "{err}"
+    );
+}
+
+#[test]
+fn sizes_too_big_to_build_are_refused_before_work_starts() {
+    info_and_solve(
+        "huge.toml",
+        &SQUARE_PRISM.replace("friction_sides = 6", "friction_sides = 2000"),
+        1,
+        &["8000 primitive wrenches", "nothing was built"],
+    );
+    // A contact with more sides than a build takes is refused by its field.
+    info_and_solve(
+        "huger.toml",
+        &SQUARE_PRISM.replace("friction_sides = 6", "friction_sides = 100000"),
+        1,
+        &["`friction_sides` is 100000", "from 3 to 4096"],
+    );
+}
+
+#[test]
+fn bench_takes_the_memory_budget_its_refusals_name() {
+    let g = grasp_a();
+    let err = expect_run_strict(
+        &[
+            "bench",
+            &g,
+            "--trajectory",
+            "teapot",
+            "--sides",
+            "300",
+            "--max-memory",
+            "1M",
+        ],
+        1,
+        &["memory budget of 1 MiB", "--max-memory"],
+    );
+    assert!(!err.contains("unexpected argument"), "{err}");
+    expect_run_strict(
+        &["bench", &g, "--trajectory", "teapot", "--max-memory", "10"],
+        2,
+        &["at least 1000 bytes"],
     );
 }

@@ -5,12 +5,22 @@
 //! message naming the path, before any work (the grasp given does not exist, so a run that
 //! got past the check would say so instead); never a temporary left in the folder, never a
 //! link replaced by a file.
+//!
+//! Also: an output that would replace an input or another output is refused with 2 before
+//! anything is read, and the file is left byte-identical; a path ending in `/` and a
+//! read-only file are refused before any work; a write that fails half-way (over the file
+//! size limit) leaves the old file as it was.
 
 mod common;
 
-use common::{HANG, example, expect, finish_command, folder, run, s, unprivileged};
+use common::{
+    HANG, PUSHING_UP, assert_clean, example, expect, expect_run_strict, expect_strict, file,
+    finish_command, finish_text, folder, grasp_a, open_folder, run, run_text, s, scratch,
+    short_stream, text, unprivileged, wrench_text, wrenches,
+};
 use std::path::Path;
-use std::process::Stdio;
+use std::process::{Command, Stdio};
+use std::time::Duration;
 
 /// The names in `dir`, sorted.
 fn names(dir: &Path) -> Vec<String> {
@@ -334,4 +344,375 @@ fn a_link_to_a_file_not_made_yet_and_that_file_are_one_output() {
         );
     }
     assert_eq!(names(&dir), ["link.csv"]);
+}
+
+#[test]
+fn an_output_that_is_an_input_is_refused_with_2_and_left_byte_identical() {
+    let original = std::fs::read(example("teapot_a.toml")).unwrap();
+    let g = scratch("same.toml");
+    std::fs::write(&g, &original).unwrap();
+    let linked = scratch("same_hardlink.toml");
+    let _ = std::fs::remove_file(&linked);
+    std::fs::hard_link(&g, &linked).unwrap();
+    let dir = g.parent().unwrap();
+    let dotted = dir
+        .join("..")
+        .join(dir.file_name().unwrap())
+        .join("same.toml");
+    for out in [&g, &dotted, &linked] {
+        let d = run_text(&["build", s(&g), "-o", s(out)]);
+        assert_clean(&d, 2, s(out));
+        assert!(d.stderr.contains("same file as GRASP"), "{}", d.stderr);
+        assert_eq!(std::fs::read(&g).unwrap(), original, "{} changed", s(out));
+    }
+    // plot: a grasp file named like a figure, and a wrench file named like one.
+    let g_svg = scratch("grasp_named.svg");
+    std::fs::write(&g_svg, &original).unwrap();
+    let d = run_text(&["plot", s(&g_svg), "--view", "-o", s(&g_svg)]);
+    assert_clean(&d, 2, "plot -o GRASP");
+    assert_eq!(std::fs::read(&g_svg).unwrap(), original);
+    let w = short_stream("short2.csv");
+    let w_png = scratch("wrenches_named.png");
+    std::fs::copy(&w, &w_png).unwrap();
+    let before = std::fs::read(&w_png).unwrap();
+    let d = run_text(&["plot", s(&g), "--wrenches", s(&w_png), "-o", s(&w_png)]);
+    assert_clean(&d, 2, "plot -o WRENCHES");
+    assert!(d.stderr.contains("same file as --wrenches"), "{}", d.stderr);
+    assert_eq!(std::fs::read(&w_png).unwrap(), before);
+}
+
+/// The binary under a file size limit of 16 blocks, started with SIGXFSZ ignored when
+/// `ignore`, otherwise with its default action (whatever the test runner has).
+fn size_limited(ignore: bool, args: &[&str]) -> Command {
+    use std::os::unix::process::CommandExt;
+    let mut c = Command::new("sh");
+    c.arg("-c")
+        .arg("ulimit -f 16; exec \"$0\" \"$@\"")
+        .arg(env!("CARGO_BIN_EXE_graspforce"))
+        .args(args);
+    let action = if ignore { libc::SIG_IGN } else { libc::SIG_DFL };
+    // SAFETY: between fork and exec the closure only calls signal(2), which is
+    // async-signal-safe, and allocates nothing.
+    unsafe {
+        c.pre_exec(move || {
+            libc::signal(libc::SIGXFSZ, action);
+            Ok(())
+        });
+    }
+    c
+}
+
+/// Files in `dir` whose name starts with `prefix` (temporaries are `.NAME.XXXXXX.tmp`).
+fn temporaries(dir: &Path, prefix: &str) -> Vec<String> {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with(prefix) && n.ends_with(".tmp"))
+        .collect()
+}
+
+#[test]
+fn a_failure_half_way_through_a_write_leaves_the_old_file() {
+    // `ulimit -f` (blocks of 512 or 1024 bytes) stops the write of the figure or the
+    // table part-way: the write fails (EFBIG) whether SIGXFSZ was ignored at the start or
+    // had its default action, which would kill the process in the middle: the program
+    // ignores it once it writes a file.
+    let dir = tempfile::tempdir_in(env!("CARGO_TARGET_TMPDIR")).unwrap();
+    let g = example("teapot_a.toml");
+    let png = dir.path().join("forces.png");
+    let table = dir.path().join("grasp.table");
+    let old = b"the old file, which must survive".to_vec();
+    let cases: [(Vec<&str>, &Path, &str); 2] = [
+        (
+            vec!["plot", s(&g), "--trajectory", "teapot", "-o", s(&png)],
+            &png,
+            ".forces.png.",
+        ),
+        (
+            vec!["build", s(&g), "-o", s(&table)],
+            &table,
+            ".grasp.table.",
+        ),
+    ];
+    for (args, target, prefix) in &cases {
+        std::fs::write(target, &old).unwrap();
+        let child = size_limited(true, args)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let d = finish_text(child, Duration::from_secs(120), "EFBIG");
+        assert_clean(&d, 1, &format!("{args:?} over the size limit"));
+        assert!(
+            d.stderr.contains("cannot write") && d.stderr.contains("ulimit -f"),
+            "{}",
+            d.stderr
+        );
+        assert_eq!(std::fs::read(target).unwrap(), old, "{args:?}");
+        assert_eq!(temporaries(dir.path(), prefix), Vec::<String>::new());
+
+        let child = size_limited(false, args)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let d = finish_text(child, Duration::from_secs(120), "SIGXFSZ");
+        assert_clean(
+            &d,
+            1,
+            &format!("{args:?} over the size limit, SIGXFSZ default"),
+        );
+        assert!(d.stderr.contains("ulimit -f"), "{}", d.stderr);
+        assert_eq!(std::fs::read(target).unwrap(), old, "{args:?}");
+        assert_eq!(temporaries(dir.path(), prefix), Vec::<String>::new());
+    }
+    // Standard output redirected to a file (`> out.csv`) past the limit: an error that
+    // says so, not a kill.
+    let redirected = std::fs::File::create(dir.path().join("out.csv")).unwrap();
+    let child = size_limited(false, &["solve", s(&g), "--trajectory", "teapot"])
+        .stdout(redirected)
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let d = finish_text(child, Duration::from_secs(120), "solve > out.csv");
+    assert_clean(&d, 1, "solve > out.csv over the size limit");
+    assert!(
+        d.stderr.contains("to standard output") && d.stderr.contains("ulimit -f"),
+        "{}",
+        d.stderr
+    );
+    // A failure before anything is written: an instant that overflows.
+    std::fs::write(&png, &old).unwrap();
+    let w = wrenches(
+        "overflow.csv",
+        &["0,0,0,-5,0,0,0", "1,1e308,1e308,1e308,1e308,1e308,1e308"],
+    );
+    let d = run_text(&["plot", s(&g), "--wrenches", s(&w), "-o", s(&png)]);
+    if d.status.code() == Some(1) {
+        assert_clean(&d, 1, "overflow");
+        assert_eq!(std::fs::read(&png).unwrap(), old);
+    } else {
+        // Should the library solve it finitely one day, the figure is complete.
+        assert_clean(&d, 0, "overflow");
+        assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
+    }
+}
+
+#[test]
+fn an_output_path_ending_in_a_slash_is_refused_before_any_work() {
+    let g = grasp_a();
+    let existing = file("slash_existing.csv", "old\n");
+    let missing = scratch("slash_missing");
+    let _ = std::fs::remove_dir_all(&missing);
+    for target in [format!("{}/", s(&missing)), format!("{}/", s(&existing))] {
+        let figure = format!("{}.svg/", target.trim_end_matches('/'));
+        let runs: [Vec<&str>; 4] = [
+            vec!["solve", &g, "--trajectory", "teapot", "-o", &target],
+            vec![
+                "solve",
+                &g,
+                "--trajectory",
+                "teapot",
+                "-o",
+                "/dev/null",
+                "--certificate",
+                &target,
+            ],
+            vec!["build", &g, "-o", &target],
+            vec!["plot", &g, "--view", "-o", &figure],
+        ];
+        for args in runs {
+            let err = expect_run_strict(&args, 2, &["ends in `/`", "give a file name"]);
+            // Refused before the stream was solved, not after it.
+            assert!(!err.contains("instants by walk"), "{args:?}: {err}");
+            assert!(!missing.exists(), "{args:?}");
+        }
+    }
+    assert_eq!(std::fs::read_to_string(&existing).unwrap(), "old\n");
+}
+
+#[test]
+fn a_read_only_output_file_is_not_replaced() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = open_folder("read_only");
+    let g = grasp_a();
+    let w = wrenches("read_only_w.csv", &["0,0,0,-2.94,0,0,0"]);
+    for (name, args) in [
+        (
+            "ro.csv",
+            vec!["solve", &g, "--wrenches", s(&w), "--quiet", "-o"],
+        ),
+        ("ro.table", vec!["build", &g, "-o"]),
+        ("ro.svg", vec!["plot", &g, "--view", "-o"]),
+    ] {
+        let target = dir.join(name);
+        std::fs::write(&target, "old").unwrap();
+        std::fs::set_permissions(&target, std::fs::Permissions::from_mode(0o444)).unwrap();
+        let args = [&args[..], &[s(&target)]].concat();
+        let Some(cmd) = unprivileged(&args) else {
+            return; // Root without setpriv: every file is writable.
+        };
+        let out = finish_command(cmd, HANG, &format!("{args:?}"));
+        expect_strict(
+            &out,
+            1,
+            &[name, "read-only", "chmod u+w"],
+            &format!("{args:?}"),
+        );
+        assert_eq!(std::fs::read_to_string(&target).unwrap(), "old", "{args:?}");
+        let mode = std::fs::metadata(&target).unwrap().permissions().mode();
+        assert_eq!(mode & 0o777, 0o444);
+    }
+    let left: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
+    assert_eq!(left.len(), 3, "a temporary was left behind");
+}
+
+#[test]
+fn solve_checks_its_outputs_before_it_builds() {
+    // Four contacts pushing up: not force-closure, refused by the build. An --out in a
+    // folder that does not exist is refused first, as build and plot refuse it.
+    let up = file("pushing_up.toml", PUSHING_UP);
+    let out = scratch("no_such_folder/x.csv");
+    let err = expect_run_strict(
+        &["solve", s(&up), "--trajectory", "teapot", "-o", s(&out)],
+        1,
+        &["does not exist"],
+    );
+    assert!(!err.contains("force-closure"), "{err}");
+}
+
+#[test]
+fn outputs_that_cannot_be_written_say_why() {
+    let g = grasp_a();
+    let missing = scratch("no_folder_here/t.table");
+    expect_run_strict(&["build", &g, "-o", s(&missing)], 1, &["does not exist"]);
+    expect_run_strict(
+        &["build", &g, "-o", "/dev/full"],
+        1,
+        &["/dev/full", "No space left", "free some space"],
+    );
+    let folder = scratch("out_folder");
+    std::fs::create_dir_all(&folder).unwrap();
+    expect_run_strict(
+        &["solve", &g, "--trajectory", "teapot", "-o", s(&folder)],
+        1,
+        &["it is a directory"],
+    );
+}
+
+#[test]
+fn an_output_that_is_an_input_is_refused_before_anything_is_read() {
+    let grasp = scratch("g.toml");
+    std::fs::copy(example("teapot_a.toml"), &grasp).unwrap();
+    let w = wrench_text("in.csv", "0,0,0,-3,0,0,0\n");
+    let table = scratch("t.gft");
+    let out = run(&["build", s(&grasp), "-o", s(&table)]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    std::fs::create_dir_all(scratch("sub")).unwrap();
+    let around = scratch("sub").join("../g.toml");
+    let x = scratch("x.csv");
+    let (g, wb, tb) = (
+        std::fs::read(&grasp).unwrap(),
+        std::fs::read(&w).unwrap(),
+        std::fs::read(&table).unwrap(),
+    );
+    let cases: [(Vec<&str>, &str); 6] = [
+        (
+            vec!["solve", s(&grasp), "--wrenches", s(&w), "-o", s(&grasp)],
+            "--out",
+        ),
+        (
+            vec!["solve", s(&grasp), "--wrenches", s(&w), "-o", s(&around)],
+            "same file as GRASP",
+        ),
+        (
+            vec!["solve", s(&grasp), "--wrenches", s(&w), "--out", s(&w)],
+            "same file as --wrenches",
+        ),
+        (
+            vec![
+                "solve",
+                "--table",
+                s(&table),
+                "--wrenches",
+                s(&w),
+                "-o",
+                s(&table),
+            ],
+            "same file as --table",
+        ),
+        (
+            vec![
+                "solve",
+                s(&grasp),
+                "--trajectory",
+                "teapot",
+                "--certificate",
+                s(&grasp),
+                "-o",
+                s(&x),
+            ],
+            "--certificate",
+        ),
+        (
+            vec![
+                "solve",
+                s(&grasp),
+                "--wrenches",
+                s(&w),
+                "--certificate",
+                s(&w),
+            ],
+            "same file as --wrenches",
+        ),
+    ];
+    for (args, word) in cases {
+        let out = run(&args);
+        let err = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains(word) && err.contains("give another file name"),
+            "{err}"
+        );
+        assert!(out.stdout.is_empty());
+        assert_eq!(std::fs::read(&grasp).unwrap(), g, "{args:?}");
+        assert_eq!(std::fs::read(&w).unwrap(), wb, "{args:?}");
+        assert_eq!(std::fs::read(&table).unwrap(), tb, "{args:?}");
+    }
+}
+
+#[test]
+fn two_outputs_to_one_place_are_refused() {
+    let grasp = example("teapot_a.toml");
+    let r = scratch("r.txt");
+    std::fs::write(&r, "keep").unwrap();
+    let out = run(&[
+        "solve",
+        s(&grasp),
+        "--trajectory",
+        "teapot",
+        "-o",
+        s(&r),
+        "--certificate",
+        s(&r),
+    ]);
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("--certificate") && err.contains("same file as --out"),
+        "{err}"
+    );
+    assert_eq!(std::fs::read_to_string(&r).unwrap(), "keep");
+    let out = run(&[
+        "solve",
+        s(&grasp),
+        "--trajectory",
+        "teapot",
+        "--out",
+        "-",
+        "--certificate",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("both write to standard output"));
+    assert!(out.stdout.is_empty());
 }

@@ -5,12 +5,15 @@
 //! answer held in a buffer fails the test instead of hanging it) for that row's answer, checks
 //! it against the library (the same exact walk, and an LP per instant), and only then writes
 //! the next row.
+//!
+//! `solve -o FIFO` with a live input gets each row as it is solved.
 
 mod common;
 
-use common::{example, solve_live};
+use common::{WRENCH_HEADER, bin, example, s, scratch, solve_live};
 use graspforce::{ForceTable, Grasp, MethodKind, Solution, trajectory};
 use std::io::{BufRead, BufReader, Write};
+use std::process::Stdio;
 use std::sync::mpsc;
 use std::time::Duration;
 
@@ -152,4 +155,55 @@ fn a_bad_row_in_a_live_stream_is_reported_at_once_and_the_stream_goes_on() {
         "{rest:?}"
     );
     assert!(rows.recv().is_err(), "a row for the bad line");
+}
+
+#[test]
+fn a_named_pipe_given_with_out_gets_each_row_as_it_is_solved() {
+    let fifo = scratch("controller.fifo");
+    let _ = std::fs::remove_file(&fifo);
+    let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+    if !made.is_ok_and(|s| s.success()) {
+        return; // no mkfifo here
+    }
+    let grasp = example("teapot_a.toml");
+    let mut child = bin()
+        .args(["solve", s(&grasp), "--wrenches", "-", "-o", s(&fifo)])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    let (tx, rx) = std::sync::mpsc::channel();
+    let reader = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || {
+            for line in BufReader::new(std::fs::File::open(fifo).unwrap()).lines() {
+                if tx.send(line.unwrap()).is_err() {
+                    break;
+                }
+            }
+        })
+    };
+    write!(stdin, "{WRENCH_HEADER}").unwrap();
+    stdin.flush().unwrap();
+    let wait = Duration::from_secs(30);
+    assert!(rx.recv_timeout(wait).unwrap().starts_with("t,sigma"));
+    for t in ["0", "0.5", "1"] {
+        writeln!(stdin, "{t},0.1,0.2,-3,0.3,0.2,0.1").unwrap();
+        stdin.flush().unwrap();
+        let row = rx
+            .recv_timeout(wait)
+            .expect("the row, through the named pipe");
+        assert!(row.starts_with(&format!("{t},")), "{row}");
+    }
+    drop(stdin);
+    assert!(child.wait().unwrap().success());
+    reader.join().unwrap();
+    let kind = std::fs::metadata(&fifo).unwrap().file_type();
+    assert!(
+        std::os::unix::fs::FileTypeExt::is_fifo(&kind),
+        "the named pipe was replaced"
+    );
+    std::fs::remove_file(&fifo).unwrap();
 }

@@ -4,7 +4,7 @@
 
 use std::io::Read;
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Output, Stdio};
+use std::process::{Child, Command, ExitStatus, Output, Stdio};
 use std::time::{Duration, Instant};
 
 /// How long a run may take before it counts as a hang: generous for a loaded machine.
@@ -244,4 +244,132 @@ pub fn finish(mut child: Child, limit: Duration, what: &str) -> Output {
         stdout: out.join().unwrap(),
         stderr: err.join().unwrap(),
     }
+}
+
+/// The paper's grasp (a).
+pub fn grasp_a() -> String {
+    example("teapot_a.toml").display().to_string()
+}
+
+/// Expects what [`expect`] does, and none of what a raw library or clap message
+/// would print.
+pub fn expect_strict(out: &Output, code: i32, words: &[&str], what: &str) -> String {
+    let err = expect(out, code, words, what);
+    for bad in ["RUST_BACKTRACE", "invalid digit", "tip: to pass"] {
+        assert!(!err.contains(bad), "{what}: `{bad}` in: {err}");
+    }
+    err
+}
+
+/// Runs the binary with `args` and expects what [`expect_strict`] does.
+pub fn expect_run_strict(args: &[&str], code: i32, words: &[&str]) -> String {
+    expect_strict(&run(args), code, words, &format!("{args:?}"))
+}
+
+/// `a` within `rel` of `b`, relative to `|b|`.
+pub fn close(a: f64, b: f64, rel: f64) -> bool {
+    (a - b).abs() <= rel * b.abs()
+}
+
+/// Writes `text` as the grasp file `name` and runs `info` (which must name the file) and
+/// `solve` on it, expecting `code` and `words`.
+pub fn info_and_solve(name: &str, text: &str, code: i32, words: &[&str]) {
+    let path = scratch(name);
+    std::fs::write(&path, text).unwrap();
+    let p = path.display().to_string();
+    expect_run(&["info", &p], code, &[&[name][..], words].concat());
+    expect_run(&["solve", &p, "--trajectory", "teapot"], code, words);
+}
+
+/// Three instants, so that `bench` measures little.
+pub fn short_stream(name: &str) -> PathBuf {
+    wrenches(
+        name,
+        &[
+            "0,0,0,-5,0,0,0",
+            "0.1,0.5,0,-5,0,0,0.2",
+            "0.2,0,0.5,-4,0.1,0,0",
+        ],
+    )
+}
+
+/// What a finished child left: its status and both streams (empty where not piped).
+pub struct Done {
+    pub status: ExitStatus,
+    pub stdout: String,
+    pub stderr: String,
+}
+
+/// Waits for `child` at most `limit` ([`finish`]), its streams as text.
+pub fn finish_text(child: Child, limit: Duration, what: &str) -> Done {
+    let o = finish(child, limit, what);
+    Done {
+        status: o.status,
+        stdout: text(&o.stdout),
+        stderr: text(&o.stderr),
+    }
+}
+
+/// Runs the binary with `args`, both streams captured, within a minute.
+pub fn run_text(args: &[&str]) -> Done {
+    let child = bin()
+        .args(args)
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    finish_text(child, Duration::from_secs(60), &format!("{args:?}"))
+}
+
+/// No panic, no Rust debug text, and the exit code.
+pub fn assert_clean(d: &Done, code: i32, what: &str) {
+    assert_eq!(d.status.code(), Some(code), "{what}: {}", d.stderr);
+    for debug in ["panicked", "Err(", "{ ", "Os {", "kind:"] {
+        assert!(
+            !d.stderr.contains(debug),
+            "{what}: `{debug}` in: {}",
+            d.stderr
+        );
+    }
+}
+
+/// A clean folder anyone may write, for runs as another user.
+pub fn open_folder(name: &str) -> PathBuf {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = folder(name);
+    std::fs::set_permissions(&dir, std::fs::Permissions::from_mode(0o777)).unwrap();
+    dir
+}
+
+/// The data rows of a CSV (after the header), split into fields.
+pub fn rows(csv: &str) -> Vec<Vec<String>> {
+    let mut lines = csv.lines();
+    assert!(
+        lines.next().unwrap().starts_with("t,sigma,vertex,"),
+        "{csv}"
+    );
+    lines
+        .map(|l| l.split(',').map(str::to_owned).collect())
+        .collect()
+}
+
+/// A bundled example file, as an argument.
+pub fn example_arg(name: &str) -> String {
+    example(name).display().to_string()
+}
+
+/// The CSV rows of `solve`'s output after its header, as numbers.
+pub fn numeric_rows(out: &Output) -> Vec<Vec<f64>> {
+    text(&out.stdout)
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect()
+}
+
+/// No panic, no backtrace hint, on standard error `err`.
+pub fn no_panic(err: &str) {
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(!err.contains("RUST_BACKTRACE"), "{err}");
 }
