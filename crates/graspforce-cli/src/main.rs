@@ -8,7 +8,9 @@
 //! reader that went away ends the program quietly), standard error through [`note!`].
 #![deny(clippy::print_stdout, clippy::print_stderr)]
 
-// From the top of the chain down: each module uses only those after it.
+// From the top of the chain down, each using only those after it: commands, solve,
+// offline, io; then contact, failure, flags, num and words, which use no other module
+// (tests/layout.rs holds the chain).
 mod commands;
 mod contact;
 mod failure;
