@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{example, expect_strict, file, grasp_a, run, s, text};
+use common::{WRENCH_HEADER, example, expect_strict, file, grasp_a, run, s, text};
 use std::time::{Duration, Instant};
 
 #[test]
@@ -101,7 +101,7 @@ fn bench_times_qhull_on_the_same_wrenches() {
 
 #[test]
 fn bench_refuses_a_stream_too_long_to_time_at_once() {
-    let mut t = String::from("t,fx,fy,fz,tx,ty,tz\n");
+    let mut t = String::from(WRENCH_HEADER);
     for k in 0..100_001 {
         t.push_str(&format!("{k},0,0,-2.94,0,0,0\n"));
     }

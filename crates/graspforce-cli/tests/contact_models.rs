@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{bin, example, file, run, s, scratch, text};
+use common::{WRENCH_HEADER, bin, example, file, run, s, scratch, text};
 use graspforce::{Grasp, trajectory};
 use serde_json::Value;
 use std::collections::HashMap;
@@ -75,7 +75,7 @@ fn wrench_file() -> (PathBuf, Vec<[f64; 7]>) {
             ]
         })
         .collect();
-    let mut csv = String::from("t,fx,fy,fz,tx,ty,tz\n");
+    let mut csv = String::from(WRENCH_HEADER);
     for r in &rows {
         let fields: Vec<String> = r.iter().map(|x| x.to_string()).collect();
         csv.push_str(&fields.join(","));
@@ -391,7 +391,7 @@ fn exact_column_streams_from_standard_input() {
         .unwrap();
     let mut stdin = child.stdin.take().unwrap();
     let mut out = BufReader::new(child.stdout.take().unwrap());
-    writeln!(stdin, "t,fx,fy,fz,tx,ty,tz").unwrap();
+    write!(stdin, "{WRENCH_HEADER}").unwrap();
     stdin.flush().unwrap();
     let mut line = String::new();
     out.read_line(&mut line).unwrap();

@@ -8,7 +8,8 @@
 mod common;
 
 use common::{
-    HANG, bin, example, expect_strict, finish_command, folder, run, run_within, s, scratch, text,
+    HANG, WRENCH_HEADER, bin, example, expect_strict, finish_command, folder, run, run_within, s,
+    scratch, text,
 };
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -174,7 +175,7 @@ fn a_wrench_fifo_is_live_and_waits_for_its_writer_longer_than_a_file_would() {
     std::thread::sleep(Duration::from_secs(6));
     assert!(child.try_wait().unwrap().is_none(), "it did not wait");
     let mut w = std::fs::OpenOptions::new().write(true).open(&f).unwrap();
-    writeln!(w, "t,fx,fy,fz,tx,ty,tz\n0,0,0,-2.94,0,0,0").unwrap();
+    writeln!(w, "{WRENCH_HEADER}0,0,0,-2.94,0,0,0").unwrap();
     w.flush().unwrap();
     std::thread::sleep(Duration::from_secs(6));
     writeln!(w, "1,0,0,-5.88,0,0,0").unwrap();

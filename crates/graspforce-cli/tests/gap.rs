@@ -122,12 +122,7 @@ fn the_gap_table_names_its_method_and_bracket() {
 fn a_table_too_large_to_build_is_answered_by_an_lp() {
     // 120 sides make 14644 generators for the two soft fingertips, more than the offline
     // phase takes.
-    let csv = scratch_in("gap", "two.csv");
-    std::fs::write(
-        &csv,
-        "t,fx,fy,fz,tx,ty,tz\n0,0.1,0.2,-3,5,1,2\n0.005,0.3,-0.2,-2,-40,3,1\n",
-    )
-    .unwrap();
+    let csv = wrench_text("two.csv", "0,0.1,0.2,-3,5,1,2\n0.005,0.3,-0.2,-2,-40,3,1\n");
     let v = gap_json(&[
         "bench",
         example("pinch_soft.toml").to_str().unwrap(),

@@ -6,8 +6,8 @@
 mod common;
 
 use common::{
-    PUSHING_UP, assert_clean, bin, example, expect_run_strict, expect_strict, file, finish_text,
-    grasp_a, run, run_text, s, scratch, text, wrenches,
+    PUSHING_UP, WRENCH_HEADER, assert_clean, bin, example, expect_run_strict, expect_strict, file,
+    finish_text, grasp_a, run, run_text, s, scratch, text, wrenches,
 };
 use std::process::Stdio;
 use std::time::Duration;
@@ -179,7 +179,7 @@ fn an_unsorted_time_column_is_plotted_in_order_of_time_with_a_note() {
     std::fs::create_dir_all(&shuffled_dir).unwrap();
     let mut figures = Vec::new();
     for (dir, rows) in [(&sorted_dir, &rows), (&shuffled_dir, &shuffled)] {
-        let mut t = String::from("t,fx,fy,fz,tx,ty,tz\n");
+        let mut t = String::from(WRENCH_HEADER);
         for r in rows.iter() {
             t.push_str(r);
             t.push('\n');

@@ -7,7 +7,7 @@
 
 mod common;
 
-use common::{example, file, run, s, scratch, text};
+use common::{example, file, run, s, scratch, text, wrench_text};
 
 /// `examples/pinch_soft.toml` with contact 1's torsional friction `mu_tau`.
 fn pinch(mu_tau: &str) -> String {
@@ -77,7 +77,7 @@ fn pinch_residual(header: &str, row: &str, w_ext: [f64; 6]) -> f64 {
 /// the advised value builds and balances the load.
 #[test]
 fn a_huge_torsional_friction_is_refused_by_its_contact_and_its_advice_builds() {
-    let w = file("pinch_row.csv", "t,fx,fy,fz,tx,ty,tz\n1,0,0,-2,0,0,0\n");
+    let w = wrench_text("pinch_row.csv", "1,0,0,-2,0,0,0\n");
     let mut advised = Vec::new();
     for mu_tau in ["1e6", "1e10", "1e12", "1e50", "1e98"] {
         let g = file(&format!("pinch_{mu_tau}.toml"), pinch(mu_tau));
@@ -179,9 +179,9 @@ fn a_near_copy_is_refused_by_the_stated_rule() {
 /// `primal_residual` at 1e155 and 1e200 (not 0.0 by overflow, not null).
 #[test]
 fn huge_wrenches_are_checked_relative_to_their_load() {
-    let w = file(
+    let w = wrench_text(
         "huge.csv",
-        "t,fx,fy,fz,tx,ty,tz\n0,0,0,-1,0,0,0\n1,1e200,-2e200,-3e200,1e201,2e200,0\n\
+        "0,0,0,-1,0,0,0\n1,1e200,-2e200,-3e200,1e201,2e200,0\n\
          2,0.3,-0.2,-1,5,-4,0.5\n3,1e155,2e154,-3e155,1e156,0,2e156\n4,0,1,-2,3,0,0\n",
     );
     let csv = scratch("huge_out.csv");

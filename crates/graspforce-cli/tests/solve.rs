@@ -6,7 +6,9 @@
 
 mod common;
 
-use common::{SQUARE_PRISM, example, file, rows, run, s, scratch, text, wrench_text, wrenches};
+use common::{
+    SQUARE_PRISM, WRENCH_HEADER, example, file, rows, run, s, scratch, text, wrench_text, wrenches,
+};
 use graspforce::{ForceTable, Grasp, MethodKind, Solution};
 use std::path::Path;
 
@@ -46,12 +48,7 @@ fn solve_writes_the_contract_csv() {
 
 #[test]
 fn solve_reads_a_wrench_csv_and_every_method_agrees() {
-    let wrenches = scratch("w.csv");
-    std::fs::write(
-        &wrenches,
-        "t,fx,fy,fz,tx,ty,tz\n0,0,0,-3,0,0,0\n0.01,0.5,0.2,-4,1,-2,0.5\n",
-    )
-    .unwrap();
+    let wrenches = wrench_text("w.csv", "0,0,0,-3,0,0,0\n0.01,0.5,0.2,-4,1,-2,0.5\n");
     let mut sigmas = Vec::new();
     for method in ["paper", "all-vertices", "simplex"] {
         let out = run(&[
@@ -129,7 +126,7 @@ fn solve_reports_forces_outside_the_cones_for_the_paper_method() {
         SQUARE_PRISM.replace("friction_sides = 6", "friction_sides = 4"),
     );
     let wrenches = scratch("square_w.csv");
-    let mut w = String::from("t,fx,fy,fz,tx,ty,tz\n");
+    let mut w = String::from(WRENCH_HEADER);
     for i in 0..200 {
         let a = i as f64 * 0.37;
         w.push_str(&format!(

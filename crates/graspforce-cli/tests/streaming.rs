@@ -41,7 +41,7 @@ fn each_row_is_answered_before_the_next_is_written() {
     let mut lp = MethodKind::Simplex.solver(&table);
     let (mut want, mut by_lp) = (Solution::new(&table), Solution::new(&table));
 
-    writeln!(stdin, "t,fx,fy,fz,tx,ty,tz").unwrap();
+    write!(stdin, "{WRENCH_HEADER}").unwrap();
     stdin.flush().unwrap();
     let header = rx
         .recv_timeout(PATIENCE)
@@ -131,7 +131,7 @@ fn a_bad_row_in_a_live_stream_is_reported_at_once_and_the_stream_goes_on() {
         rx.recv_timeout(PATIENCE)
             .unwrap_or_else(|e| panic!("{what} within {PATIENCE:?}: {e}"))
     };
-    writeln!(stdin, "t,fx,fy,fz,tx,ty,tz\n0,0,0,-3,0,0,0").unwrap();
+    writeln!(stdin, "{WRENCH_HEADER}0,0,0,-3,0,0,0").unwrap();
     stdin.flush().unwrap();
     assert!(next(&rows, "the header").starts_with("t,sigma"));
     assert!(next(&rows, "the first row").starts_with("0,"));
