@@ -5,32 +5,13 @@
 
 mod common;
 
-use common::{bin, example, run, text};
+use common::{WRENCH_HEADER, bin, example, file, run, s, scratch, text};
 use graspforce::{Grasp, trajectory};
 use serde_json::Value;
 use std::collections::HashMap;
 use std::io::{BufRead, BufReader, Write};
 use std::path::{Path, PathBuf};
 use std::process::Stdio;
-
-fn scratch(name: &str) -> PathBuf {
-    common::scratch_in("contact_models", name)
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
-
-/// Writes `text` to the scratch file `name`, whole: tests running at once write the same
-/// files, so each writes a copy of its own and renames it into place, and a reader never
-/// sees a file half written.
-fn file(name: &str, text: &str) -> PathBuf {
-    let path = scratch(name);
-    let own = scratch(&format!("{name}.{:?}.part", std::thread::current().id()));
-    std::fs::write(&own, text).unwrap();
-    std::fs::rename(&own, &path).unwrap();
-    path
-}
 
 /// A mixed grasp: a frictionless support (contact 1), a point contact with its own five
 /// cone sides (2), a soft fingertip (3) and a point contact with the grasp's eight (4).
@@ -94,7 +75,7 @@ fn wrench_file() -> (PathBuf, Vec<[f64; 7]>) {
             ]
         })
         .collect();
-    let mut csv = String::from("t,fx,fy,fz,tx,ty,tz\n");
+    let mut csv = String::from(WRENCH_HEADER);
     for r in &rows {
         let fields: Vec<String> = r.iter().map(|x| x.to_string()).collect();
         csv.push_str(&fields.join(","));
@@ -375,7 +356,7 @@ fn exact_column_is_bounded_by_the_inscribed_sigma_on_the_teapot() {
     let text = std::fs::read_to_string(&grasp).unwrap();
     let outer = file(
         "teapot_a_outer.toml",
-        &format!("cone_approximation = \"circumscribed\"\n{text}"),
+        format!("cone_approximation = \"circumscribed\"\n{text}"),
     );
     let circumscribed = sigmas(&[s(&outer), "--trajectory", "teapot"]);
     for (k, (&(lower, exact), &(_, exact_too))) in circumscribed.iter().zip(&inscribed).enumerate()
@@ -410,7 +391,7 @@ fn exact_column_streams_from_standard_input() {
         .unwrap();
     let mut stdin = child.stdin.take().unwrap();
     let mut out = BufReader::new(child.stdout.take().unwrap());
-    writeln!(stdin, "t,fx,fy,fz,tx,ty,tz").unwrap();
+    write!(stdin, "{WRENCH_HEADER}").unwrap();
     stdin.flush().unwrap();
     let mut line = String::new();
     out.read_line(&mut line).unwrap();
@@ -488,7 +469,7 @@ fn info_reports_models_generators_and_the_approximation() {
 
     let outer = file(
         "mixed_outer.toml",
-        &format!("cone_approximation = \"circumscribed\"\n{MIXED}"),
+        format!("cone_approximation = \"circumscribed\"\n{MIXED}"),
     );
     let out = run(&["info", s(&outer), "--json"]);
     let v: Value = serde_json::from_slice(&out.stdout).unwrap();
@@ -607,7 +588,7 @@ fn refused(name: &str, after: &str, from: &str, to: &str, words: &[&str]) {
     let at = MIXED.find(after).expect("the anchor") + after.len();
     let (head, tail) = MIXED.split_at(at);
     assert!(tail.contains(from), "{from}");
-    let bad = file(name, &format!("{head}{}", tail.replacen(from, to, 1)));
+    let bad = file(name, format!("{head}{}", tail.replacen(from, to, 1)));
     let out = run(&["info", s(&bad)]);
     let err = text(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{name}: {err}");

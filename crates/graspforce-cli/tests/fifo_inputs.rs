@@ -3,47 +3,25 @@
 //! (5) when nothing does, so that no input hangs a run; `quality` then gives that file an
 //! error row and writes the others. A wrench stream through a FIFO is live: it waits for
 //! its writer and each of its rows as long as they take.
+//! A device is read no further than a bound, and a grasp through a FIFO is read.
 
 mod common;
 
-use common::{bin, example, text};
+use common::{
+    HANG, WRENCH_HEADER, bin, example, expect_strict, finish_command, folder, run, run_within, s,
+    scratch, text,
+};
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
 
 /// A new FIFO `name` in a clean scratch folder `dir`.
 fn fifo(dir: &str, name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
-        .join("fifo_inputs")
-        .join(dir);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name);
+    let p = folder(dir).join(name);
     let made = Command::new("mkfifo").arg(&p).status().unwrap();
     assert!(made.success());
     p
-}
-
-/// Runs `cmd` to its end, killing it after `limit` (a hang fails the test).
-fn finish(mut cmd: Command, limit: Duration, what: &str) -> Output {
-    let child = cmd
-        .stdin(Stdio::null())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("the binary runs");
-    common::finish(child, limit, what)
-}
-
-fn run(args: &[&str]) -> Output {
-    let mut c = bin();
-    c.args(args);
-    finish(c, Duration::from_secs(60), &format!("{args:?}"))
 }
 
 /// A thread that writes `bytes` into the FIFO `path` once a reader opens it.
@@ -107,8 +85,9 @@ fn a_fifo_with_a_writer_and_process_substitution_are_read() {
     // `<(cat g.toml)`, a pipe whose writer may finish before it is opened.
     let script = "exec \"$0\" quality <(cat \"$1\") \"$1\" <(sleep 1; cat \"$1\")";
     let mut c = Command::new("bash");
-    c.args(["-c", script, env!("CARGO_BIN_EXE_graspforce"), s(&a)]);
-    let out = finish(c, Duration::from_secs(60), "<(cat g.toml)");
+    c.args(["-c", script, env!("CARGO_BIN_EXE_graspforce"), s(&a)])
+        .stdin(Stdio::null());
+    let out = finish_command(c, HANG, "<(cat g.toml)");
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
     let csv = text(&out.stdout);
     assert_eq!(
@@ -196,7 +175,7 @@ fn a_wrench_fifo_is_live_and_waits_for_its_writer_longer_than_a_file_would() {
     std::thread::sleep(Duration::from_secs(6));
     assert!(child.try_wait().unwrap().is_none(), "it did not wait");
     let mut w = std::fs::OpenOptions::new().write(true).open(&f).unwrap();
-    writeln!(w, "t,fx,fy,fz,tx,ty,tz\n0,0,0,-2.94,0,0,0").unwrap();
+    writeln!(w, "{WRENCH_HEADER}0,0,0,-2.94,0,0,0").unwrap();
     w.flush().unwrap();
     std::thread::sleep(Duration::from_secs(6));
     writeln!(w, "1,0,0,-5.88,0,0,0").unwrap();
@@ -214,4 +193,47 @@ fn a_wrench_fifo_is_live_and_waits_for_its_writer_longer_than_a_file_would() {
         .collect();
     assert!((sigmas[0] - 2.94 / 20.0).abs() < 1e-12, "{csv}");
     assert!((sigmas[1] - 5.88 / 20.0).abs() < 1e-12, "{csv}");
+}
+
+#[test]
+fn a_grasp_through_a_fifo_is_read() {
+    let fifo = scratch("grasp.fifo");
+    let _ = std::fs::remove_file(&fifo);
+    let made = Command::new("mkfifo").arg(&fifo).status().unwrap();
+    assert!(made.success());
+    let writer = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || {
+            std::fs::write(&fifo, std::fs::read(example("teapot_a.toml")).unwrap()).unwrap()
+        })
+    };
+    let out = run(&["info", s(&fifo), "--json"]);
+    writer.join().unwrap();
+    expect_strict(&out, 0, &[], "info FIFO");
+    assert!(text(&out.stdout).contains("\"vertices\": 861"));
+}
+
+#[cfg(unix)]
+#[test]
+fn devices_are_read_only_up_to_a_bound() {
+    let limit = Duration::from_secs(60);
+    let out = run_within(&["info", "/dev/zero"], limit);
+    assert_eq!(out.status.code(), Some(1));
+    let e = text(&out.stderr);
+    assert!(e.contains("/dev/zero") && e.contains("larger than"), "{e}");
+    // As a table, whatever the budget: refused after its header, not read to the budget.
+    for budget in [&["--max-memory", "1M"][..], &[]] {
+        let args = [
+            &["solve", "--table", "/dev/zero", "--trajectory", "teapot"][..],
+            budget,
+        ];
+        let out = run_within(&args.concat(), Duration::from_secs(5));
+        assert_eq!(out.status.code(), Some(1));
+        let e = text(&out.stderr);
+        assert!(
+            e.contains("/dev/zero") && e.contains("not a graspforce table file"),
+            "{e}"
+        );
+        assert!(out.stdout.is_empty());
+    }
 }

@@ -7,18 +7,7 @@
 
 mod common;
 
-use common::{example, run, scratch_in, text};
-use std::path::PathBuf;
-
-fn file(name: &str, body: &str) -> PathBuf {
-    let p = scratch_in("row_checks", name);
-    std::fs::write(&p, body).unwrap();
-    p
-}
-
-fn s(p: &std::path::Path) -> &str {
-    p.to_str().unwrap()
-}
+use common::{example, file, run, s, scratch, text, wrench_text};
 
 /// `examples/pinch_soft.toml` with contact 1's torsional friction `mu_tau`.
 fn pinch(mu_tau: &str) -> String {
@@ -88,10 +77,10 @@ fn pinch_residual(header: &str, row: &str, w_ext: [f64; 6]) -> f64 {
 /// the advised value builds and balances the load.
 #[test]
 fn a_huge_torsional_friction_is_refused_by_its_contact_and_its_advice_builds() {
-    let w = file("pinch_row.csv", "t,fx,fy,fz,tx,ty,tz\n1,0,0,-2,0,0,0\n");
+    let w = wrench_text("pinch_row.csv", "1,0,0,-2,0,0,0\n");
     let mut advised = Vec::new();
     for mu_tau in ["1e6", "1e10", "1e12", "1e50", "1e98"] {
-        let g = file(&format!("pinch_{mu_tau}.toml"), &pinch(mu_tau));
+        let g = file(&format!("pinch_{mu_tau}.toml"), pinch(mu_tau));
         let out = run(&["solve", s(&g), "--wrenches", s(&w)]);
         let err = text(&out.stderr);
         assert_eq!(
@@ -116,7 +105,7 @@ fn a_huge_torsional_friction_is_refused_by_its_contact_and_its_advice_builds() {
     assert!((1e3..1e6).contains(&most), "advice {most:e}");
     // The advice, and a value below it, build; the row balances the load.
     for mu_tau in [most, most / 3.0] {
-        let g = file("pinch_advised.toml", &pinch(&format!("{mu_tau:e}")));
+        let g = file("pinch_advised.toml", pinch(&format!("{mu_tau:e}")));
         let out = run(&["solve", s(&g), "--wrenches", s(&w)]);
         let err = text(&out.stderr);
         assert_eq!(
@@ -140,7 +129,7 @@ fn a_huge_torsional_friction_is_refused_by_its_contact_and_its_advice_builds() {
 /// and that friction (and more) builds: no second check refuses what the first advised.
 #[test]
 fn the_least_friction_advised_builds() {
-    let g = file("teapot_thin.toml", &teapot_friction("1e-7"));
+    let g = file("teapot_thin.toml", teapot_friction("1e-7"));
     let out = run(&["info", s(&g)]);
     let err = text(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
@@ -151,7 +140,7 @@ fn the_least_friction_advised_builds() {
     let least = number_after(&err, "or at least ");
     assert!(err.contains("with 10-sided cones"), "{err}");
     for mu in [least, least * 1.5, least * 3.0, least * 10.0] {
-        let g = file("teapot_least.toml", &teapot_friction(&format!("{mu:e}")));
+        let g = file("teapot_least.toml", teapot_friction(&format!("{mu:e}")));
         let out = run(&["info", s(&g)]);
         assert_eq!(
             out.status.code(),
@@ -190,13 +179,13 @@ fn a_near_copy_is_refused_by_the_stated_rule() {
 /// `primal_residual` at 1e155 and 1e200 (not 0.0 by overflow, not null).
 #[test]
 fn huge_wrenches_are_checked_relative_to_their_load() {
-    let w = file(
+    let w = wrench_text(
         "huge.csv",
-        "t,fx,fy,fz,tx,ty,tz\n0,0,0,-1,0,0,0\n1,1e200,-2e200,-3e200,1e201,2e200,0\n\
+        "0,0,0,-1,0,0,0\n1,1e200,-2e200,-3e200,1e201,2e200,0\n\
          2,0.3,-0.2,-1,5,-4,0.5\n3,1e155,2e154,-3e155,1e156,0,2e156\n4,0,1,-2,3,0,0\n",
     );
-    let csv = scratch_in("row_checks", "huge_out.csv");
-    let cert = scratch_in("row_checks", "huge_cert.jsonl");
+    let csv = scratch("huge_out.csv");
+    let cert = scratch("huge_cert.jsonl");
     let a = example("teapot_a.toml");
     let out = run(&[
         "solve",
