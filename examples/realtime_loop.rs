@@ -10,6 +10,7 @@
 //! reads the table from a cold cache. With `--spin` it busy-waits the whole period, as a
 //! loop on a dedicated core would.
 
+use graspforce::prelude::*;
 use graspforce::{ForceTable, Grasp, Solution, Solver, trajectory};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};

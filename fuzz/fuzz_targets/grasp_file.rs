@@ -2,6 +2,7 @@
 //! input ends in a value or an error, never a panic.
 #![no_main]
 
+use graspforce::prelude::*;
 use graspforce::{BuildOptions, ForceTable, Grasp};
 use libfuzzer_sys::fuzz_target;
 

@@ -4,6 +4,7 @@
 //! format version and once as version 1 (point contacts only, still read).
 #![no_main]
 
+use graspforce::prelude::*;
 use graspforce::table_file::{MAGIC, VERSION};
 use graspforce::{ForceTable, MethodKind, Solution};
 use libfuzzer_sys::fuzz_target;

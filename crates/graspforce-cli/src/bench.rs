@@ -6,6 +6,7 @@ use crate::offline::BuildArgs;
 use crate::output;
 use crate::timing::{self, Budget, Replay, Timing, Workload};
 use crate::{Failure, WrenchSource};
+use graspforce::prelude::*;
 use graspforce::{
     AllVertices, BuildOptions, ForceTable, Grasp, MethodKind, PaperWalk, Simplex, Solution, Solver,
     Vec6,

@@ -3,6 +3,7 @@
 
 use crate::Failure;
 use graspforce::polytope::Progress;
+use graspforce::prelude::*;
 use graspforce::{BuildOptions, Contact, Error, ForceTable, Grasp};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
@@ -168,7 +169,7 @@ pub fn load_table(path: &Path, max_bytes: usize) -> Result<ForceTable, Failure> 
         let rest = crate::input::read_at_most(reader, declared).map_err(io)?;
         bytes.extend_from_slice(&rest);
     }
-    Ok(ForceTable::from_bytes(&bytes, &origin)?)
+    Ok(ForceTable::from_bytes(&bytes, &origin).map_err(graspforce::Error::from)?)
 }
 
 /// Refuses `-` for an input that is read from a file (only `--wrenches` reads standard

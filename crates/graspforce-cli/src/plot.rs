@@ -4,6 +4,7 @@ use crate::figure::{self, Format, Instant, Units};
 use crate::offline::{BuildArgs, is_soft, refused};
 use crate::output::{self, Num, Output};
 use crate::{Failure, WrenchSource, note};
+use graspforce::prelude::*;
 use graspforce::{MethodKind, Solution, WrenchSample};
 use std::path::PathBuf;
 

@@ -18,6 +18,7 @@ use crate::count;
 use crate::offline::{BuildArgs, refused};
 use crate::output::{self, Num, Output, is_dash};
 use crate::{Failure, WrenchSource, note};
+use graspforce::prelude::*;
 use graspforce::trajectory::{self, Reader};
 use graspforce::{Error, ExactSolver, MethodKind, Solution, WrenchSample};
 use rows::{Columns, certificate_line, finite};

@@ -6,6 +6,7 @@
 mod common;
 
 use common::{bin, example, run, text};
+use graspforce::prelude::*;
 use graspforce::{Grasp, trajectory};
 use serde_json::Value;
 use std::collections::HashMap;

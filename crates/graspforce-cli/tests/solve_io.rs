@@ -6,6 +6,7 @@
 mod common;
 
 use common::{bin, example, run, solve_live, text};
+use graspforce::prelude::*;
 use graspforce::{ForceTable, Grasp, MethodKind, Solution};
 use std::io::{BufRead, BufReader, Read, Write};
 use std::os::unix::process::ExitStatusExt;

@@ -9,6 +9,7 @@
 mod common;
 
 use common::{example, solve_live};
+use graspforce::prelude::*;
 use graspforce::{ForceTable, Grasp, MethodKind, Solution, trajectory};
 use std::io::{BufRead, BufReader, Write};
 use std::sync::mpsc;

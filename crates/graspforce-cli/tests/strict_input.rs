@@ -6,6 +6,7 @@
 mod common;
 
 use common::{bin, example, run, text};
+use graspforce::prelude::*;
 use std::path::{Path, PathBuf};
 use std::process::{Output, Stdio};
 use std::time::Duration;

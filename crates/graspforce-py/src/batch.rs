@@ -348,18 +348,20 @@ fn grasp_of_rows(
         cone_approximation: ConeApproximation::Inscribed,
         contacts,
     };
-    graspforce::Grasp::from_spec(&spec, "evaluate_arrays").map_err(|e| match e {
-        Error::Contact {
-            contact,
-            field,
-            problem,
-            ..
-        } => format!(
-            "grasp {g}, contact {contact} (positions[{g}, {}]): `{field}` {problem}",
-            contact - 1
-        ),
-        e => format!("grasp {g}: {}", error::phrase(&e)),
-    })
+    graspforce::Grasp::from_spec(&spec, "evaluate_arrays").map_err(
+        |e| match graspforce::Error::from(e) {
+            Error::Contact {
+                contact,
+                field,
+                problem,
+                ..
+            } => format!(
+                "grasp {g}, contact {contact} (positions[{g}, {}]): `{field}` {problem}",
+                contact - 1
+            ),
+            e => format!("grasp {g}: {}", error::phrase(&e)),
+        },
+    )
 }
 
 /// evaluate() for grasps given as arrays: G grasps of m point contacts each (Coulomb

@@ -7,6 +7,7 @@ use crate::error::{
 };
 use crate::table::Table;
 use graspforce::budget::MAX_WRENCHES;
+use graspforce::prelude::*;
 use graspforce::{ConeApproximation, ContactModel, ContactSpec, ForceTable, GraspSpec};
 use numpy::{PyArray1, PyArray3};
 use pyo3::prelude::*;
@@ -171,7 +172,7 @@ impl Contact {
             cone_approximation: ConeApproximation::Inscribed,
             contacts: vec![spec],
         };
-        match graspforce::Grasp::from_spec(&one, "Contact") {
+        match graspforce::Grasp::from_spec(&one, "Contact").map_err(graspforce::Error::from) {
             Ok(_) => Ok(Contact {
                 spec: one.contacts.into_iter().next().expect("one contact"),
             }),
@@ -411,7 +412,7 @@ pub struct Grasp {
 
 impl Grasp {
     fn from_spec(spec: &GraspSpec, origin: &str) -> PyResult<graspforce::Grasp> {
-        graspforce::Grasp::from_spec(spec, origin).map_err(|e| error::library(&e))
+        graspforce::Grasp::from_spec(spec, origin).map_err(|e| error::library(&e.into()))
     }
 }
 

@@ -229,10 +229,13 @@ pub fn solve_rows(
     let forces = cols.forces.is_some() || cols.local.is_some() || cols.torsion.is_some();
     for (row, w) in w_ext.chunks_exact(6).enumerate() {
         let w: &Vec6 = w.try_into().expect("six numbers a row");
-        let solved = solver.solve(w, &mut out).and_then(|()| match forces {
-            true => checked(table, w, &out),
-            false => Ok(()),
-        });
+        let solved = solver
+            .solve(w, &mut out)
+            .map_err(graspforce::Error::from)
+            .and_then(|()| match forces {
+                true => checked(table, w, &out),
+                false => Ok(()),
+            });
         if let Err(e) = solved {
             *warm = solver.warm_start();
             return Err((row, e));
@@ -283,7 +286,7 @@ pub fn walk_only(
     let start = std::time::Instant::now();
     for (row, w) in w_ext.chunks_exact(6).enumerate() {
         let w: &Vec6 = w.try_into().expect("six numbers a row");
-        solver.solve(w, &mut out).map_err(|e| (row, e))?;
+        solver.solve(w, &mut out).map_err(|e| (row, e.into()))?;
         total += out.sigma;
     }
     let seconds = start.elapsed().as_secs_f64();

@@ -168,7 +168,9 @@ impl Solver {
         let mut solver = graspforce::Solver::new(table);
         solver.set_warm_start(*warm);
         let mut out = graspforce::Solution::new(table);
-        let result = solver.solve(w_ext, &mut out);
+        let result = solver
+            .solve(w_ext, &mut out)
+            .map_err(graspforce::Error::from);
         *warm = solver.warm_start();
         result.and_then(|()| crate::outputs::checked(table, w_ext, &out))?;
         Ok(out)

@@ -6,6 +6,7 @@ use crate::error::{self, guard};
 use crate::grasp::{self, Grasp};
 use crate::info;
 use crate::solver::Solver;
+use graspforce::prelude::*;
 use graspforce::{ForceTable, Quality};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyTuple, PyType};
@@ -147,7 +148,7 @@ impl Table {
         guard(|| {
             let table = py
                 .detach(|| ForceTable::from_bytes(data, "<bytes>"))
-                .map_err(|e| error::library(&e))?;
+                .map_err(|e| error::library(&e.into()))?;
             Ok(Table::new(Arc::new(table)))
         })
     }

@@ -3,6 +3,7 @@
 //! is a whole warm-started pass over the teapot trajectory, reported per instant.
 
 use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
+use graspforce::prelude::*;
 use graspforce::{AllVertices, PaperWalk, Simplex};
 use graspforce::{ForceTable, Grasp, Method, Solution, Solver, Vec6, trajectory};
 use std::hint::black_box;

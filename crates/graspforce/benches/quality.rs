@@ -6,6 +6,7 @@
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use graspforce::batch::evaluate;
+use graspforce::prelude::*;
 use graspforce::{ContactSpec, Facets, ForceTable, Grasp, GraspSpec};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};

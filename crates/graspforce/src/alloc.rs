@@ -1,24 +1,11 @@
 //! Fallible growth of the arrays that grow with a grasp: an allocation the system refuses
 //! (an address-space limit, `ulimit -v`, or memory exhausted) is an error that names its
-//! size, never an abort.
+//! size, never an abort. The vectors' are the core's ([`graspforce_core::fallible`]).
 
 use std::collections::HashMap;
 use std::hash::{BuildHasher, Hash};
 
-/// Makes room for `extra` more items in `v` (growing it as a push would, by doubling), or
-/// fails with the bytes asked for.
-pub(crate) fn try_grow<T>(v: &mut Vec<T>, extra: usize) -> Result<(), usize> {
-    if v.capacity() - v.len() >= extra {
-        return Ok(());
-    }
-    v.try_reserve(extra).map_err(|_| {
-        let want = v
-            .len()
-            .saturating_add(extra)
-            .max(v.capacity().saturating_mul(2));
-        want.saturating_mul(std::mem::size_of::<T>())
-    })
-}
+pub(crate) use graspforce_core::fallible::{try_collect, try_filled, try_grow};
 
 /// [`try_grow`] for a hash map.
 pub(crate) fn try_grow_map<K: Eq + Hash, V, S: BuildHasher>(
@@ -35,24 +22,4 @@ pub(crate) fn try_grow_map<K: Eq + Hash, V, S: BuildHasher>(
             .max(m.capacity().saturating_mul(2));
         want.saturating_mul(std::mem::size_of::<(K, V)>() + 1)
     })
-}
-
-/// A vector of `n` copies of `value`, or the bytes it would take when the system refuses
-/// them.
-pub(crate) fn try_filled<T: Clone>(n: usize, value: T) -> Result<Vec<T>, usize> {
-    let mut v = Vec::new();
-    v.try_reserve_exact(n)
-        .map_err(|_| n.saturating_mul(std::mem::size_of::<T>()))?;
-    v.resize(n, value);
-    Ok(v)
-}
-
-/// The items of `iter` (of exactly `n` items) in a vector, or the bytes it would take
-/// when the system refuses them.
-pub(crate) fn try_collect<T>(n: usize, iter: impl Iterator<Item = T>) -> Result<Vec<T>, usize> {
-    let mut v = Vec::new();
-    v.try_reserve_exact(n)
-        .map_err(|_| n.saturating_mul(std::mem::size_of::<T>()))?;
-    v.extend(iter);
-    Ok(v)
 }

@@ -282,7 +282,7 @@ pub(crate) fn limits(
     let mut stopped = false;
     let e = estimate_for(product, grasp, |pilot| {
         let w = pilot.primitive_wrenches();
-        let weight = crate::build::whitening_weights(pilot, &w);
+        let weight = crate::grasp::whitening_weights(pilot, &w);
         // The vertices alone: the pilot counts them, and they are the same as a table's.
         match polytope::vertices(&w.wrench, &weight, tolerances, &limits) {
             Ok(v) => Ok(v.len()),
@@ -319,6 +319,7 @@ pub(crate) fn limits(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::prelude::*;
 
     #[test]
     fn extrapolation_follows_the_growth_law_and_inverts() {

@@ -4,9 +4,8 @@
 
 use crate::budget;
 use crate::error::{Error, Result};
-use crate::facets::Facets;
 use crate::force_map::force_maps;
-use crate::grasp::Grasp;
+use crate::grasp::{Grasp, whitening_weights};
 use crate::linalg::{invert6, mat_vec6};
 use crate::polytope::{self, BuildError, Limits, Progress, Tolerances};
 use crate::table::{ForceTable, Seed};
@@ -19,8 +18,6 @@ mod screen;
 /// sigma. Soft contacts' torsion rings, a lift of about 1e-3 of the moments out of the
 /// cone's subspace, leave vertices feasible to 1e-10 .. 2e-10.
 const STRICT: f64 = 1e-9;
-
-pub(crate) use crate::grasp::whitening_weights;
 
 /// Options of the offline phase.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -46,20 +43,31 @@ impl Default for BuildOptions {
     }
 }
 
-impl ForceTable {
+/// The offline phase that makes a [`ForceTable`] (Section IV-C, steps 1–3). A trait
+/// because the table lives in the core, which has no offline phase; it is in
+/// [`crate::prelude`], so `ForceTable::build(&grasp)` reads as before.
+pub trait BuildTable: Sized {
     /// Runs the offline phase with default options.
-    pub fn build(grasp: &Grasp) -> Result<ForceTable> {
-        ForceTable::build_with(grasp, &BuildOptions::default())
+    fn build(grasp: &Grasp) -> Result<Self> {
+        Self::build_with(grasp, &BuildOptions::default())
     }
 
     /// Runs the offline phase: primitive wrenches (eq. 9), the polar polytope with its
     /// vertices, incidence sets and adjacency, the force maps `D_{i,l}`, and the bases.
-    pub fn build_with(grasp: &Grasp, options: &BuildOptions) -> Result<ForceTable> {
-        ForceTable::build_with_progress(grasp, options, &mut |_| {})
+    fn build_with(grasp: &Grasp, options: &BuildOptions) -> Result<Self> {
+        Self::build_with_progress(grasp, options, &mut |_| {})
     }
 
-    /// [`ForceTable::build_with`], reporting progress of the polytope search.
-    pub fn build_with_progress(
+    /// [`BuildTable::build_with`], reporting progress of the polytope search.
+    fn build_with_progress(
+        grasp: &Grasp,
+        options: &BuildOptions,
+        progress: &mut dyn FnMut(Progress),
+    ) -> Result<Self>;
+}
+
+impl BuildTable for ForceTable {
+    fn build_with_progress(
         grasp: &Grasp,
         options: &BuildOptions,
         progress: &mut dyn FnMut(Progress),
@@ -106,12 +114,12 @@ fn table(
         }
     }
     let maps = force_maps(grasp, &wrenches, &polytope).map_err(|e| match e {
-        Error::Numerical(_) => refuse(),
-        Error::OutOfMemory { bytes, .. } => Error::OutOfMemory {
+        graspforce_core::Error::Numerical(_) => refuse(),
+        graspforce_core::Error::OutOfMemory { bytes, .. } => Error::OutOfMemory {
             bytes,
             budget: options.max_bytes,
         },
-        e => e,
+        e => Error::from(e),
     })?;
     let mut table = ForceTable::assemble(
         grasp.clone(),
@@ -121,8 +129,9 @@ fn table(
         Vec::new(),
         Duration::ZERO,
     );
-    table.seeds = seeds(&table);
-    table.offline = start.elapsed();
+    let seeds = seeds(&table);
+    table.set_seeds(seeds);
+    table.set_offline_time(start.elapsed());
     Ok(table)
 }
 
@@ -181,10 +190,14 @@ impl<'g> Hull<'g> {
     }
 }
 
-/// The quality-only path ([`Facets::build_with`]): the vertices alone, by the same
-/// pivoting. A delicate grasp (one the screen flags as near a degeneracy) is built whole
-/// instead, so that its vertices pass the same validation as a table's.
-pub(crate) fn facets(grasp: &Grasp, options: &BuildOptions) -> Result<Facets> {
+/// The quality-only path (`Facets::build_with`): the vertices alone, by the same
+/// pivoting, and the time it took. A delicate grasp (one the screen flags as near a
+/// degeneracy) is built whole instead, so that its vertices pass the same validation as a
+/// table's.
+pub(crate) fn facet_vertices(
+    grasp: &Grasp,
+    options: &BuildOptions,
+) -> Result<(Vec<crate::linalg::Vec6>, Duration)> {
     let start = Instant::now();
     let hull = Hull::prepare(grasp, options, true)?;
     let vertices = if hull.screened.delicate {
@@ -200,11 +213,7 @@ pub(crate) fn facets(grasp: &Grasp, options: &BuildOptions) -> Result<Facets> {
         )
         .map_err(|e| hull.error(e, options))?
     };
-    Ok(Facets {
-        vertices,
-        torque_scale: grasp.torque_scale(),
-        offline: start.elapsed(),
-    })
+    Ok((vertices, start.elapsed()))
 }
 
 /// Seeds for a cold start: for each of the 72 directions `±e_i` and `±e_i ± e_j` of

@@ -1,5 +1,9 @@
 //! The library's error type: every message says what is wrong, where, and what would be valid.
+//!
+//! The core's errors ([`graspforce_core::Error`]: grasp validation, table bytes, the online
+//! methods) convert into the variants of the same names here, with the same messages.
 
+use graspforce_core::text::contacts_text;
 use std::path::PathBuf;
 
 /// One change to a grasp that a refusal as [`Error::Degenerate`] advises.
@@ -258,6 +262,11 @@ pub enum Error {
         remedies: Vec<Remedy>,
     },
 
+    /// An error of the core of a kind this crate's variants do not name (the core's error
+    /// is non-exhaustive); its message is the core's.
+    #[error(transparent)]
+    Core(graspforce_core::Error),
+
     /// Even the pilot build of [`crate::budget::estimate`], with few cone sides, outgrew the
     /// memory budget (or the budget holds no vertex at all: `pilot_vertices` 0); nothing
     /// was built.
@@ -340,18 +349,6 @@ fn advice(what: &str) -> &'static str {
     }
 }
 
-/// `contact 3`, `contacts 2 and 5`, `contacts 1, 2 and 4`.
-pub(crate) fn contacts_text(contacts: &[usize]) -> String {
-    match contacts {
-        [] => "the grasp".to_owned(),
-        [c] => format!("contact {c}"),
-        [init @ .., last] => {
-            let init: Vec<String> = init.iter().map(|c| c.to_string()).collect();
-            format!("contacts {} and {last}", init.join(", "))
-        }
-    }
-}
-
 fn fit_advice(max_sides: Option<usize>) -> String {
     match max_sides {
         Some(n) => {
@@ -406,6 +403,52 @@ pub fn human_bytes(bytes: usize) -> String {
         format!("{:.0} MiB", b / (1u64 << 20) as f64)
     } else {
         format!("{:.0} KiB", b / 1024.0)
+    }
+}
+
+impl From<graspforce_core::Error> for Error {
+    /// The variant of the same name, with the same fields and message.
+    fn from(e: graspforce_core::Error) -> Error {
+        use graspforce_core::Error as Core;
+        match e {
+            Core::Contact {
+                origin,
+                contact,
+                field,
+                problem,
+            } => Error::Contact {
+                origin,
+                contact,
+                field,
+                problem,
+            },
+            Core::Field {
+                origin,
+                field,
+                problem,
+            } => Error::Field {
+                origin,
+                field,
+                problem,
+            },
+            Core::TableFile { origin, problem } => Error::TableFile { origin, problem },
+            Core::UnknownMethod(name) => Error::UnknownMethod(name),
+            Core::NonFiniteWrench(w) => Error::NonFiniteWrench(w),
+            Core::Solver { method, message } => Error::Solver { method, message },
+            Core::Numerical(message) => Error::Numerical(message),
+            Core::ResultNotFinite { method, w_ext } => Error::ResultNotFinite { method, w_ext },
+            Core::Inaccurate {
+                method,
+                w_ext,
+                problem,
+            } => Error::Inaccurate {
+                method,
+                w_ext,
+                problem,
+            },
+            Core::OutOfMemory { bytes, budget } => Error::OutOfMemory { bytes, budget },
+            other => Error::Core(other),
+        }
     }
 }
 

@@ -302,6 +302,7 @@ pub fn solve(grasp: &Grasp, w_ext: &Vec6) -> Result<ExactSolution> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::prelude::*;
 
     const TWO: &str = r#"
 friction_sides = 4

@@ -9,11 +9,12 @@
 //! online methods read: basis links, adjacency, force maps (eq. 11) and seeds.
 
 use crate::build::BuildOptions;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::grasp::Grasp;
 use crate::linalg::{Vec6, dot6};
-use crate::methods::{MethodKind, finite_answer, hand_wrench, unit_scaled};
+use crate::methods::MethodKind;
 use crate::quality::Quality;
+use crate::scale::{Finite, hand_wrench, too_large, unit_scaled};
 use std::time::Duration;
 
 /// The facets of a grasp's wrench hull, as the vertices `u_l` of its polar polytope.
@@ -37,7 +38,12 @@ impl Facets {
 
     /// [`Facets::build`] with the offline phase's `options`.
     pub fn build_with(grasp: &Grasp, options: &BuildOptions) -> Result<Facets> {
-        crate::build::facets(grasp, options)
+        let (vertices, offline) = crate::build::facet_vertices(grasp, options)?;
+        Ok(Facets {
+            vertices,
+            torque_scale: grasp.torque_scale(),
+            offline,
+        })
     }
 
     /// The vertices `u_l` in the user's units (`p(w) = max_l w·u_l`, eq. 17), in the order
@@ -85,12 +91,12 @@ impl Facets {
             return Ok(sigma);
         }
         // The LP is homogeneous in w: solve at unit scale, scale back.
-        let too_large = || Error::ResultNotFinite {
-            method: MethodKind::AllVertices.name(),
-            w_ext: *w_ext,
-        };
-        let (unit, factor) = unit_scaled(&w).ok_or_else(too_large)?;
+        let method = MethodKind::AllVertices;
+        let (unit, factor) = unit_scaled(&w).ok_or_else(|| too_large(&w, method))?;
         let sigma = p(&unit) * factor;
-        finite_answer(sigma * 0.0, &w, MethodKind::AllVertices).map(|()| sigma)
+        let mut finite = Finite::new();
+        finite.add(sigma);
+        finite.or_too_large(&w, method)?;
+        Ok(sigma)
     }
 }

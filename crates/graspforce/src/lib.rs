@@ -8,7 +8,7 @@
 //! the grasp. graspforce follows the two-phase method of *A Fast Procedure for Optimizing
 //! Dynamic Force Distribution in Multifingered Grasping*:
 //!
-//! - **Offline**, once per grasp ([`ForceTable::build`]): every vertex of the polar
+//! - **Offline**, once per grasp ([`BuildTable::build`]): every vertex of the polar
 //!   polytope, its neighbours, and a split of each facet into simplicial bases;
 //! - **Online**, every tick ([`Solver::solve`]): from the previous answer, step to a better
 //!   basis until none is better (each step one table look-up), and read off the forces.
@@ -20,6 +20,7 @@
 //! ## In a control loop
 //!
 //! ```
+//! use graspforce::prelude::*;
 //! use graspforce::{ForceTable, Grasp, Solution, Solver};
 //!
 //! // A square prism held by four fingers; lengths in mm, forces in N.
@@ -78,7 +79,7 @@
 //! # Ok::<(), graspforce::Error>(())
 //! ```
 //!
-//! A table can be saved with [`ForceTable::save`] and loaded with [`ForceTable::load`],
+//! A table can be saved with [`TableFileIo::save`] and loaded with [`TableFileIo::load`],
 //! so a controller need not run the offline phase at start-up. A non-finite wrench (a
 //! glitched sensor sample) is an error value, and the solver keeps its warm start; so is
 //! a wrench whose answer is too large for `f64` ([`Error::ResultNotFinite`]).
@@ -92,60 +93,83 @@
 //! contact's torsion is [`ContactForce::torsion`]. The generators, their counts and the
 //! circumscribed scaling are in [`model`].
 //!
+//! ## Two crates
+//!
+//! The online phase is the `no_std` crate [`graspforce_core`]: the validated grasp and
+//! its primitive wrenches, the [`ForceTable`] and its bytes, the online methods,
+//! [`Solution`], [`Certificate`] and [`check_forces`]. This crate re-exports all of it at
+//! the same paths and adds what needs an operating system: grasp files ([`GraspFile`]),
+//! the offline build ([`BuildTable`]), table files ([`TableFileIo`]), the budget, facets
+//! and quality, and behind features (all on by default) the LP baseline (`simplex`,
+//! microlp), the exact cones (`exact`, clarabel) and batches (`batch`, rayon). The traits
+//! that put the offline phase and the files on the core's types are in [`prelude`].
+//!
 //! ## Layout
 //!
-//! One way through, each module using only those before it: [`Grasp`] (contacts, contact
-//! models, tangent frames, primitive wrenches, eq. 1–9) → [`polytope`] (the offline search; knows
-//! wrenches, not contacts) → [`budget`] (how large a table will be) → the offline
-//! pipeline ([`ForceTable::build`]: polytope, force maps `D_{i,l}` of eq. 11, seeds) →
-//! [`ForceTable`] (the data the online phase reads; saved and loaded by [`table_file`])
-//! → [`methods`] (the exact walk, and the methods it is compared with) → [`Solution`] and
-//! its [`Certificate`]. Beside them: [`Quality`] (the Ferrari–Canny epsilon), [`batch`]
-//! (many grasps at once on every core: force closure, epsilon, vertices, sigma),
-//! [`trajectory`] (the paper's wrench stream, CSV streams), and [`exact`] (the reference
-//! with the exact circular cones, a second-order cone program by Clarabel: the bound the
-//! linearization approaches).
+//! One way through, each module using only those before it: [`Grasp`] (the core's, and
+//! its file reader) → [`polytope`] (the offline search; knows wrenches, not contacts) →
+//! [`budget`] (how large a table will be) → the offline pipeline ([`BuildTable::build`]:
+//! polytope, force maps `D_{i,l}` of eq. 11, seeds) → [`ForceTable`] (the core's; saved
+//! and loaded by [`table_file`]) → [`methods`] (the core's walks, and the LP baseline) →
+//! [`Solution`] and its [`Certificate`]. Beside them: [`Quality`] (the Ferrari–Canny
+//! epsilon), `batch` (many grasps at once on every core: force closure, epsilon,
+//! vertices, sigma), [`trajectory`] (the paper's wrench stream, CSV streams), and
+//! `exact` (the reference with the exact circular cones, a second-order cone program by
+//! Clarabel: the bound the linearization approaches).
 
 #![warn(missing_docs)]
 
+// The core's modules, at the paths this crate's modules use.
+pub(crate) use graspforce_core::{csr, force_map, linalg, scale, solution, table};
+
+// The chain: each module uses only those before it (tests/layering.rs holds it).
 mod alloc;
+#[cfg(feature = "batch")]
 pub mod batch;
 pub mod budget;
 mod build;
-mod certificate;
-mod cone;
-mod csr;
 mod error;
+#[cfg(feature = "exact")]
 pub mod exact;
 mod facets;
-mod force_check;
-mod force_map;
 mod grasp;
-mod linalg;
 pub mod methods;
 pub mod polytope;
 mod quality;
-mod solution;
-mod table;
 pub mod table_file;
 pub mod trajectory;
-mod vertex_blocks;
 
+/// The traits that give the core's types their offline phase and their files:
+/// `use graspforce::prelude::*;` and `ForceTable::build`, `Grasp::from_toml_str`,
+/// `ForceTable::load` and `MethodKind::solver` read as inherent functions.
+pub mod prelude {
+    pub use crate::build::BuildTable;
+    pub use crate::grasp::GraspFile;
+    pub use crate::methods::MethodSolver;
+    pub use crate::table_file::TableFileIo;
+}
+
+#[cfg(feature = "batch")]
 pub use batch::Evaluation;
-pub use build::BuildOptions;
-pub use certificate::Certificate;
+pub use build::{BuildOptions, BuildTable};
 pub use error::{Error, Remedy, Result};
+#[cfg(feature = "exact")]
 pub use exact::{ExactSolution, ExactSolver};
 pub use facets::Facets;
-pub use force_check::{CONE_TOLERANCE, EQUILIBRIUM_TOLERANCE, ForceFault, RowCheck, check_forces};
-pub use grasp::model;
-pub use grasp::{
-    ConeApproximation, Contact, ContactModel, ContactSpec, Grasp, GraspSpec, LARGEST_WRENCH,
-    MAX_GRASP_BYTES, PrimitiveWrenches, SMALLEST_SCALE, default_tangent,
+pub use grasp::{GraspFile, MAX_GRASP_BYTES};
+/// The core's error, which the online methods and the grasp validation return (it
+/// converts into [`Error`] with `?`, with the same message).
+pub use graspforce_core::Error as CoreError;
+pub use graspforce_core::{
+    AllVertices, CONE_TOLERANCE, Certificate, ConeApproximation, Contact, ContactForce,
+    ContactModel, ContactSpec, EQUILIBRIUM_TOLERANCE, Edge, ForceFault, ForceMap, ForceTable,
+    Grasp, GraspSpec, LARGEST_WRENCH, Mat6, Method, MethodKind, PaperWalk, PrimitiveWrenches,
+    RowCheck, SMALLEST_SCALE, Seed, Solution, Solver, Status, Vec6, check_forces, default_tangent,
+    model,
 };
-pub use linalg::{Mat6, Vec6};
-pub use methods::{AllVertices, Method, MethodKind, PaperWalk, Simplex, Solver};
+pub use methods::MethodSolver;
+#[cfg(feature = "simplex")]
+pub use methods::Simplex;
 pub use quality::Quality;
-pub use solution::{ContactForce, Solution, Status};
-pub use table::{Edge, ForceMap, ForceTable, Seed};
+pub use table_file::TableFileIo;
 pub use trajectory::WrenchSample;

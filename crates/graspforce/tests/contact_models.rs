@@ -12,6 +12,7 @@ mod common;
 use common::models::*;
 use common::table_hull::assert_table_matches_subset_search;
 use common::*;
+use graspforce::prelude::*;
 use graspforce::{Error, ForceTable, Grasp, GraspSpec, MethodKind, Solution, Solver};
 use rand::SeedableRng;
 use rand::rngs::StdRng;

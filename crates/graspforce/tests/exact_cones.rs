@@ -10,6 +10,7 @@ mod common;
 
 use common::*;
 use graspforce::exact::LinearizedSolver;
+use graspforce::prelude::*;
 use graspforce::{ConeApproximation, ContactModel};
 use graspforce::{
     ContactSpec, ExactSolution, ExactSolver, ForceTable, Grasp, GraspSpec, Solution, Solver,

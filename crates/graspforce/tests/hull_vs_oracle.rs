@@ -10,6 +10,7 @@ mod common;
 use common::subset_hull::{Hull, subset_hull};
 use common::table_hull::{assert_same_sets, table_hull};
 use common::*;
+use graspforce::prelude::*;
 use graspforce::{ForceTable, Grasp, GraspSpec};
 use rand::SeedableRng;
 use rand::rngs::StdRng;

@@ -8,6 +8,7 @@
 mod common;
 
 use common::*;
+use graspforce::prelude::*;
 use graspforce::{ForceTable, Grasp, GraspSpec};
 use std::collections::BTreeSet;
 

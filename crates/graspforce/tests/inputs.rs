@@ -6,7 +6,10 @@
 mod common;
 
 use common::*;
-use graspforce::{Error, ForceTable, Grasp, GraspSpec, MethodKind, Solution, trajectory};
+use graspforce::prelude::*;
+use graspforce::{
+    CoreError, Error, ForceTable, Grasp, GraspSpec, MethodKind, Solution, trajectory,
+};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use std::time::{Duration, Instant};
@@ -459,7 +462,7 @@ fn answers_are_finite_or_an_error_for_that_instant() {
         let e = solver
             .solve(&[0.0, 0.0, f64::NAN, 0.0, 0.0, 0.0], &mut sol)
             .unwrap_err();
-        assert!(matches!(e, Error::NonFiniteWrench(_)), "{kind}: {e}");
+        assert!(matches!(e, CoreError::NonFiniteWrench(_)), "{kind}: {e}");
         solver.solve(&traj[0].w_ext, &mut sol).unwrap();
         assert_eq!(sol.sigma, first, "{kind}");
         // Any finite input: a finite answer or ResultNotFinite, never a panic or an inf.
@@ -477,7 +480,7 @@ fn answers_are_finite_or_an_error_for_that_instant() {
                         "{kind} {w:?}"
                     );
                 }
-                Err(Error::ResultNotFinite { .. }) => {}
+                Err(CoreError::ResultNotFinite { .. }) => {}
                 Err(e) => panic!("{kind} {w:?}: {e}"),
             }
         }
@@ -547,7 +550,7 @@ fn simplex_exact_or_flagged(name: &str, spec: &GraspSpec, ws: &[W6]) -> usize {
                     "{name}: a force outside its cone"
                 );
             }
-            Err(Error::Inaccurate { .. }) => flagged += 1,
+            Err(CoreError::Inaccurate { .. }) => flagged += 1,
             Err(e) => panic!("{name}: {e}"),
         }
     }

@@ -12,6 +12,7 @@
 mod common;
 
 use common::*;
+use graspforce::prelude::*;
 use graspforce::{Error, ForceTable, Grasp, GraspSpec, Remedy, Solution, Solver};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};

@@ -2,6 +2,7 @@
 
 mod common;
 
+use graspforce::prelude::*;
 use graspforce::{ForceTable, Grasp, Solution, Solver, trajectory};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;

@@ -11,6 +11,7 @@
 mod common;
 
 use common::*;
+use graspforce::prelude::*;
 use graspforce::{ContactSpec, Error, ForceTable, Grasp, GraspSpec, Solution, Solver, Status};
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;

@@ -10,6 +10,7 @@ use common::{
     W6, independent_wrenches, lp_force_closure, lp_sigma, random_grasp, random_wrenches, rel,
 };
 use graspforce::batch::{evaluate, evaluate_with};
+use graspforce::prelude::*;
 use graspforce::{BuildOptions, ContactSpec, Error, ForceTable, Grasp, GraspSpec, Quality};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};

@@ -34,6 +34,7 @@ use common::models::{MixedOptions, Model, model_wrenches, random_mixed_grasp};
 use common::subset_hull::{facet_point, subset_hull};
 use common::{W6, grasp_length, lp_closure_cost, lp_options, lp_sigma, oracle_scale};
 use common::{random_candidate, random_wrenches, rel};
+use graspforce::prelude::*;
 use graspforce::{Error, Facets, ForceTable, Grasp, GraspSpec, Quality, Solution};
 use graspforce::{Solver, Vec6};
 use microlp::{ComparisonOp, OptimizationDirection, Problem};

@@ -8,6 +8,7 @@
 mod common;
 
 use common::*;
+use graspforce::prelude::*;
 use graspforce::{
     AllVertices, Certificate, ForceFault, ForceTable, Grasp, GraspSpec, Method, PaperWalk,
     Solution, Solver, Status, check_forces,

@@ -5,6 +5,7 @@
 mod common;
 
 use common::*;
+use graspforce::prelude::*;
 use graspforce::{ForceTable, Grasp, GraspSpec, MethodKind, Solution, trajectory};
 use rand::SeedableRng;
 use rand::rngs::StdRng;

@@ -3,6 +3,7 @@
 
 mod common;
 
+use graspforce::prelude::*;
 use graspforce::{ForceTable, MethodKind, Solution, trajectory};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};

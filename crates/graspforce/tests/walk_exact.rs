@@ -6,6 +6,7 @@
 mod common;
 
 use common::*;
+use graspforce::prelude::*;
 use graspforce::{
     Certificate, ForceTable, Grasp, GraspSpec, MethodKind, Solution, Solver, Status, trajectory,
 };

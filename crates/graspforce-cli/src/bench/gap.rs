@@ -9,6 +9,7 @@ use super::{machine, progress};
 use crate::{Failure, output};
 use graspforce::ConeApproximation;
 use graspforce::exact::{ExactSolver, LinearizedSolver};
+use graspforce::prelude::*;
 use graspforce::{BuildOptions, Error, ForceTable, Grasp, Solution, Solver, Vec6};
 use serde_json::{Value, json};
 use std::fmt::Write as _;

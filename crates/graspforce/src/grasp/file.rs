@@ -7,11 +7,33 @@ use crate::error::{Error, Result};
 use serde::Deserialize;
 use std::path::Path;
 
-impl Grasp {
+/// Grasp files: the strict reader of TOML and JSON text, and of files by name. A trait
+/// because [`Grasp`] lives in the core, which reads no files; it is in
+/// [`crate::prelude`].
+///
+/// ```
+/// use graspforce::prelude::*;
+/// use graspforce::Grasp;
+///
+/// let text = "friction_sides = 4\n[[contacts]]\nposition = [0.0, 0.0, 1.0]\n\
+///             normal = [0.0, 0.0, -1.0]\nfriction = 0.5\nmax_force = 10.0\n";
+/// let grasp = Grasp::from_toml_str(text, "one.toml")?;
+/// assert_eq!(grasp.len(), 1);
+/// # Ok::<(), graspforce::Error>(())
+/// ```
+pub trait GraspFile: Sized {
     /// Reads a grasp file: JSON when the name ends in `.json`, TOML otherwise. At most
     /// [`MAX_GRASP_BYTES`] are read: a larger file (or a device such as `/dev/zero`) is
     /// refused before it fills memory.
-    pub fn load(path: &Path) -> Result<Grasp> {
+    fn load(path: &Path) -> Result<Self>;
+    /// Parses and validates TOML text; `origin` names it in messages.
+    fn from_toml_str(text: &str, origin: &str) -> Result<Self>;
+    /// Parses and validates JSON text with the same fields as the TOML form.
+    fn from_json_str(text: &str, origin: &str) -> Result<Self>;
+}
+
+impl GraspFile for Grasp {
+    fn load(path: &Path) -> Result<Grasp> {
         let text = read_grasp_text(path)?;
         let origin = path.display().to_string();
         let is_json = path
@@ -24,8 +46,7 @@ impl Grasp {
         }
     }
 
-    /// Parses and validates TOML text; `origin` names it in messages.
-    pub fn from_toml_str(text: &str, origin: &str) -> Result<Grasp> {
+    fn from_toml_str(text: &str, origin: &str) -> Result<Grasp> {
         if text.trim().is_empty() {
             return Err(empty(origin));
         }
@@ -37,11 +58,10 @@ impl Grasp {
                 e.to_string().trim_end()
             )),
         })?;
-        Grasp::from_spec(&raw.into_spec(origin)?, origin)
+        Ok(Grasp::from_spec(&raw.into_spec(origin)?, origin)?)
     }
 
-    /// Parses and validates JSON text with the same fields as the TOML form.
-    pub fn from_json_str(text: &str, origin: &str) -> Result<Grasp> {
+    fn from_json_str(text: &str, origin: &str) -> Result<Grasp> {
         // A byte order mark, as some editors write, is no JSON but means no harm (TOML takes
         // it).
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
@@ -53,18 +73,18 @@ impl Grasp {
             origin: origin.to_owned(),
             message: cut_long(&format!("not a valid grasp file (JSON): {e}")),
         })?;
-        Grasp::from_spec(&raw.into_spec(origin)?, origin)
+        Ok(Grasp::from_spec(&raw.into_spec(origin)?, origin)?)
     }
 }
 
 /// The most bytes [`Grasp::load`] reads: 64 MiB, a thousand times the largest grasp the
-/// offline phase takes ([`crate::budget::MAX_WRENCHES`] wrenches need at most that many
+/// offline phase takes ([`super::MAX_WRENCHES`] wrenches need at most that many
 /// contacts, a few hundred bytes each).
 pub const MAX_GRASP_BYTES: u64 = 64 << 20;
 
 /// The most contacts a grasp file may hold: each makes at least one primitive wrench, and
-/// the offline phase takes at most [`crate::budget::MAX_WRENCHES`].
-const MAX_CONTACTS: usize = crate::budget::MAX_WRENCHES;
+/// the offline phase takes at most [`super::MAX_WRENCHES`].
+const MAX_CONTACTS: usize = super::MAX_WRENCHES;
 
 /// The most keys, array elements, arrays and tables a grasp file may hold: 64 for each of
 /// [`MAX_CONTACTS`], several times what a contact has (ten keys, nine numbers). Parsers
@@ -178,7 +198,7 @@ impl Census {
                  than the {MAX_CONTACTS} a grasp may have (each makes at least one primitive \
                  wrench, and the offline phase takes at most {}); nothing was parsed",
                 self.contacts,
-                crate::budget::MAX_WRENCHES
+                super::MAX_WRENCHES
             ));
         }
         if self.values > MAX_VALUES {
@@ -300,7 +320,7 @@ impl<'de> Deserialize<'de> for Sides {
         impl serde::de::Visitor<'_> for Count {
             type Value = Sides;
             fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-                let max = crate::budget::MAX_WRENCHES;
+                let max = super::MAX_WRENCHES;
                 write!(f, "a whole number of cone sides, from 3 to {max}")
             }
             fn visit_u64<E: serde::de::Error>(self, v: u64) -> std::result::Result<Sides, E> {

@@ -1,11 +1,12 @@
 //! A linear program per instant (eq. 14 by the simplex method, the paper's method 1): the
 //! baseline the table-based methods are measured against.
 
-use super::{Method, MethodKind, finite_answer, hand_wrench};
-use crate::error::{Error, Result};
+use super::{Method, MethodKind};
 use crate::linalg::{Vec6, dot6, from_columns, invert6, mat_vec6};
 use crate::solution::{ContactForce, Solution, Status};
 use crate::table::ForceTable;
+use graspforce_core::error::{Error, Result};
+use graspforce_core::scale::{Finite, hand_wrench};
 use microlp::{ComparisonOp, OptimizationDirection, Problem, SolveOptions};
 
 /// A linear program per instant, solved from scratch by the simplex method (microlp):
@@ -274,12 +275,12 @@ impl Method for Simplex<'_> {
         out.basis = None;
         out.steps = 0;
         out.status = Status::LinearProgram;
-        let total = out
-            .forces
-            .iter()
-            .flat_map(|f| f.numbers())
-            .fold(sigma * 0.0, |s, x| s + x * 0.0);
-        finite_answer(total, &w, MethodKind::Simplex)
+        let mut finite = Finite::new();
+        finite.add(sigma);
+        for x in out.forces.iter().flat_map(|f| f.numbers()) {
+            finite.add(*x);
+        }
+        finite.or_too_large(&w, MethodKind::Simplex)
     }
 
     fn reset(&mut self) {}

@@ -8,21 +8,23 @@
 //! facets read off their lexicographic triangulation (module `triangulate`). The same
 //! triangulation provides the simplicial *bases* that the exact online walk uses.
 //!
+//! The polytope's data, its checks and the scans over every wrench are the core's
+//! [`graspforce_core::polytope`] (re-exported here); this module holds the search.
+//!
 //! This module knows wrenches, not contacts.
 
 mod basis;
-mod check;
-mod scan;
+#[cfg(test)]
+mod check_tests;
 mod start;
 mod triangulate;
 mod whiten;
 mod wrap;
 
-use crate::csr::Csr;
-use crate::linalg::{Mat6, Vec6};
+use crate::linalg::Vec6;
+use graspforce_core::polytope::scan;
 
-pub use basis::{Basis, NO_NEIGHBOUR};
-pub use check::Inconsistency;
+pub use graspforce_core::polytope::{Basis, Inconsistency, NO_NEIGHBOUR, Polytope};
 pub(crate) use wrap::{build_with_progress, vertices};
 
 /// Numerical tolerances of the offline phase, in the whitened wrench space (see
@@ -117,89 +119,4 @@ pub(crate) enum BuildError {
     OutOfMemory(usize),
     /// A numerical inconsistency.
     Numerical(String),
-}
-
-/// The polar polytope with everything the online methods need.
-#[derive(Debug, Clone)]
-pub struct Polytope {
-    /// `Φ`: internal coordinates are `Φ w`.
-    pub(crate) whitening: Mat6,
-    /// The wrenches in internal coordinates.
-    pub(crate) internal: Vec<Vec6>,
-    /// The vertices `u_l` in the user's units, so that `p(w) = max_l w·u_l` (eq. 17).
-    pub(crate) vertices: Vec<Vec6>,
-    /// `W_{l,1}`: the wrenches incident to each vertex, ascending.
-    pub(crate) incidence: Csr,
-    /// `U_l`: the vertices adjacent to each vertex, ascending.
-    pub(crate) adjacency: Csr,
-    /// The simplicial bases, grouped by facet, in the online walk's layout.
-    pub(crate) bases: Vec<Basis>,
-    /// `(first, count)` of each vertex's bases, which are contiguous in `bases`.
-    pub(crate) facet_bases: Vec<[u32; 2]>,
-    /// Basis faces left without a neighbour (0 unless the tolerances were defeated).
-    pub(crate) unmatched_faces: usize,
-    /// Ridges seen from only one side (0 unless the tolerances were defeated).
-    pub(crate) unmatched_ridges: usize,
-}
-
-impl Polytope {
-    /// Number of vertices `L`.
-    pub fn len(&self) -> usize {
-        self.vertices.len()
-    }
-
-    /// True when there are no vertices (never for a successful build).
-    pub fn is_empty(&self) -> bool {
-        self.vertices.is_empty()
-    }
-
-    /// `Φ`, the whitening of wrench space the offline phase works in: internal
-    /// coordinates are `Φ w`, where the primitive wrenches have unit covariance.
-    pub fn whitening(&self) -> &Mat6 {
-        &self.whitening
-    }
-
-    /// The vertices `u_l`, in the user's units (`p(w) = max_l w·u_l`, eq. 17).
-    pub fn vertices(&self) -> &[Vec6] {
-        &self.vertices
-    }
-
-    /// `W_{l,1}`: the wrenches incident to vertex `l` (tight at `u_l`), ascending.
-    pub fn incident(&self, l: usize) -> &[u32] {
-        self.incidence.row(l)
-    }
-
-    /// `U_l`: the vertices adjacent to vertex `l` (their facets share a ridge), ascending.
-    pub fn neighbours(&self, l: usize) -> &[u32] {
-        self.adjacency.row(l)
-    }
-
-    /// The simplicial bases, grouped by facet.
-    pub fn bases(&self) -> &[Basis] {
-        &self.bases
-    }
-
-    /// The indices of vertex `l`'s bases.
-    pub fn bases_of(&self, l: usize) -> std::ops::Range<usize> {
-        let [first, count] = self.facet_bases[l];
-        first as usize..(first + count) as usize
-    }
-
-    /// Records the contact of each basis member, from the contact of each wrench.
-    pub(crate) fn assign_contacts(&mut self, contact_of: &[u32]) {
-        for b in &mut self.bases {
-            b.contacts = b.members.map(|k| contact_of[k as usize]);
-        }
-    }
-
-    /// Basis faces left without a neighbour: 0 unless the tolerances were defeated (the
-    /// walk then answers through its exact fallback).
-    pub fn unmatched_faces(&self) -> usize {
-        self.unmatched_faces
-    }
-
-    /// Ridges seen from only one side: 0 unless the tolerances were defeated.
-    pub fn unmatched_ridges(&self) -> usize {
-        self.unmatched_ridges
-    }
 }

@@ -10,7 +10,8 @@
 //! geometrically from the slacks `1 − w_k·u` with a tolerance, never by the basis that
 //! reached them. Inverses follow the pivots in product form (see [`Factored::pivot_into`]).
 
-use super::basis::{Basis, Cell, Factored, NO_NEIGHBOUR, Wear};
+use super::NO_NEIGHBOUR;
+use super::basis::{Cell, Factored, Wear, basis_of_cell};
 use super::scan::{Columns, key_is_exact, set_key};
 use super::start::{Start, first_vertex};
 use super::triangulate::{BOUNDARY, FacetTriangulation};
@@ -767,7 +768,7 @@ impl<'a> Wrap<'a> {
         let vertices = vertices.map_err(oom)?;
         self.vertices = Vec::new();
         let cells = std::mem::take(&mut self.cells);
-        let bases = try_collect(cells.len(), cells.iter().map(|c| Basis::of_cell(c, &phi)));
+        let bases = try_collect(cells.len(), cells.iter().map(|c| basis_of_cell(c, &phi)));
         let bases = bases.map_err(oom)?;
         drop(cells);
         Ok(Polytope {
@@ -833,6 +834,7 @@ fn face_of(members: &[u32; 6], slot: usize) -> [u32; 5] {
 #[cfg(test)]
 mod tests {
     use super::COLLIDE;
+    use crate::prelude::*;
     use crate::{ForceTable, Grasp};
 
     #[test]

@@ -3,14 +3,16 @@
 //! equal to an LP solver's optimum (microlp on the dual, eq. 14) to 1e-9 relative, the
 //! forces balancing the wrench and inside their cones to 1e-9.
 
-use super::{HEADER, TableData, encode};
+use super::HEADER;
 use crate::csr::Csr;
 use crate::grasp::Grasp;
 use crate::linalg::{Vec6, dot3};
 use crate::methods::MethodKind;
 use crate::polytope::{NO_NEIGHBOUR, Polytope};
+use crate::prelude::*;
 use crate::solution::Solution;
 use crate::table::ForceTable;
+use graspforce_core::table_file::forge::{TableData, encode};
 use microlp::{ComparisonOp, OptimizationDirection, Problem, SolveOptions};
 use std::borrow::Cow;
 use std::time::Duration;
@@ -404,7 +406,7 @@ fn the_walk_refuses_an_answer_from_a_facet_its_bases_do_not_cover() {
                     );
                     exact += 1;
                 }
-                Err(crate::Error::Inaccurate { method: "walk", .. }) => refused += 1,
+                Err(crate::CoreError::Inaccurate { method: "walk", .. }) => refused += 1,
                 Err(e) => panic!("{e}"),
             }
         }

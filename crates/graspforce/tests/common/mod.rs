@@ -9,6 +9,7 @@ pub mod models;
 pub mod subset_hull;
 pub mod table_hull;
 
+use graspforce::prelude::*;
 use graspforce::{ContactForce, ContactSpec, Grasp, GraspSpec, Solution};
 use microlp::{ComparisonOp, OptimizationDirection, Problem, SolveOptions};
 use nalgebra::Vector3;

@@ -3,6 +3,7 @@
 //! vector multiply-adds and the running maximum is kept per lane.
 
 use crate::linalg::Vec6;
+use alloc::vec::Vec;
 
 const LANES: usize = 8;
 
@@ -47,7 +48,7 @@ impl VertexBlocks {
 
     /// Memory held, in bytes.
     pub fn heap_bytes(&self) -> usize {
-        self.blocks.capacity() * std::mem::size_of::<Block>()
+        self.blocks.capacity() * core::mem::size_of::<Block>()
     }
 
     /// `(l, w·u_l)` with the largest `w·u_l` (the lowest such `l` within each lane).

@@ -3,6 +3,8 @@
 
 use crate::linalg::Vec6;
 use crate::table::{Edge, ForceTable};
+use alloc::vec;
+use alloc::vec::Vec;
 
 /// One contact's force in its local frame `(n, o, t)` (eq. 1) and in the object frame,
 /// and its torsion about the normal.
@@ -38,7 +40,7 @@ impl ContactForce {
         self.local
             .iter()
             .chain(&self.object)
-            .chain(std::iter::once(&self.torsion))
+            .chain(core::iter::once(&self.torsion))
     }
 
     /// Every number of the force, to change.
@@ -46,7 +48,7 @@ impl ContactForce {
         self.local
             .iter_mut()
             .chain(self.object.iter_mut())
-            .chain(std::iter::once(&mut self.torsion))
+            .chain(core::iter::once(&mut self.torsion))
     }
 }
 

@@ -1,13 +1,14 @@
 //! `ForceTable`: the product of the offline phase (Section IV-C, steps 1–3), everything
-//! the online methods read. The pipeline that makes it is
-//! [`ForceTable::build`]; saving and loading in [`crate::table_file`].
+//! the online methods read. The pipeline that makes it is the std crate's
+//! `ForceTable::build`; its bytes are [`crate::table_file`]'s.
 
 use crate::grasp::{Grasp, PrimitiveWrenches};
 use crate::linalg::Vec6;
 use crate::polytope::{Basis, Polytope};
 use crate::vertex_blocks::VertexBlocks;
+use alloc::vec::Vec;
+use core::time::Duration;
 use serde::{Deserialize, Serialize};
-use std::time::Duration;
 
 /// `D_{i,l} ∈ R^{3×6}` (Section III-B, eq. 11) and a fourth row for the torsion:
 /// row-major, mapping `w` to the local force `[f_n, f_o, f_t]` of one contact and its
@@ -44,8 +45,8 @@ pub struct ForceTable {
     polytope: Polytope,
     blocks: VertexBlocks,
     force_maps: Vec<ForceMap>,
-    pub(crate) seeds: Vec<Seed>,
-    pub(crate) offline: Duration,
+    seeds: Vec<Seed>,
+    offline: Duration,
     /// The largest `Σ_j |λ_j|` whose forces are surely finite, for the walk's overflow
     /// test: `f64::MAX / (8 max |s_jc|)`, with room for the six additions.
     lambda_limit: f64,
@@ -53,7 +54,12 @@ pub struct ForceTable {
 
 impl ForceTable {
     /// A table from its parts; edges, vertex blocks and basis members' contacts derived.
-    pub(crate) fn assemble(
+    ///
+    /// The parts are taken as they are: this is the offline build's constructor (the std
+    /// crate's `ForceTable::build`, which checks what it made) and the loader's (after
+    /// its checks). A table from anywhere else goes through
+    /// [`ForceTable::from_bytes`], which verifies every index and number.
+    pub fn assemble(
         grasp: Grasp,
         wrenches: PrimitiveWrenches,
         mut polytope: Polytope,
@@ -74,7 +80,7 @@ impl ForceTable {
         polytope.assign_contacts(&wrenches.contact);
         let largest = edges
             .iter()
-            .flat_map(|e| e.force.iter().chain(std::iter::once(&e.torsion)))
+            .flat_map(|e| e.force.iter().chain(core::iter::once(&e.torsion)))
             .fold(0.0f64, |m, x| m.max(x.abs()));
         ForceTable {
             lambda_limit: f64::MAX / (8.0 * largest.max(1.0)),
@@ -140,7 +146,7 @@ impl ForceTable {
     }
 
     /// The indices of vertex `l`'s bases.
-    pub fn bases_of(&self, l: usize) -> std::ops::Range<usize> {
+    pub fn bases_of(&self, l: usize) -> core::ops::Range<usize> {
         self.polytope.bases_of(l)
     }
 
@@ -151,8 +157,20 @@ impl ForceTable {
         &self.force_maps[l * m..(l + 1) * m]
     }
 
+    /// Sets the seeds of a cold start; any whose basis the table does not have is dropped.
+    pub fn set_seeds(&mut self, mut seeds: Vec<Seed>) {
+        let bases = self.bases().len();
+        seeds.retain(|s| (s.basis as usize) < bases);
+        self.seeds = seeds;
+    }
+
+    /// Sets the wall-clock time of the offline phase, as the build measured it.
+    pub fn set_offline_time(&mut self, offline: Duration) {
+        self.offline = offline;
+    }
+
     /// Every force map, vertex by vertex.
-    pub(crate) fn all_force_maps(&self) -> &[ForceMap] {
+    pub fn all_force_maps(&self) -> &[ForceMap] {
         &self.force_maps
     }
 
@@ -165,7 +183,7 @@ impl ForceTable {
     /// The largest `Σ_j |λ_j|` of basis coordinates whose forces `Σ_j λ_j s_j` (local and
     /// object frame, torsion) are surely finite.
     #[inline]
-    pub(crate) fn lambda_limit(&self) -> f64 {
+    pub fn lambda_limit(&self) -> f64 {
         self.lambda_limit
     }
 
@@ -176,7 +194,7 @@ impl ForceTable {
 
     /// Memory the table holds, in bytes.
     pub fn heap_bytes(&self) -> usize {
-        use std::mem::size_of;
+        use core::mem::size_of;
         let p = &self.polytope;
         let csr = |c: &crate::csr::Csr| 4 * (c.offsets().len() + c.items().len());
         size_of::<ForceTable>()

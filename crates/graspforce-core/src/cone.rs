@@ -1,7 +1,9 @@
 //! The linearized friction cone of one contact (paper eq. 2, 5 and 6).
 
 use crate::linalg::norm3;
-use std::f64::consts::{PI, TAU};
+#[cfg_attr(feature = "std", allow(unused_imports))] // std's own `f64` methods, when linked
+use crate::math::Real;
+use core::f64::consts::{PI, TAU};
 
 /// Side edge `s_ij = f_i^U [1, mu_i cos(2 pi j / n), mu_i sin(2 pi j / n)]ᵀ` (paper eq. 5),
 /// in the contact's local frame `(n, o, t)`, for `j = 1..=n`.

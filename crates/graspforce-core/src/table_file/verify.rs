@@ -8,7 +8,13 @@ use crate::grasp::{Contact, Grasp};
 use crate::linalg::{Vec6, dot6};
 use crate::polytope::{Basis, NO_NEIGHBOUR, Polytope};
 use crate::table::{ForceMap, ForceTable, Seed};
-use std::time::Duration;
+use alloc::borrow::ToOwned;
+use alloc::format;
+use alloc::string::String;
+use alloc::string::ToString;
+use alloc::vec;
+use alloc::vec::Vec;
+use core::time::Duration;
 
 fn finite<'a>(mut xs: impl Iterator<Item = &'a f64>) -> bool {
     xs.all(|x| x.is_finite())
@@ -17,7 +23,7 @@ fn finite<'a>(mut xs: impl Iterator<Item = &'a f64>) -> bool {
 /// Checks every invariant the online methods rely on, then builds the table: the contacts
 /// are valid and their primitive wrenches are the stored ones, the polytope passes
 /// [`Polytope::validate`] against them, and every other index and number is in range.
-pub(super) fn assemble(d: TableData<'_>) -> std::result::Result<ForceTable, String> {
+pub(super) fn assemble(d: TableData<'_>) -> core::result::Result<ForceTable, String> {
     let n = d.friction_sides as usize;
     let m = d.contacts.len();
     if n < 3 || m == 0 {
@@ -50,7 +56,7 @@ pub(super) fn assemble(d: TableData<'_>) -> std::result::Result<ForceTable, Stri
         friction_sides: n,
         cone_approximation: d.cone_approximation,
     };
-    if grasp.wrench_count() > crate::budget::MAX_WRENCHES {
+    if grasp.wrench_count() > crate::grasp::MAX_WRENCHES {
         return Err("too many primitive wrenches".to_owned());
     }
     let wrenches = grasp.primitive_wrenches();
@@ -148,7 +154,7 @@ const EXACT: f64 = 1e-9;
 
 /// The contacts must be what validating their own numbers as a grasp file gives: unit
 /// normals and tangents, `t = n × o`, primitive wrenches finite.
-fn check_contacts(contacts: &[Contact]) -> std::result::Result<(), String> {
+fn check_contacts(contacts: &[Contact]) -> core::result::Result<(), String> {
     for (i, c) in contacts.iter().enumerate() {
         let spec = c.to_spec();
         let again = crate::grasp::validate_contact(&spec, i + 1, "the table")
@@ -179,7 +185,7 @@ fn check_contacts(contacts: &[Contact]) -> std::result::Result<(), String> {
 /// The largest errors of the numbers the online methods use, each relative to the terms
 /// that produce it: `M_B^{-1} M_B = I`, `u_B = M_B^{-T} 1` against the stored vertex on
 /// the members, and the slacks `1 − w_k·u_l` (negative for none, zero for the incident).
-fn check_numbers(p: &Polytope, w: &[Vec6]) -> std::result::Result<(), String> {
+fn check_numbers(p: &Polytope, w: &[Vec6]) -> core::result::Result<(), String> {
     // The whitening enters the answers only as the norm of the certificate's residual;
     // any invertible one gives a norm.
     if crate::linalg::invert6(&p.whitening, 1e-12).is_none() {
@@ -244,7 +250,7 @@ fn check_numbers(p: &Polytope, w: &[Vec6]) -> std::result::Result<(), String> {
 /// The bases of each facet cover it, the adjacency is the ridge relation of the facets,
 /// and every basis link leads to a basis with the face it crosses (see the comment above
 /// [`EXACT`]).
-fn check_triangulation(p: &Polytope, w: &[Vec6]) -> std::result::Result<(), String> {
+fn check_triangulation(p: &Polytope, w: &[Vec6]) -> core::result::Result<(), String> {
     let face_of = |b: &Basis, slot: usize| {
         let mut face = [0u32; 5];
         for (f, j) in face.iter_mut().zip((0..6).filter(|&j| j != slot)) {
@@ -345,7 +351,7 @@ fn check_triangulation(p: &Polytope, w: &[Vec6]) -> std::result::Result<(), Stri
 }
 
 /// A seed's vertex is the vertex of its basis.
-fn check_seeds(p: &Polytope, seeds: &[Seed]) -> std::result::Result<(), String> {
+fn check_seeds(p: &Polytope, seeds: &[Seed]) -> core::result::Result<(), String> {
     for (i, s) in seeds.iter().enumerate() {
         let facet = p.bases[s.basis as usize].facet as usize;
         if s.vertex != p.vertices[facet] {
@@ -365,7 +371,7 @@ fn check_force_maps(
     pw: &crate::grasp::PrimitiveWrenches,
     p: &Polytope,
     stored: &[ForceMap],
-) -> std::result::Result<Vec<ForceMap>, String> {
+) -> core::result::Result<Vec<ForceMap>, String> {
     let m = grasp.len();
     let maps = crate::force_map::force_maps(grasp, pw, p).map_err(|e| e.to_string())?;
     for (i, (a, b)) in maps.iter().zip(stored).enumerate() {

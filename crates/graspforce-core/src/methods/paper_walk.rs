@@ -1,8 +1,10 @@
 //! The paper's walk as published (Section IV-B with eq. 11).
 
-use super::{Method, MethodKind, hand_wrench, solve_scaled, write_mapped};
+use super::{Method, MethodKind};
 use crate::error::Result;
 use crate::linalg::{Vec6, dot6};
+use crate::mapped::write_mapped;
+use crate::scale::{hand_wrench, solve_scaled};
 use crate::solution::Solution;
 use crate::table::ForceTable;
 

@@ -3,8 +3,11 @@
 //! as its fields one after another, with nothing between them).
 
 use super::{TableData, TableDataV1};
+use alloc::borrow::Cow;
+use alloc::format;
+use alloc::string::String;
+use alloc::vec::Vec;
 use serde::de::DeserializeOwned;
-use std::borrow::Cow;
 
 /// Where and why a payload does not decode.
 #[derive(Debug)]

@@ -7,6 +7,7 @@
 //! residuals below from the primitive wrenches.
 
 use crate::linalg::{Vec6, dot6, mat_vec6, norm6};
+use crate::scale::{exponent, largest, pow2};
 use crate::solution::Solution;
 use crate::table::ForceTable;
 
@@ -41,9 +42,9 @@ impl Certificate {
         let u = table.vertices()[sol.vertex as usize];
         // Measured on `w` and `λ` scaled by a power of two (exactly) to a largest component
         // of `w` near 1: relative, and free of overflow in the squares at any finite scale.
-        let big = w.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let big = largest(&w);
         let c = match big > 0.0 && big.is_finite() {
-            true => 2f64.powi(-(big.log2().floor() as i32).clamp(-1022, 1023)),
+            true => pow2(-exponent(big, -1022)),
             false => 1.0,
         };
         let unit = w.map(|x| x * c);

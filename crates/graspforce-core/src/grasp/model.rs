@@ -7,8 +7,11 @@
 //! torsion `tau` about the normal; its primitive wrench is `[R s; r × (R s) + tau n]`
 //! (eq. 9 with the torsion added), `R = [n o t]`.
 
+#[cfg_attr(feature = "std", allow(unused_imports))] // std's own `f64` methods, when linked
+use crate::math::Real;
+use alloc::vec::Vec;
+use core::f64::consts::{FRAC_PI_2, PI, TAU};
 use serde::{Deserialize, Serialize};
-use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 /// What a contact can transmit.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]

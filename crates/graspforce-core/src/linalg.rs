@@ -2,6 +2,8 @@
 //!
 //! Everything here works on plain arrays so that the online path can use it without
 //! allocation; matrices are row-major (`m[row][col]`).
+#[cfg_attr(feature = "std", allow(unused_imports))] // std's own `f64` methods, when linked
+use crate::math::Real;
 
 /// A wrench, or a point of the polar polytope: `[fx, fy, fz, tx, ty, tz]`.
 pub type Vec6 = [f64; 6];
@@ -39,14 +41,15 @@ pub fn mat_t_vec6(m: &Mat6, v: &Vec6) -> Vec6 {
 }
 
 /// Defines `fn $name` that runs `$body` (an `#[inline(always)]` function) compiled for
-/// AVX2 when the CPU has it, and portably otherwise: the one way this crate dispatches to
+/// AVX2 when the CPU has it (detected at run time with the `std` feature), and portably
+/// otherwise: the one way this crate dispatches to
 /// SIMD. No operation is fused, so both give the same result bit for bit; only the
 /// offline phase uses these.
 macro_rules! wide {
     ($(#[$doc:meta])* $vis:vis $name:ident / $avx2:ident => $body:ident ($($arg:ident: $ty:ty),*) -> $ret:ty) => {
         $(#[$doc])*
         $vis fn $name($($arg: $ty),*) -> $ret {
-            #[cfg(target_arch = "x86_64")]
+            #[cfg(all(feature = "std", target_arch = "x86_64"))]
             if std::arch::is_x86_feature_detected!("avx2") {
                 // SAFETY: the CPU reports AVX2.
                 return unsafe { $avx2($($arg),*) };
@@ -54,7 +57,7 @@ macro_rules! wide {
             $body($($arg),*)
         }
 
-        #[cfg(target_arch = "x86_64")]
+        #[cfg(all(feature = "std", target_arch = "x86_64"))]
         #[target_feature(enable = "avx2")]
         fn $avx2($($arg: $ty),*) -> $ret {
             $body($($arg),*)
@@ -62,6 +65,7 @@ macro_rules! wide {
     };
 }
 
+#[allow(unused_imports)]
 pub(crate) use wide;
 
 wide! {
@@ -305,7 +309,7 @@ mod tests {
         }
         let big = normalize3_safe(&[1e308, 1e308, 0.0]).unwrap();
         assert!(
-            (big[0] - std::f64::consts::FRAC_1_SQRT_2).abs() <= 2e-16,
+            (big[0] - core::f64::consts::FRAC_1_SQRT_2).abs() <= 2e-16,
             "{big:?}"
         );
         let tiny = normalize3_safe(&[3e-310, 4e-310, 0.0]).unwrap();

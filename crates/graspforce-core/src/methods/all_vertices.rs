@@ -1,8 +1,10 @@
 //! The maximum over every vertex (eq. 17), then the force maps (eq. 11).
 
-use super::{Method, MethodKind, hand_wrench, solve_scaled, write_mapped};
+use super::{Method, MethodKind};
 use crate::error::Result;
 use crate::linalg::Vec6;
+use crate::mapped::write_mapped;
+use crate::scale::{hand_wrench, solve_scaled};
 use crate::solution::Solution;
 use crate::table::ForceTable;
 

@@ -8,6 +8,8 @@ use crate::grasp::{Grasp, PrimitiveWrenches, whitening_weights};
 use crate::linalg::Vec6;
 use crate::polytope::Polytope;
 use crate::table::ForceMap;
+use alloc::format;
+use alloc::vec::Vec;
 use nalgebra::{Matrix6, Vector6};
 
 /// `D_{i,l} = S_i C_{i,l}` with `C_l = I_{l,1} W_{l,1}^+` for every vertex `l` and contact
@@ -24,15 +26,11 @@ use nalgebra::{Matrix6, Vector6};
 /// against its residual, so that `Σ_k λ_k w_k = w` holds to round-off. When every
 /// contact has the same force bound (`a_k = 1`) this is the paper's least-norm `λ`
 /// (eq. 10). At a simplicial vertex `W^+` is its one basis's inverse.
-pub(crate) fn force_maps(
-    grasp: &Grasp,
-    pw: &PrimitiveWrenches,
-    p: &Polytope,
-) -> Result<Vec<ForceMap>> {
+pub fn force_maps(grasp: &Grasp, pw: &PrimitiveWrenches, p: &Polytope) -> Result<Vec<ForceMap>> {
     let m = grasp.len();
     let weight = whitening_weights(grasp, pw);
     // The budget of the build fills in `budget` (see `build::table`).
-    let mut out = crate::alloc::try_filled(p.len() * m, [[0.0; 6]; 4])
+    let mut out = crate::fallible::try_filled(p.len() * m, [[0.0; 6]; 4])
         .map_err(|bytes| Error::OutOfMemory { bytes, budget: 0 })?;
     let phi = Matrix6::from_fn(|r, c| p.whitening()[r][c]);
     for l in 0..p.len() {
@@ -64,7 +62,7 @@ pub(crate) fn force_maps(
         y += chol.solve(&residual);
         for &k in inc {
             let row = scaled(k).transpose() * y * weight[k as usize];
-            add(k as usize, &std::array::from_fn(|c| row[c]));
+            add(k as usize, &core::array::from_fn(|c| row[c]));
         }
     }
     Ok(out)

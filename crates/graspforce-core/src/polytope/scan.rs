@@ -2,25 +2,27 @@
 //! inner products are six vector multiply-adds, and fingerprints of index sets.
 
 use crate::linalg::{Vec6, wide};
+use alloc::vec::Vec;
 
 /// The wrenches, coordinate-major. The scans run four lanes wide on machines with AVX2
 /// (no FMA, so the results equal the portable ones bit for bit).
-pub(super) struct Columns {
+pub struct Columns {
     c: [Vec<f64>; 6],
     /// The largest `|w_k|`.
     longest: f64,
 }
 
 impl Columns {
-    pub(super) fn new(w: &[Vec6]) -> Columns {
+    /// The wrenches `w`, stored coordinate by coordinate.
+    pub fn new(w: &[Vec6]) -> Columns {
         Columns {
-            c: std::array::from_fn(|i| w.iter().map(|wk| wk[i]).collect()),
+            c: core::array::from_fn(|i| w.iter().map(|wk| wk[i]).collect()),
             longest: w.iter().map(crate::linalg::norm6).fold(0.0, f64::max),
         }
     }
 
     /// `out[k] = v·w_k`, summed in the same order as [`crate::linalg::dot6`].
-    pub(super) fn dots(&self, v: &Vec6, out: &mut [f64]) {
+    pub fn dots(&self, v: &Vec6, out: &mut [f64]) {
         dots(&self.c, v, out);
     }
 
@@ -28,7 +30,7 @@ impl Columns {
     /// and returns the step `min s_k / r_k` over wrenches that block, those with
     /// `r_k weight_k > threshold` (`weight` is 0 for wrenches already tight), with a
     /// wrench that attains it; or infinity when none blocks.
-    pub(super) fn ratio_test(
+    pub fn ratio_test(
         &self,
         row: &Vec6,
         slack: &[f64],
@@ -49,7 +51,7 @@ impl Columns {
     /// (a contact with a far larger force bound than the others) when `u` is nearly
     /// orthogonal to it.
     #[allow(clippy::too_many_arguments)]
-    pub(super) fn tight(
+    pub fn tight(
         &self,
         slack: &[f64],
         rate: &[f64],
@@ -68,9 +70,9 @@ impl Columns {
 }
 
 /// Tolerances by which a slack may be negative before a vertex counts as infeasible.
-pub(super) const VIOLATION: f64 = 1e3;
+pub const VIOLATION: f64 = 1e3;
 /// Tolerances within which a wrench left out makes an incidence set ambiguous.
-pub(super) const NEAR: f64 = 100.0;
+pub const NEAR: f64 = 100.0;
 
 #[inline(always)]
 fn dots_portable(c: &[Vec<f64>; 6], v: &Vec6, out: &mut [f64]) {
@@ -282,7 +284,7 @@ wide! {
 /// The hash-map key of a sorted set of indices: exact for up to ten indices below 4096
 /// (the indices side by side, with the length), otherwise a 128-bit fingerprint (two
 /// independent 64-bit mixes) with the top bit set, so the two kinds never meet.
-pub(super) fn set_key(items: &[u32]) -> u128 {
+pub fn set_key(items: &[u32]) -> u128 {
     if items.len() <= 10 && items.iter().all(|&k| k < 4096) {
         let mut key = items.len() as u128;
         for (i, &k) in items.iter().enumerate() {
@@ -294,7 +296,7 @@ pub(super) fn set_key(items: &[u32]) -> u128 {
 }
 
 /// Whether `set_key` of a set of this size is exact.
-pub(super) fn key_is_exact(items: &[u32]) -> bool {
+pub fn key_is_exact(items: &[u32]) -> bool {
     items.len() <= 10 && items.iter().all(|&k| k < 4096)
 }
 
@@ -347,7 +349,7 @@ mod tests {
     #[test]
     fn wide_and_portable_scans_agree_bit_for_bit() {
         let w: Vec<Vec6> = (0..37)
-            .map(|k| std::array::from_fn(|i| ((k * 5 + i * 3) % 11) as f64 * 0.37 - 1.5))
+            .map(|k| core::array::from_fn(|i| ((k * 5 + i * 3) % 11) as f64 * 0.37 - 1.5))
             .collect();
         let cols = Columns::new(&w);
         let v = [0.3, -1.0, 2.0, 0.5, -0.25, 1.5];
@@ -382,7 +384,7 @@ mod tests {
     #[test]
     fn column_dots_equal_dot6() {
         let w: Vec<Vec6> = (0..9)
-            .map(|k| std::array::from_fn(|i| ((k * 5 + i * 3) % 7) as f64 - 2.5))
+            .map(|k| core::array::from_fn(|i| ((k * 5 + i * 3) % 7) as f64 - 2.5))
             .collect();
         let v = [0.3, -1.0, 2.0, 0.5, -0.25, 1.5];
         let mut out = vec![0.0; 9];

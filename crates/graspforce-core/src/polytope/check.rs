@@ -13,7 +13,10 @@ use super::Polytope;
 use super::basis::NO_NEIGHBOUR;
 use super::scan::Columns;
 use crate::linalg::{Vec6, dot6, mat_vec6};
-use std::fmt;
+use alloc::format;
+use alloc::string::String;
+use alloc::vec;
+use core::fmt;
 
 /// Slack or identity error allowed in a check, relative to the size of the terms that
 /// produce it (the build itself keeps these near 1e-12).
@@ -32,7 +35,7 @@ impl fmt::Display for Inconsistency {
     }
 }
 
-impl std::error::Error for Inconsistency {}
+impl core::error::Error for Inconsistency {}
 
 fn fail<T>(message: String) -> Result<T, Inconsistency> {
     Err(Inconsistency(message))
@@ -175,7 +178,7 @@ impl Polytope {
     /// of the inner product, with room). By weak duality a walk that stops at `λ >= 0`
     /// has sigma within this (relative) of the optimum, so it bounds the error of every
     /// online answer (see [`crate::Certificate`]).
-    pub(crate) fn worst_violation(&self, wrenches: &[Vec6]) -> f64 {
+    pub fn worst_violation(&self, wrenches: &[Vec6]) -> f64 {
         let columns = Columns::new(wrenches);
         let mut dots = vec![0.0; wrenches.len()];
         let mut worst = 0.0f64;
@@ -192,7 +195,9 @@ impl Polytope {
         worst
     }
 
-    fn check_vertices(&self, wrenches: &[Vec6]) -> Result<(), Inconsistency> {
+    /// The last of [`Polytope::validate`]'s checks alone: each vertex finite and feasible,
+    /// with its incident wrenches tight.
+    pub fn check_vertices(&self, wrenches: &[Vec6]) -> Result<(), Inconsistency> {
         let columns = Columns::new(wrenches);
         let mut dots = vec![0.0; wrenches.len()];
         for (v, u) in self.vertices.iter().enumerate() {
@@ -251,60 +256,4 @@ fn within(error: f64, tol: f64) -> bool {
 
 fn ascending(xs: &[u32]) -> bool {
     xs.windows(2).all(|w| w[0] < w[1])
-}
-
-#[cfg(test)]
-mod tests {
-    use crate::{ForceTable, Grasp};
-
-    /// A box held at two antipodal pairs of faces.
-    fn table() -> ForceTable {
-        let contact = |p: [f64; 3], n: [f64; 3]| {
-            format!(
-                "[[contacts]]\nposition = {p:?}\nnormal = {n:?}\nfriction = 0.5\nmax_force = 10.0\n"
-            )
-        };
-        let text = [
-            "friction_sides = 4\n".to_owned(),
-            contact([1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]),
-            contact([-1.0, 0.0, 0.0], [1.0, 0.0, 0.0]),
-            contact([0.0, 2.0, 0.5], [0.0, -1.0, 0.0]),
-            contact([0.0, -2.0, -0.5], [0.0, 1.0, 0.0]),
-        ]
-        .concat();
-        ForceTable::build(&Grasp::from_toml_str(&text, "box").unwrap()).unwrap()
-    }
-
-    #[test]
-    fn a_built_polytope_is_valid_and_each_kind_of_damage_is_found() {
-        let t = table();
-        let w = &t.wrenches().wrench;
-        let p = t.polytope();
-        assert_eq!(p.validate(w), Ok(()));
-        let refused = |damage: &dyn Fn(&mut super::Polytope), words: &str| {
-            let mut q = p.clone();
-            damage(&mut q);
-            let e = q.validate(w).expect_err(words).to_string();
-            assert!(e.contains(words), "`{words}` not in: {e}");
-        };
-        // Row 0 of the first basis's inverse, moved in every coordinate.
-        refused(
-            &|q| q.bases[0].columns.iter_mut().for_each(|c| c[0] += 1e-3),
-            "does not invert",
-        );
-        refused(&|q| q.vertices[1][0] += 1e-3, "is not vertex 1");
-        // Feasibility: with one wrench twice as long, some vertex violates its constraint
-        // and the vertices it was tight at no longer have it tight.
-        let mut longer = w.clone();
-        longer[3] = longer[3].map(|x| 2.0 * x);
-        let e = p.check_vertices(&longer).unwrap_err().to_string();
-        assert!(e.contains("wrench 3 has slack"), "{e}");
-        refused(
-            &|q| q.bases[0].neighbour[0] = q.bases.len() as u32,
-            "neighbour",
-        );
-        refused(&|q| q.bases[0].facet += 1, "belongs to another vertex");
-        refused(&|q| q.internal[0][0] += 1.0, "whitened");
-        refused(&|q| q.facet_bases[0][1] = 0, "outside the basis array");
-    }
 }

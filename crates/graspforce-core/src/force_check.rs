@@ -18,6 +18,9 @@
 //! [`Grasp::torque_scale`]: crate::Grasp::torque_scale
 
 use crate::linalg::Vec6;
+#[cfg_attr(feature = "std", allow(unused_imports))] // std's own `f64` methods, when linked
+use crate::math::Real;
+use crate::scale::unit_factors;
 use crate::solution::{Solution, Status};
 use crate::table::ForceTable;
 
@@ -101,14 +104,6 @@ impl ForceFault {
 /// A norm without overflow: the numbers are already scaled near 1.
 fn norm(v: &[f64]) -> f64 {
     v.iter().map(|x| x * x).sum::<f64>().sqrt()
-}
-
-/// The power of two `2^-e` that brings the largest magnitude `big > 0` into `[1, 2)`, as
-/// two factors so that neither overflows.
-fn unit_factors(big: f64) -> (f64, f64) {
-    let e = (big.log2().floor() as i32).clamp(-1074, 1023);
-    let (a, b) = (e / 2, e - e / 2);
-    (2f64.powi(-a), 2f64.powi(-b))
 }
 
 /// Checks the answer `sol` for the external wrench `w_ext` on `table`'s grasp: its

@@ -10,12 +10,14 @@
 //!
 //! Reads a [`ForceTable`] and nothing else; never allocates.
 
-use super::{Method, MethodKind, hand_wrench};
+use super::{Method, MethodKind};
 use crate::error::{Error, Result};
 use crate::linalg::{Vec6, dot6};
 use crate::polytope::NO_NEIGHBOUR;
+use crate::scale::{Finite, hand_wrench, unit_scaled};
 use crate::solution::{ContactForce, Solution, Status};
 use crate::table::ForceTable;
+use alloc::format;
 
 /// `λ_j` counts as negative below `−NEGATIVE · Σ|λ|`.
 const NEGATIVE: f64 = 1e-12;
@@ -115,7 +117,7 @@ impl Solver<'_> {
             method: MethodKind::Walk.name(),
             w_ext: *w_ext,
         };
-        let (unit, factor) = super::unit_scaled(w).ok_or_else(too_large)?;
+        let (unit, factor) = unit_scaled(w).ok_or_else(too_large)?;
         let walked = walk(self.table, start, &unit, self.max_steps);
         if walked.status == Status::Fallback {
             uncovered(&walked.lambda, w_ext)?;
@@ -129,13 +131,13 @@ impl Solver<'_> {
             walked.status,
             out,
         );
-        // Every number, each tested (`x * 0` is NaN exactly when `x` is not finite).
-        let total = out
-            .forces
-            .iter()
-            .flat_map(|f| f.numbers())
-            .fold(out.sigma * 0.0, |s, x| s + x * 0.0);
-        if !total.is_finite() {
+        // Every number, each tested.
+        let mut finite = Finite::new();
+        finite.add(out.sigma);
+        for x in out.forces.iter().flat_map(|f| f.numbers()) {
+            finite.add(*x);
+        }
+        if !finite.holds() {
             return Err(too_large());
         }
         self.current = Some(walked.basis);

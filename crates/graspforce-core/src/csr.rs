@@ -1,4 +1,5 @@
 //! Compressed sparse rows: one contiguous array of items and the offsets of each row.
+use alloc::vec::Vec;
 
 /// Rows of `u32` items stored contiguously (adjacency lists, incidence sets).
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -29,8 +30,8 @@ impl Csr {
     /// Makes room for `rows` more rows of `items` items in all, or fails with the bytes
     /// asked for.
     pub fn try_reserve(&mut self, rows: usize, items: usize) -> Result<(), usize> {
-        crate::alloc::try_grow(&mut self.offsets, rows)?;
-        crate::alloc::try_grow(&mut self.items, items)
+        crate::fallible::try_grow(&mut self.offsets, rows)?;
+        crate::fallible::try_grow(&mut self.items, items)
     }
 
     /// Appends a row.
