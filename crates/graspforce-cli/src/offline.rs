@@ -4,6 +4,7 @@
 use crate::failure::Failure;
 use crate::flags::parse_size;
 use graspforce::polytope::Progress;
+use graspforce::prelude::*;
 use graspforce::{BuildOptions, Error, ForceTable, Grasp};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;

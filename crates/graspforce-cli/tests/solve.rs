@@ -9,6 +9,7 @@ mod common;
 use common::{
     SQUARE_PRISM, WRENCH_HEADER, example, file, rows, run, s, scratch, text, wrench_text, wrenches,
 };
+use graspforce::prelude::*;
 use graspforce::{ForceTable, Grasp, MethodKind, Solution};
 use std::path::Path;
 

@@ -11,6 +11,7 @@
 mod common;
 
 use common::{WRENCH_HEADER, bin, example, s, scratch, solve_live};
+use graspforce::prelude::*;
 use graspforce::{ForceTable, Grasp, MethodKind, Solution, trajectory};
 use std::io::{BufRead, BufReader, Write};
 use std::process::Stdio;

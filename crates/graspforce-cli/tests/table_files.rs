@@ -4,6 +4,7 @@
 mod common;
 
 use common::{example, example_arg, expect_run, expect_run_strict, file, run, s, scratch, text};
+use graspforce::prelude::*;
 
 #[test]
 fn damaged_table_files_are_refused() {

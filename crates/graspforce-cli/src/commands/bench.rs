@@ -9,6 +9,7 @@ use crate::io::source::{WrenchSource, stream_name};
 use crate::io::stdio::print;
 use crate::offline::BuildArgs;
 use crate::words::count;
+use graspforce::prelude::*;
 use graspforce::{
     AllVertices, BuildOptions, ForceTable, Grasp, MethodKind, PaperWalk, Simplex, Solution, Solver,
     Vec6,

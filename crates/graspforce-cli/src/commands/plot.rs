@@ -13,6 +13,7 @@ use crate::num::Num;
 use crate::offline::{BuildArgs, refused};
 use crate::words::count;
 use figure::{Format, Instant, Units};
+use graspforce::prelude::*;
 use graspforce::{MethodKind, Solution, WrenchSample};
 use std::path::PathBuf;
 

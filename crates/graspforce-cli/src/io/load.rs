@@ -5,6 +5,7 @@
 use crate::failure::Failure;
 use crate::io::paths::is_dash;
 use crate::io::patient::{self, Patient, read_at_most};
+use graspforce::prelude::*;
 use graspforce::{Error, ForceTable, Grasp};
 use std::path::Path;
 
@@ -104,7 +105,7 @@ pub fn load_table(path: &Path, max_bytes: usize) -> Result<ForceTable, Failure> 
         let rest = read_at_most(reader, declared).map_err(io)?;
         bytes.extend_from_slice(&rest);
     }
-    Ok(ForceTable::from_bytes(&bytes, &origin)?)
+    Ok(ForceTable::from_bytes(&bytes, &origin).map_err(graspforce::Error::from)?)
 }
 
 /// Refuses `-` for an input that is read from a file (only `--wrenches` reads standard

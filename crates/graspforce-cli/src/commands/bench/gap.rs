@@ -13,6 +13,7 @@ use crate::offline::BuildArgs;
 use crate::words::count;
 use graspforce::ConeApproximation;
 use graspforce::exact::{ExactSolver, LinearizedSolver};
+use graspforce::prelude::*;
 use graspforce::{BuildOptions, Error, ForceTable, Grasp, Solution, Solver, Vec6};
 use serde_json::{Value, json};
 use std::fmt::Write as _;
