@@ -22,13 +22,22 @@ impl fmt::Display for Num {
 impl Num {
     /// Appends the number to `out` exactly as [`Display`](fmt::Display) writes it, several
     /// times faster (a row of `solve` is mostly numbers): the shortest digits come from the
-    /// Ryu algorithm (the `ryu` crate), the same digits as the standard library's.
+    /// Żmij algorithm (the `zmij` crate), the same digits as the standard library's.
     ///
-    /// Ryu lays them out as `{}` and `{:e}` do here, with two exceptions: an integer gets
-    /// `.0` (`20.0`), and a number from 1e-5 up to 1e-4 is written plain (`0.000099`, where
-    /// `{:e}` writes `9.9e-5`). Ryu writes the exponent form exactly outside 1e-5 .. 1e16.
+    /// Żmij lays them out as `{}` and `{:e}` do here, with three exceptions: an integer gets
+    /// `.0` (`20.0`), a number from 1e-5 up to 1e-4 is written plain (`0.000099`, where
+    /// `{:e}` writes `9.9e-5`), and a positive exponent has its sign (`1e+16`). Żmij writes
+    /// the exponent form outside 1e-5 .. 1e16, as `{:e}` does here.
+    #[inline]
     pub fn push_to(self, out: &mut String) {
         let x = self.0;
+        let a = x.abs();
+        if (1e-4..1e16).contains(&a) && !may_tie(x) {
+            let mut buffer = zmij::Buffer::new();
+            let text = buffer.format_finite(x);
+            out.push_str(text.strip_suffix(".0").unwrap_or(text));
+            return;
+        }
         if x == 0.0 {
             out.push_str(if x.is_sign_negative() { "-0" } else { "0" });
             return;
@@ -37,12 +46,10 @@ impl Num {
             let _ = write!(out, "{self}");
             return;
         }
-        let mut buffer = ryu::Buffer::new();
+        let mut buffer = zmij::Buffer::new();
         let text = buffer.format_finite(x);
-        if let Some(integer) = text.strip_suffix(".0") {
-            out.push_str(integer);
-        } else if let Some(digits) = text.trim_start_matches('-').strip_prefix("0.0000") {
-            // |x| = 0.0000DIGITS, DIGITS without a leading zero (Ryu's exponent form starts
+        if let Some(digits) = text.trim_start_matches('-').strip_prefix("0.0000") {
+            // |x| = 0.0000DIGITS, DIGITS without a leading zero (Żmij's exponent form starts
             // below 1e-5): `D.IGITSe-5`.
             if x < 0.0 {
                 out.push('-');
@@ -54,6 +61,10 @@ impl Num {
                 out.push_str(rest);
             }
             out.push_str("e-5");
+        } else if let Some((mantissa, exponent)) = text.split_once("e+") {
+            out.push_str(mantissa);
+            out.push('e');
+            out.push_str(exponent);
         } else {
             out.push_str(text);
         }
@@ -61,9 +72,9 @@ impl Num {
 }
 
 /// True when the shortest digits of `x` may be a tie between two (1 + 2^-17 is
-/// 1.00000762939453125, between 1.0000076293945312 and ...313 at the same distance): Ryu
-/// then takes the even one, the standard library the larger, so such a number is left to
-/// the standard library.
+/// 1.00000762939453125, between 1.0000076293945312 and ...313 at the same distance): Żmij
+/// (as Ryu) then takes the even one, the standard library the larger, so such a number is
+/// left to the standard library.
 ///
 /// A tie needs the exact decimal value of `x` to have one digit more than the shortest
 /// form, at most 18, and that digit to be 5. With `x = M 2^-K`, `M` odd, the exact value
@@ -177,7 +188,7 @@ mod tests {
             state.wrapping_mul(0x2545_f491_4f6c_dd1d)
         };
         // Dyadic numbers with K fractional bits: those that may be ties (K <= 25) and, from
-        // K = 26 on, numbers whose digits come from Ryu although they are short and exact.
+        // K = 26 on, numbers whose digits come from Żmij although they are short and exact.
         for k in 1..=60 {
             for bits in [1, 2, 8, 20, 30, 40, 53] {
                 for _ in 0..200 {
