@@ -1,8 +1,9 @@
 //! `graspforce solve`: contact forces for every instant of a wrench stream.
 //!
-//! The stream is read, solved and written one instant at a time, so memory does not grow
-//! with its length, and a live stream (`sensor | graspforce solve g.toml --wrenches - |
-//! controller`) gets each row as soon as it is solved. An instant that cannot be read or
+//! The stream is read and solved on one thread and checked, formatted and written on
+//! another, in blocks of instants handed on in the stream's order (`pipeline`), so memory
+//! does not grow with its length, both cores work, and a live stream (`sensor | graspforce
+//! solve g.toml --wrenches - | controller`) gets each row as soon as it is solved. An instant that cannot be read or
 //! solved is reported on standard error and left out; the others are written, and the
 //! command exits with 1 at the end.
 //!
@@ -11,20 +12,22 @@
 //! the linearized sigma, and an instant it cannot solve is reported and left out as any
 //! other.
 
+mod pipeline;
 mod rows;
 mod summary;
 
 use crate::count;
 use crate::offline::{BuildArgs, refused};
-use crate::output::{self, Num, Output, is_dash};
+use crate::output::{self, Output, is_dash};
 use crate::{Failure, WrenchSource, note};
 use graspforce::trajectory::{self, Reader};
-use graspforce::{Error, ExactSolver, MethodKind, Solution, WrenchSample};
+use graspforce::{ExactSolver, MethodKind, WrenchSample};
+use pipeline::Place;
 use rows::{Columns, certificate_line, finite};
 use std::fs::File;
 use std::io::{BufReader, Stdin};
 use std::path::{Path, PathBuf};
-use std::time::Instant;
+use std::sync::{Arc, mpsc};
 use summary::Stats;
 
 #[derive(clap::Args)]
@@ -105,7 +108,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         Output::check(p, "the certificates")?;
     }
 
-    let mut samples = args.source.open()?;
+    let samples = args.source.open()?;
     let table = match (&args.grasp, &args.table) {
         (_, Some(path)) => crate::offline::load_table(path, args.build.options().max_bytes)?,
         (Some(path), None) => {
@@ -137,57 +140,72 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     line.push('\n');
     csv.write(&line)?;
 
-    let mut solver = args.method.solver(&table);
-    let mut sol = Solution::new(&table);
+    // The instants are read and walked on one thread, checked, formatted and written on
+    // this one (`pipeline`), in the stream's order.
+    let table = Arc::new(table);
+    let place = Place::of(&samples);
+    let (blocks, received) = mpsc::sync_channel(pipeline::BLOCKS_IN_FLIGHT);
+    let (used, returned) = mpsc::channel();
+    let reader = {
+        let (table, method) = (Arc::clone(&table), args.method);
+        std::thread::spawn(move || {
+            pipeline::read_and_solve(samples, table, method, blocks, returned)
+        })
+    };
     let mut stats = Stats::new(&table, args.exact);
     let mut failed = 0usize;
     let mut stopped = false;
-    loop {
-        if live && !samples.row_waiting() {
-            csv.flush_live()?;
-            certificates.flush_live()?;
-        }
-        let Some(item) = samples.next() else { break };
-        let s = match item {
-            Ok(s) => s,
-            Err(e) => {
-                note!("error: {}: {}", samples.at(samples.time()), problem(&e));
-                if samples.ended() {
-                    stopped = true;
-                } else {
-                    failed += 1;
+    // The rows of a block, and their certificates.
+    let (mut text, mut lines) = (String::new(), String::new());
+    for block in received {
+        text.clear();
+        lines.clear();
+        for item in block.items() {
+            if let Some((message, ended)) = &item.failed {
+                note!("error: {message}");
+                match ended {
+                    true => stopped = true,
+                    false => failed += 1,
                 }
                 continue;
             }
-        };
-        let start = Instant::now();
-        let solved = solver.solve(&s.w_ext, &mut sol);
-        stats.time += start.elapsed();
-        let checked = (|| -> Result<_, String> {
-            solved.map_err(|e| e.to_string())?;
-            let sigma_exact = exact_sigma(exact.as_mut(), &s)?;
-            finite(&sol, sigma_exact)?;
-            let measured = stats.measure(&table, &s, &sol)?;
-            let certificate = match certificates.is_some() {
-                true => certificate_line(&table, &s, &sol)?,
-                false => String::new(),
+            let (s, sol) = (&item.sample, &item.sol);
+            let checked = (|| -> Result<_, String> {
+                let sigma_exact = exact_sigma(exact.as_mut(), s)?;
+                finite(sol, sigma_exact)?;
+                let measured = item.measured.clone()?;
+                let certificate = match certificates.is_some() {
+                    true => certificate_line(&table, s, sol)?,
+                    false => String::new(),
+                };
+                Ok((sigma_exact, measured, certificate))
+            })();
+            let (sigma_exact, measured, certificate) = match checked {
+                Ok(c) => c,
+                Err(why) => {
+                    note!("error: {}: {why}", place.at(item.number, Some(s.t)));
+                    failed += 1;
+                    continue;
+                }
             };
-            Ok((sigma_exact, measured, certificate))
-        })();
-        let (sigma_exact, measured, certificate) = match checked {
-            Ok(c) => c,
-            Err(why) => {
-                note!("error: {}: {why}", samples.at(Some(s.t)));
-                failed += 1;
-                continue;
-            }
-        };
-        stats.add(&table, &sol, sigma_exact, measured);
-        line.clear();
-        columns.row(&mut line, s.t, &sol, sigma_exact);
-        csv.write(&line)?;
-        certificates.write(&certificate)?;
+            stats.add(&table, sol, sigma_exact, measured);
+            columns.row(&mut text, s.t, sol, sigma_exact);
+            lines.push_str(&certificate);
+        }
+        csv.write(&text)?;
+        certificates.write(&lines)?;
+        if block.flush {
+            csv.flush_live()?;
+            certificates.flush_live()?;
+        }
+        // The reader may have ended; the block is then dropped.
+        let _ = used.send(block);
     }
+    let tail = match reader.join() {
+        Ok(tail) => tail,
+        Err(panic) => std::panic::resume_unwind(panic),
+    };
+    stats.time = tail.time;
     stats.report(args.method);
 
     let mut summary = Vec::new();
@@ -200,8 +218,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     if stopped {
         summary.push(format!(
             "{} could not be read past line {}",
-            samples.origin(),
-            samples.line()
+            tail.origin, tail.line
         ));
     }
     if stats.count > 0 || summary.is_empty() {
@@ -229,14 +246,6 @@ fn exact_sigma(solver: Option<&mut ExactSolver>, s: &WrenchSample) -> Result<Opt
             Ok(x) => Ok(Some(x.sigma)),
             Err(e) => Err(e.to_string()),
         },
-    }
-}
-
-/// What an error says, without the file and line (the caller names them).
-fn problem(e: &Error) -> String {
-    match e {
-        Error::Wrenches { problem, .. } => problem.clone(),
-        e => e.to_string(),
     }
 }
 
@@ -388,15 +397,11 @@ impl Samples {
         }
     }
 
-    /// Where the instant last read is: `w.csv, line 7 (t = 0.03)`.
-    fn at(&self, t: Option<f64>) -> String {
-        let place = match self {
-            Samples::Named { name, index, .. } => format!("trajectory {name}, instant {index}"),
-            _ => format!("{}, line {}", self.origin(), self.line()),
-        };
-        match t {
-            Some(t) => format!("{place} (t = {})", Num(t)),
-            None => place,
+    /// The line last read (the instant, for a named trajectory), as messages name it.
+    fn number(&self) -> usize {
+        match self {
+            Samples::Named { index, .. } => *index,
+            _ => self.line(),
         }
     }
 }

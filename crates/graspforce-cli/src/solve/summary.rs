@@ -86,28 +86,6 @@ impl Stats {
         }
     }
 
-    /// The library's check of an answer ([`check_forces`]): its equilibrium residual,
-    /// relative to the load (or the largest contact wrench when larger), and its worst cone
-    /// violation; an error for the instant when the forces fail it (equilibrium for every
-    /// method, the cones for every method but `paper` and `all-vertices`, whose departures
-    /// from the cones are counted instead) or cannot be checked.
-    pub(super) fn measure(
-        &mut self,
-        table: &ForceTable,
-        s: &WrenchSample,
-        sol: &Solution,
-    ) -> Result<(f64, f64), String> {
-        match check_forces(table, &s.w_ext, sol) {
-            Ok(c) => Ok((c.residual, c.cone_violation)),
-            Err(ForceFault::NotFinite { .. }) => Err(format!(
-                "the answer (sigma = {}) cannot be checked in double precision; give the \
-                 wrench in larger units",
-                Num(sol.sigma)
-            )),
-            Err(fault) => Err(format!("{fault} (sigma = {})", Num(sol.sigma))),
-        }
-    }
-
     pub(super) fn add(
         &mut self,
         table: &ForceTable,
@@ -218,5 +196,26 @@ impl Stats {
                 count(*n, "instant was answered", "instants were answered")
             );
         }
+    }
+}
+
+/// The library's check of an answer ([`check_forces`]): its equilibrium residual,
+/// relative to the load (or the largest contact wrench when larger), and its worst cone
+/// violation; an error for the instant when the forces fail it (equilibrium for every
+/// method, the cones for every method but `paper` and `all-vertices`, whose departures
+/// from the cones are counted instead) or cannot be checked.
+pub(super) fn measure(
+    table: &ForceTable,
+    s: &WrenchSample,
+    sol: &Solution,
+) -> Result<(f64, f64), String> {
+    match check_forces(table, &s.w_ext, sol) {
+        Ok(c) => Ok((c.residual, c.cone_violation)),
+        Err(ForceFault::NotFinite { .. }) => Err(format!(
+            "the answer (sigma = {}) cannot be checked in double precision; give the \
+             wrench in larger units",
+            Num(sol.sigma)
+        )),
+        Err(fault) => Err(format!("{fault} (sigma = {})", Num(sol.sigma))),
     }
 }
