@@ -28,7 +28,7 @@ use std::fs::File;
 use std::io::{BufReader, Stdin};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, mpsc};
-use summary::Stats;
+use summary::{Stats, measure};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -173,7 +173,10 @@ pub fn run(args: &Args) -> Result<(), Failure> {
             let checked = (|| -> Result<_, String> {
                 let sigma_exact = exact_sigma(exact.as_mut(), s)?;
                 finite(sol, sigma_exact)?;
-                let measured = item.measured.clone()?;
+                let measured = match &item.measured {
+                    Some(measured) => measured.clone()?,
+                    None => measure(&table, s, sol)?,
+                };
                 let certificate = match certificates.is_some() {
                     true => certificate_line(&table, s, sol)?,
                     false => String::new(),

@@ -207,7 +207,7 @@ impl<R: BufRead> Reader<R> {
             if chunk.is_empty() {
                 return Ok(!self.buf.is_empty());
             }
-            let (take, whole) = match chunk.iter().position(|&b| b == b'\n') {
+            let (take, whole) = match find_byte(chunk, b'\n') {
                 Some(i) => (i + 1, true),
                 None => (chunk.len(), false),
             };
@@ -265,7 +265,7 @@ impl<R: BufRead> Reader<R> {
             self.ended = true;
             return Some(Ok(None));
         }
-        let end = chunk.iter().position(|&b| b == b'\n')?;
+        let end = find_byte(chunk, b'\n')?;
         if end > MAX_LINE_BYTES {
             return None;
         }
@@ -297,7 +297,7 @@ fn parse_row(
     let mut rest = Some(text);
     // The fields between commas (a byte search: faster than `split` on short fields).
     while let Some(line) = rest {
-        let f = match line.bytes().position(|b| b == b',') {
+        let f = match find_byte(line.as_bytes(), b',') {
             Some(comma) => {
                 rest = Some(&line[comma + 1..]);
                 field(&line[..comma])
@@ -363,7 +363,7 @@ impl<R: Read> Reader<BufReader<R>> {
     /// once, and rows that arrive faster than they are answered go out in large blocks.
     pub fn row_waiting(&self) -> bool {
         let buffer = self.input.buffer();
-        buffer.iter().position(|&b| b == b'\n').is_some_and(|end| {
+        find_byte(buffer, b'\n').is_some_and(|end| {
             buffer[..end]
                 .iter()
                 .any(|&b| b.is_ascii_alphanumeric() || b == b'-' || b == b'+' || b == b'.')
@@ -401,11 +401,40 @@ impl<R: BufRead> Iterator for Reader<R> {
 
 /// A field without the spaces around it and without its quotes (`"1.5"` is `1.5`).
 fn field(f: &str) -> &str {
+    // A field that starts and ends with an ASCII byte that is neither a space nor a quote
+    // (the common case, tested without decoding) is trimmed already.
+    let plain = |b: &u8| b.is_ascii() && !b.is_ascii_whitespace() && *b != b'"';
+    if f.as_bytes().first().is_some_and(plain) && f.as_bytes().last().is_some_and(plain) {
+        return f;
+    }
     let f = f.trim();
     match f.strip_prefix('"').and_then(|g| g.strip_suffix('"')) {
         Some(inner) => inner.trim(),
         None => f,
     }
+}
+
+/// The first place of `needle` in `hay`, eight bytes at a time (a row is a few hundred
+/// bytes, searched for its line end and its commas).
+fn find_byte(hay: &[u8], needle: u8) -> Option<usize> {
+    const ONES: u64 = 0x0101_0101_0101_0101;
+    const HIGH: u64 = 0x8080_8080_8080_8080;
+    let pattern = ONES * u64::from(needle);
+    let mut words = hay.chunks_exact(8);
+    let mut offset = 0;
+    for word in &mut words {
+        let bytes: [u8; 8] = word.try_into().expect("chunks of 8");
+        let x = u64::from_le_bytes(bytes) ^ pattern;
+        // The high bit of each byte of `x` that is zero, and perhaps of bytes above one that
+        // is (a borrow): the lowest is the first zero byte.
+        let zero = x.wrapping_sub(ONES) & !x & HIGH;
+        if zero != 0 {
+            return Some(offset + (zero.trailing_zeros() / 8) as usize);
+        }
+        offset += 8;
+    }
+    let rest = words.remainder();
+    rest.iter().position(|&b| b == needle).map(|i| offset + i)
 }
 
 /// Writes a wrench stream in the same format.
@@ -423,6 +452,38 @@ pub fn write_csv<W: std::io::Write>(samples: &[WrenchSample], out: W) -> std::io
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The word-at-a-time search against a byte-by-byte one, on every length up to 40 and
+    /// every place of the byte, with bytes around it that differ from it by one bit, by
+    /// 0x80 and not at all (a second copy after the first).
+    #[test]
+    fn find_byte_finds_the_first_copy() {
+        for needle in [b'\n', b',', 0u8, 0x80, 0xff] {
+            for len in 0..40 {
+                for fill in [
+                    b'a',
+                    needle ^ 1,
+                    needle ^ 0x80,
+                    needle.wrapping_sub(1),
+                    0,
+                    0xff,
+                ] {
+                    let mut hay = vec![fill; len];
+                    let want = hay.iter().position(|&b| b == needle);
+                    assert_eq!(find_byte(&hay, needle), want, "{needle} {len} {fill}");
+                    for at in 0..len {
+                        hay.fill(fill);
+                        hay[at] = needle;
+                        if at + 3 < len {
+                            hay[at + 3] = needle;
+                        }
+                        let want = hay.iter().position(|&b| b == needle);
+                        assert_eq!(find_byte(&hay, needle), want, "{needle} {len} {fill} {at}");
+                    }
+                }
+            }
+        }
+    }
 
     #[test]
     fn teapot_starts_as_the_formula_says() {

@@ -27,9 +27,9 @@ pub(super) struct Item {
     pub(super) sample: WrenchSample,
     /// The method's answer, when [`Item::failed`] is `None`.
     pub(super) sol: Solution,
-    /// The library's check of the answer ([`measure`]), made here so that the two threads
-    /// share the work.
-    pub(super) measured: Result<(f64, f64), String>,
+    /// The library's check of the answer ([`measure`]), made here for every other instant
+    /// (the other thread checks the rest), so that the two threads share the work.
+    pub(super) measured: Option<Result<(f64, f64), String>>,
     /// What went wrong reading or solving the instant: its message (where, then what), and
     /// whether the stream ended there.
     pub(super) failed: Option<(String, bool)>,
@@ -138,7 +138,7 @@ pub(super) fn read_and_solve(
                     w_ext: [0.0; 6],
                 },
                 sol: Solution::new(&table),
-                measured: Ok((0.0, 0.0)),
+                measured: None,
                 failed: None,
             });
         }
@@ -154,9 +154,8 @@ pub(super) fn read_and_solve(
                 item.failed = solved
                     .err()
                     .map(|e| (format!("{}: {e}", place.at(item.number, Some(s.t))), false));
-                if item.failed.is_none() {
-                    item.measured = measure(&table, &s, &item.sol);
-                }
+                item.measured = (item.failed.is_none() && block.len % 2 == 0)
+                    .then(|| measure(&table, &s, &item.sol));
             }
             Err(e) => {
                 let message = format!("{}: {}", place.at(item.number, samples.time()), problem(&e));
