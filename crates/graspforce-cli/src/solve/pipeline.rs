@@ -20,6 +20,11 @@ pub(super) const BLOCK_ROWS: usize = 256;
 /// The most blocks waiting in the channel.
 pub(super) const BLOCKS_IN_FLIGHT: usize = 4;
 
+/// This thread checks every `CHECK_EVERY`-th instant of a block, the other thread the rest:
+/// 1, all of them, balances the two (the other thread formats the rows, which costs about
+/// as much as parsing, walking and checking them).
+const CHECK_EVERY: usize = 1;
+
 /// One instant of the stream, as the reading thread leaves it.
 pub(super) struct Item {
     /// The line of the stream (or the instant of a named trajectory) it was read from.
@@ -27,8 +32,8 @@ pub(super) struct Item {
     pub(super) sample: WrenchSample,
     /// The method's answer, when [`Item::failed`] is `None`.
     pub(super) sol: Solution,
-    /// The library's check of the answer ([`measure`]), made here for every other instant
-    /// (the other thread checks the rest), so that the two threads share the work.
+    /// The library's check of the answer ([`measure`]), made here for the instants this
+    /// thread checks ([`CHECK_EVERY`]), so that the two threads share the work.
     pub(super) measured: Option<Result<(f64, f64), String>>,
     /// What went wrong reading or solving the instant: its message (where, then what), and
     /// whether the stream ended there.
@@ -154,7 +159,7 @@ pub(super) fn read_and_solve(
                 item.failed = solved
                     .err()
                     .map(|e| (format!("{}: {e}", place.at(item.number, Some(s.t))), false));
-                item.measured = (item.failed.is_none() && block.len % 2 == 0)
+                item.measured = (item.failed.is_none() && block.len % CHECK_EVERY == 0)
                     .then(|| measure(&table, &s, &item.sol));
             }
             Err(e) => {
