@@ -11,8 +11,13 @@
 #   scripts/bench-stream.sh                          # target/release/graspforce
 #   scripts/bench-stream.sh OLD_BINARY NEW_BINARY    # side by side
 #   ROWS=1000000 RUNS=5 scripts/bench-stream.sh      # a shorter stream, more runs
+#   INSTRUCTIONS=100000 scripts/bench-stream.sh OLD NEW   # also user-space instructions a row
 #
-# Needs GNU time (/usr/bin/time, Debian's `time` package) for the peak memory.
+# Needs GNU time (/usr/bin/time, Debian's `time` package) for the peak memory. On a loaded
+# machine the seconds say little; INSTRUCTIONS=N also counts, with valgrind's callgrind,
+# the instructions each binary executes on the first N rows (file to file), in total and on
+# its busiest thread (`solve` reads and walks on one thread and writes on another, so the
+# busiest thread bounds the rows per second on two or more cores).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -52,6 +57,23 @@ timed() {
 }
 
 median() { sort -g | awk '{ v[NR] = $1 } END { print v[int((NR + 1) / 2)] }'; }
+
+count="${INSTRUCTIONS:-0}"
+if [ "$count" -gt 0 ]; then
+  command -v valgrind > /dev/null || { echo "error: INSTRUCTIONS needs valgrind" >&2; exit 2; }
+  head -n $((count + 1)) "$input" > "$dir/first-$count.csv"
+  printf '%-48s %16s %16s\n' binary instr/row busiest_thread/row
+  for b in "${binaries[@]}"; do
+    rm -f "$dir"/callgrind.out*
+    valgrind --tool=callgrind --separate-threads=yes --callgrind-out-file="$dir/callgrind.out" \
+      "$b" solve "$grasp" --wrenches "$dir/first-$count.csv" -o "$dir/out.csv" 2> "$dir/last.err" || {
+      echo "error: callgrind on $b failed:" >&2; cat "$dir/last.err" >&2; exit 1; }
+    # Each file's "summary:" line is its thread's total.
+    cat "$dir"/callgrind.out* | awk -v n="$count" -v b="$b" '
+      /^summary:/ { t += $2; if ($2 > m) m = $2 }
+      END { printf "%-48s %16.0f %16.0f\n", b, t / n, m / n }'
+  done
+fi
 
 declare -A secs peak
 for ((r = 1; r <= runs; r++)); do

@@ -20,8 +20,9 @@ const PATIENCE: Duration = Duration::from_secs(60);
 /// line 1): on both sides of block boundaries, two in a row, and the last line.
 const BAD_LINES: [usize; 9] = [3, 256, 257, 258, 259, 600, 601, 1025, 2001];
 
-/// A stream of 2000 rows (more than a few blocks) whose rows at [`BAD_LINES`] cannot be
-/// read, or give an answer too large for double precision; with the rows that are good.
+/// A stream of 2000 rows (more than a few blocks) whose rows at [`BAD_LINES`] are wrong (a
+/// word for a number, a field missing, a value past double precision); with the rows that
+/// are good.
 fn stream() -> (String, Vec<(f64, [f64; 6])>) {
     let mut text = String::from("t,fx,fy,fz,tx,ty,tz\n");
     let mut good = Vec::new();
@@ -32,7 +33,7 @@ fn stream() -> (String, Vec<(f64, [f64; 6])>) {
         let row = match BAD_LINES.iter().position(|&l| l == line) {
             Some(k) if k % 3 == 0 => format!("{t},{},oops,{}", fields[0], fields[2..].join(",")),
             Some(k) if k % 3 == 1 => format!("{t},{}", fields[..5].join(",")),
-            Some(_) => format!("{t},0,0,-1e308,1e308,1e308,1e308"),
+            Some(_) => format!("{t},{},1e999", fields[..5].join(",")),
             None => {
                 good.push((t, w));
                 format!("{t},{}", fields.join(","))
@@ -46,7 +47,7 @@ fn stream() -> (String, Vec<(f64, [f64; 6])>) {
 
 /// The rows the library's walk gives for `good`, in order, as `solve` writes them.
 fn expected(good: &[(f64, [f64; 6])]) -> Vec<Vec<f64>> {
-    let grasp = Grasp::load(example("teapot_a.toml")).unwrap();
+    let grasp = Grasp::load(&example("teapot_a.toml")).unwrap();
     let table = ForceTable::build(&grasp).unwrap();
     let mut walk = MethodKind::Walk.solver(&table);
     let mut sol = Solution::new(&table);
