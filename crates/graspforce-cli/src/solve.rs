@@ -28,7 +28,7 @@ use std::fs::File;
 use std::io::{BufReader, Stdin};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, mpsc};
-use summary::{Stats, measure};
+use summary::Stats;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -173,10 +173,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
             let checked = (|| -> Result<_, String> {
                 let sigma_exact = exact_sigma(exact.as_mut(), s)?;
                 finite(sol, sigma_exact)?;
-                let measured = match &item.measured {
-                    Some(measured) => measured.clone()?,
-                    None => measure(&table, s, sol)?,
-                };
+                let measured = item.measured.clone()?;
                 let certificate = match certificates.is_some() {
                     true => certificate_line(&table, s, sol)?,
                     false => String::new(),

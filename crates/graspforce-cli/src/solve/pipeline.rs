@@ -17,13 +17,9 @@ use std::time::{Duration, Instant};
 /// The most instants in one block.
 pub(super) const BLOCK_ROWS: usize = 256;
 
-/// The most blocks waiting in the channel.
-pub(super) const BLOCKS_IN_FLIGHT: usize = 4;
-
-/// This thread checks every `CHECK_EVERY`-th instant of a block, the other thread the rest:
-/// 1, all of them, balances the two (the other thread formats the rows, which costs about
-/// as much as parsing, walking and checking them).
-const CHECK_EVERY: usize = 1;
+/// The most blocks waiting in the channel: enough (some 8,000 rows, a few MB) that a thread
+/// put aside by the scheduler of a busy machine does not soon stop the other.
+pub(super) const BLOCKS_IN_FLIGHT: usize = 32;
 
 /// One instant of the stream, as the reading thread leaves it.
 pub(super) struct Item {
@@ -32,9 +28,9 @@ pub(super) struct Item {
     pub(super) sample: WrenchSample,
     /// The method's answer, when [`Item::failed`] is `None`.
     pub(super) sol: Solution,
-    /// The library's check of the answer ([`measure`]), made here for the instants this
-    /// thread checks ([`CHECK_EVERY`]), so that the two threads share the work.
-    pub(super) measured: Option<Result<(f64, f64), String>>,
+    /// The library's check of the answer ([`measure`]), made on this thread: the other
+    /// formats the rows, which costs about as much as parsing, walking and checking them.
+    pub(super) measured: Result<(f64, f64), String>,
     /// What went wrong reading or solving the instant: its message (where, then what), and
     /// whether the stream ended there.
     pub(super) failed: Option<(String, bool)>,
@@ -143,7 +139,7 @@ pub(super) fn read_and_solve(
                     w_ext: [0.0; 6],
                 },
                 sol: Solution::new(&table),
-                measured: None,
+                measured: Ok((0.0, 0.0)),
                 failed: None,
             });
         }
@@ -159,8 +155,9 @@ pub(super) fn read_and_solve(
                 item.failed = solved
                     .err()
                     .map(|e| (format!("{}: {e}", place.at(item.number, Some(s.t))), false));
-                item.measured = (item.failed.is_none() && block.len % CHECK_EVERY == 0)
-                    .then(|| measure(&table, &s, &item.sol));
+                if item.failed.is_none() {
+                    item.measured = measure(&table, &s, &item.sol);
+                }
             }
             Err(e) => {
                 let message = format!("{}: {}", place.at(item.number, samples.time()), problem(&e));
