@@ -12,6 +12,7 @@
 #   scripts/bench-stream.sh OLD_BINARY NEW_BINARY    # side by side
 #   ROWS=1000000 RUNS=5 scripts/bench-stream.sh      # a shorter stream, more runs
 #   INSTRUCTIONS=100000 scripts/bench-stream.sh OLD NEW   # also user-space instructions a row
+#   INSTRUCTIONS=100000 RUNS=0 scripts/bench-stream.sh OLD NEW   # the counts alone
 #
 # Needs GNU time (/usr/bin/time, Debian's `time` package) for the peak memory. On a loaded
 # machine the seconds say little; INSTRUCTIONS=N also counts, with valgrind's callgrind,
@@ -74,6 +75,8 @@ if [ "$count" -gt 0 ]; then
       END { printf "%-48s %16.0f %16.0f\n", b, t / n, m / n }'
   done
 fi
+
+[ "$runs" -gt 0 ] || exit 0   # RUNS=0: the instruction counts alone
 
 declare -A secs peak
 for ((r = 1; r <= runs; r++)); do
