@@ -1,11 +1,11 @@
 //! `graspforce solve`: contact forces for every instant of a wrench stream.
 //!
-//! The stream is read and solved on one thread and checked, formatted and written on
+//! The stream is read, solved and checked on one thread and formatted and written on
 //! another, in blocks of instants handed on in the stream's order (`pipeline`), so memory
 //! does not grow with its length, both cores work, and a live stream (`sensor | graspforce
-//! solve g.toml --wrenches - | controller`) gets each row as soon as it is solved. An instant that cannot be read or
-//! solved is reported on standard error and left out; the others are written, and the
-//! command exits with 1 at the end.
+//! solve g.toml --wrenches - | controller`) gets each row as soon as it is solved. An
+//! instant that cannot be read or solved is reported on standard error and left out; the
+//! others are written, and the command exits with 1 at the end.
 //!
 //! With `--exact`, each instant is also solved with the exact cones and limit surfaces by
 //! the conic reference ([`graspforce::ExactSolver`]): its `sigma_exact` is written beside
@@ -140,8 +140,9 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     line.push('\n');
     csv.write(&line)?;
 
-    // The instants are read and walked on one thread, checked, formatted and written on
-    // this one (`pipeline`), in the stream's order.
+    // The instants are read, walked and checked on one thread, and summarized, formatted
+    // and written on this one (`pipeline`), in the stream's order; every message is written
+    // here, in the stream's order too.
     let table = Arc::new(table);
     let place = Place::of(&samples);
     let (blocks, received) = mpsc::sync_channel(pipeline::BLOCKS_IN_FLIGHT);
