@@ -1,8 +1,8 @@
-//! One module per command, each with its `Args` (clap) and its `run`. (`solve` is the
-//! crate's `solve` module for now.)
+//! One module per command, each with its `Args` (clap) and its `run`.
 
 pub mod bench;
 pub mod build;
 pub mod info;
 pub mod plot;
 pub mod quality;
+pub mod solve;

@@ -8,7 +8,7 @@
 //! reader that went away ends the program quietly), standard error through [`note!`].
 #![deny(clippy::print_stdout, clippy::print_stderr)]
 
-// From the top of the chain down, each using only those after it: commands, solve,
+// From the top of the chain down, each using only those after it: commands,
 // offline, io; then contact, failure, flags, num and words, which use no other module
 // (tests/layout.rs holds the chain).
 mod commands;
@@ -18,19 +18,13 @@ mod flags;
 mod io;
 mod num;
 mod offline;
-mod solve;
 mod words;
 
 use clap::{Parser, Subcommand};
-use commands::{bench, build, info, plot, quality};
+use commands::{bench, build, info, plot, quality, solve};
 use failure::Failure;
 use io::stdio::note;
 use std::process::ExitCode;
-
-// The paths solve's files import these from (`crate::Failure`, `crate::output::…`, …).
-use io::output;
-use io::source::WrenchSource;
-use words::count;
 
 #[derive(Parser)]
 #[command(

@@ -88,5 +88,3 @@ pub fn refused(path: &Path, grasp: &Grasp, e: Error) -> Failure {
 }
 
 // The paths solve's files import these from (`crate::offline::…`).
-pub use crate::contact::is_soft;
-pub use crate::io::load::{load_grasp, load_table};

@@ -21,9 +21,10 @@ const CHAIN: &[&str] = &[
     "commands::plot::figure",
     "commands::quality",
     "commands::quality::list",
-    "solve",
-    "solve::rows",
-    "solve::summary",
+    "commands::solve",
+    "commands::solve::pipeline",
+    "commands::solve::rows",
+    "commands::solve::summary",
     "offline",
     "io",
     "io::source",
@@ -39,20 +40,6 @@ const CHAIN: &[&str] = &[
     "flags",
     "num",
     "words",
-];
-
-/// The crate-root paths `solve`'s files import from, re-exported in main.rs until those
-/// files move into `commands/`: (module, name).
-const ROOT_REEXPORTS: &[(&str, &str)] = &[
-    ("solve", "Failure"),
-    ("solve", "WrenchSource"),
-    ("solve", "count"),
-    ("solve", "note"),
-    ("solve", "output"),
-    ("solve::rows", "output"),
-    ("solve::summary", "count"),
-    ("solve::summary", "note"),
-    ("solve::summary", "output"),
 ];
 
 fn src() -> PathBuf {
@@ -218,10 +205,8 @@ fn back_edges(files: &BTreeMap<String, String>) -> Vec<String> {
             if to == *module {
                 continue;
             }
-            let allowed =
-                to == "main" && ROOT_REEXPORTS.contains(&(module.as_str(), path[0].as_str()));
             let rank_to = rank(&to).unwrap_or_else(|| panic!("{to} has no place in CHAIN"));
-            if rank_to <= from && !allowed {
+            if rank_to <= from {
                 bad.push(format!("{module} -> {to} ({})", path.join("::")));
             }
         }

@@ -7,6 +7,7 @@
 mod common;
 
 use common::{bin, example, finish, scratch_in, solve_live, text};
+use graspforce::prelude::*;
 use graspforce::{ForceTable, Grasp, MethodKind, Solution, trajectory};
 use std::io::{BufRead, BufReader, Write};
 use std::process::Stdio;

@@ -12,10 +12,6 @@ use std::io::{self, BufWriter, IsTerminal, Write};
 use std::os::unix::fs::PermissionsExt;
 use std::path::{Path, PathBuf};
 
-// The paths solve's files import these from (`crate::output::…`).
-pub use crate::io::paths::{distinct, is_dash};
-pub use crate::num::Num;
-
 /// An output: standard output, or a file replaced atomically by [`Output::commit`].
 pub struct Output {
     sink: Sink,

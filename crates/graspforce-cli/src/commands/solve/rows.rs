@@ -1,8 +1,8 @@
 //! What `solve` writes for one instant: the CSV header and rows, and the certificate's JSON
 //! line.
 
-use crate::offline::is_soft;
-use crate::output::Num;
+use crate::contact::is_soft;
+use crate::num::Num;
 use graspforce::{Certificate, ForceTable, Grasp, Solution, WrenchSample};
 use serde_json::json;
 use std::fmt::Write as _;

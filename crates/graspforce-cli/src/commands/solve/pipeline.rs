@@ -8,7 +8,8 @@
 
 use super::Samples;
 use super::summary::measure;
-use crate::output::Num;
+use crate::num::Num;
+use graspforce::prelude::*;
 use graspforce::{Error, ForceTable, MethodKind, Solution, WrenchSample};
 use std::sync::Arc;
 use std::sync::mpsc::{Receiver, SyncSender};

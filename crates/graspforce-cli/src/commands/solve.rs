@@ -16,11 +16,14 @@ mod pipeline;
 mod rows;
 mod summary;
 
-use crate::count;
+use crate::failure::Failure;
+use crate::io::load::{load_grasp, load_table};
+use crate::io::output::Output;
+use crate::io::paths::{distinct, is_dash};
+use crate::io::source::WrenchSource;
+use crate::io::stdio::note;
 use crate::offline::{BuildArgs, refused};
-use crate::output::{self, Output, is_dash};
-use crate::{Failure, WrenchSource, note};
-use graspforce::prelude::*;
+use crate::words::count;
 use graspforce::trajectory::{self, Reader};
 use graspforce::{ExactSolver, MethodKind, WrenchSample};
 use pipeline::Place;
@@ -100,7 +103,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     if let Some(p) = &args.certificate {
         outputs.push(("--certificate", p));
     }
-    output::distinct(&inputs, &outputs)?;
+    distinct(&inputs, &outputs)?;
     // A folder that does not exist, or a read-only file, is refused before any work.
     if let Some(p) = &args.out {
         Output::check(p, "the CSV")?;
@@ -111,9 +114,9 @@ pub fn run(args: &Args) -> Result<(), Failure> {
 
     let samples = args.source.open()?;
     let table = match (&args.grasp, &args.table) {
-        (_, Some(path)) => crate::offline::load_table(path, args.build.options().max_bytes)?,
+        (_, Some(path)) => load_table(path, args.build.options().max_bytes)?,
         (Some(path), None) => {
-            let grasp = crate::offline::load_grasp(path)?;
+            let grasp = load_grasp(path)?;
             args.build
                 .build(&grasp)
                 .map_err(|e| refused(path, &grasp, e))?

@@ -1,9 +1,10 @@
 //! The summary `solve` reports on standard error: how many instants, sigma's range, the
 //! vertex changes, and how well the answers balance the wrench and keep to their cones.
 
-use crate::offline::is_soft;
-use crate::output::Num;
-use crate::{count, note};
+use crate::contact::is_soft;
+use crate::io::stdio::note;
+use crate::num::Num;
+use crate::words::count;
 use graspforce::{
     CONE_TOLERANCE, ForceFault, ForceTable, MethodKind, Solution, Status, WrenchSample,
     check_forces,
