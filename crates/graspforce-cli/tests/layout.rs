@@ -25,6 +25,7 @@ const CHAIN: &[&str] = &[
     "commands::solve::pipeline",
     "commands::solve::rows",
     "commands::solve::summary",
+    "commands::solve::samples",
     "offline",
     "io",
     "io::source",

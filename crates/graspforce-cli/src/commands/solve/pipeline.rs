@@ -6,7 +6,7 @@
 //! a live stream's block is handed on as soon as no further row is waiting, so that each
 //! row is written as soon as it is solved.
 
-use super::Samples;
+use super::samples::Samples;
 use super::summary::measure;
 use crate::num::Num;
 use graspforce::prelude::*;
