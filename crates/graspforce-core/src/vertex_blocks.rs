@@ -82,6 +82,7 @@ impl VertexBlocks {
 
 #[cfg(test)]
 mod tests {
+    use alloc::vec::Vec;
     use super::*;
 
     #[test]

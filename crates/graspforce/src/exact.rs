@@ -51,7 +51,7 @@
 use crate::error::{Error, Result};
 use crate::grasp::Grasp;
 use crate::linalg::Vec6;
-use crate::solution::ContactForce;
+use graspforce_core::solution::ContactForce;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus};
 
 mod linearized;

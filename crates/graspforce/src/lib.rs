@@ -120,7 +120,7 @@
 #![warn(missing_docs)]
 
 // The core's modules, at the paths this crate's modules use.
-pub(crate) use graspforce_core::{csr, force_map, linalg, scale, solution, table};
+pub(crate) use graspforce_core::{csr, force_map, linalg, scale, table};
 
 // The chain: each module uses only those before it (tests/layering.rs holds it).
 mod alloc;

@@ -133,10 +133,10 @@ fn declared_modules(code: &str) -> Vec<String> {
             .or_else(|| t.strip_prefix("pub(super) "))
             .or_else(|| t.strip_prefix("pub "))
             .unwrap_or(t);
-        if let Some(name) = rest.strip_prefix("mod ").and_then(|r| r.strip_suffix(';')) {
-            if !test_next {
-                out.push(name.trim().to_owned());
-            }
+        if let Some(name) = rest.strip_prefix("mod ").and_then(|r| r.strip_suffix(';'))
+            && !test_next
+        {
+            out.push(name.trim().to_owned());
         }
         test_next = false;
     }

@@ -223,6 +223,7 @@ pub fn limit_surface_violation(mu: f64, mu_tau: f64, f: &[f64; 3], tau: f64) -> 
 
 #[cfg(test)]
 mod tests {
+    use alloc::vec::Vec;
     use super::*;
     use crate::linalg::dot3;
 

@@ -319,6 +319,7 @@ fn splitmix(x: u64) -> u64 {
 
 #[cfg(test)]
 mod tests {
+    use alloc::{vec, vec::Vec};
     use super::*;
 
     #[test]

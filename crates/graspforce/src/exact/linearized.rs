@@ -7,7 +7,7 @@ use super::{ExactSolution, finite, row_scale, scaled_wrench, settings, solve_sca
 use crate::error::{Error, Result};
 use crate::grasp::{Grasp, PrimitiveWrenches};
 use crate::linalg::Vec6;
-use crate::solution::ContactForce;
+use graspforce_core::solution::ContactForce;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSolver, SupportedConeT};
 

@@ -3,7 +3,7 @@
 
 use super::{Method, MethodKind};
 use crate::linalg::{Vec6, dot6, from_columns, invert6, mat_vec6};
-use crate::solution::{ContactForce, Solution, Status};
+use graspforce_core::solution::{ContactForce, Solution, Status};
 use crate::table::ForceTable;
 use graspforce_core::error::{Error, Result};
 use graspforce_core::scale::{Finite, hand_wrench};

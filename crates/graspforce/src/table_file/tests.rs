@@ -10,7 +10,7 @@ use crate::linalg::{Vec6, dot3};
 use crate::methods::MethodKind;
 use crate::polytope::{NO_NEIGHBOUR, Polytope};
 use crate::prelude::*;
-use crate::solution::Solution;
+use graspforce_core::solution::Solution;
 use crate::table::ForceTable;
 use graspforce_core::table_file::forge::{TableData, encode};
 use microlp::{ComparisonOp, OptimizationDirection, Problem, SolveOptions};
