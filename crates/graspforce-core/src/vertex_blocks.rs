@@ -82,8 +82,8 @@ impl VertexBlocks {
 
 #[cfg(test)]
 mod tests {
-    use alloc::vec::Vec;
     use super::*;
+    use alloc::vec::Vec;
 
     #[test]
     fn blocked_maximum_equals_the_plain_scan() {

@@ -21,8 +21,8 @@ use crate::grasp::Grasp;
 use crate::polytope::{self, Limits, Tolerances};
 
 /// The most primitive wrenches `K` the offline phase takes (ten contacts with 64
-/// sides are 640).
-pub const MAX_WRENCHES: usize = 4096;
+/// sides are 640): the core's, which validating a grasp checks against.
+pub use crate::grasp::MAX_WRENCHES;
 
 /// The default memory budget of a build when the address space is not limited: 4 GiB.
 pub const DEFAULT_MAX_BYTES: usize = 4 << 30;

@@ -461,3 +461,66 @@ impl Error {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::Error;
+    use graspforce_core::Error as Core;
+
+    /// Every core error converts to the variant of the same name with the same message
+    /// (an allocation's, which the build words with its budget, aside), and none falls
+    /// through to [`Error::Core`].
+    #[test]
+    fn the_core_errors_keep_their_messages() {
+        let w = [1.0, 2.0, 3.0, 4.0, 5.0, f64::NAN];
+        let all = [
+            Core::Contact {
+                origin: "g.toml".into(),
+                contact: 2,
+                field: "normal",
+                problem: "is [0.0, 0.0, 0.0], zero; give a nonzero inward normal".into(),
+            },
+            Core::Field {
+                origin: "g.toml".into(),
+                field: "friction_sides",
+                problem: "is 2".into(),
+            },
+            Core::TableFile {
+                origin: "t.gft".into(),
+                problem: "is corrupted".into(),
+            },
+            Core::UnknownMethod("fast".into()),
+            Core::NonFiniteWrench(w),
+            Core::Solver {
+                method: "simplex",
+                message: "infeasible".into(),
+            },
+            Core::Numerical("vertex 3".into()),
+            Core::ResultNotFinite {
+                method: "walk",
+                w_ext: w,
+            },
+            Core::Inaccurate {
+                method: "walk",
+                w_ext: w,
+                problem: "off".into(),
+            },
+        ];
+        for core in all {
+            let e = Error::from(core.clone());
+            assert!(!matches!(e, Error::Core(_)), "{core:?}");
+            assert_eq!(e.to_string(), core.to_string());
+        }
+        let oom = Error::from(Core::OutOfMemory {
+            bytes: 1 << 20,
+            budget: 1 << 30,
+        });
+        assert!(matches!(
+            oom,
+            Error::OutOfMemory {
+                bytes: 1048576,
+                budget: 1073741824
+            }
+        ));
+    }
+}

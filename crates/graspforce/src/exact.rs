@@ -51,8 +51,8 @@
 use crate::error::{Error, Result};
 use crate::grasp::Grasp;
 use crate::linalg::Vec6;
-use graspforce_core::solution::ContactForce;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus};
+use graspforce_core::solution::ContactForce;
 
 mod linearized;
 mod program;
@@ -154,7 +154,7 @@ fn row_scale(grasp: &Grasp) -> Vec6 {
 /// largest entry first); `None` for a wrench that `D` makes zero.
 fn scaled_wrench(row_scale: &Vec6, w_ext: &Vec6) -> Option<(Vec6, f64)> {
     let dw: Vec6 = std::array::from_fn(|r| row_scale[r] * w_ext[r]);
-    let big = dw.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    let big = crate::scale::largest(&dw);
     if big == 0.0 {
         return None;
     }

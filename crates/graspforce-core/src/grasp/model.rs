@@ -223,9 +223,9 @@ pub fn limit_surface_violation(mu: f64, mu_tau: f64, f: &[f64; 3], tau: f64) -> 
 
 #[cfg(test)]
 mod tests {
-    use alloc::vec::Vec;
     use super::*;
     use crate::linalg::dot3;
+    use alloc::vec::Vec;
 
     /// A generator in the coordinates `(f_o/mu, f_t/mu, tau/mu_tau)` per unit `f_n`.
     fn normalized(g: &Generator, mu: f64, mu_tau: f64, f: f64) -> [f64; 3] {

@@ -319,8 +319,8 @@ fn splitmix(x: u64) -> u64 {
 
 #[cfg(test)]
 mod tests {
-    use alloc::{vec, vec::Vec};
     use super::*;
+    use alloc::{vec, vec::Vec};
 
     #[test]
     fn long_sets_get_fingerprints_and_short_ones_exact_keys() {

@@ -7,9 +7,9 @@ use super::{ExactSolution, finite, row_scale, scaled_wrench, settings, solve_sca
 use crate::error::{Error, Result};
 use crate::grasp::{Grasp, PrimitiveWrenches};
 use crate::linalg::Vec6;
-use graspforce_core::solution::ContactForce;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSolver, SupportedConeT};
+use graspforce_core::solution::ContactForce;
 
 /// The LP `minimize Σ_k λ_k subject to Σ_k λ_k w_k = −w_ext, λ >= 0` (eq. 7–8) on the
 /// primitive wrenches `w_k` of a grasp (eq. 9, with a soft contact's torsion), set up once

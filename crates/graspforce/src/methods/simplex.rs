@@ -3,10 +3,10 @@
 
 use super::{Method, MethodKind};
 use crate::linalg::{Vec6, dot6, from_columns, invert6, mat_vec6};
-use graspforce_core::solution::{ContactForce, Solution, Status};
 use crate::table::ForceTable;
 use graspforce_core::error::{Error, Result};
 use graspforce_core::scale::{Finite, hand_wrench};
+use graspforce_core::solution::{ContactForce, Solution, Status};
 use microlp::{ComparisonOp, OptimizationDirection, Problem, SolveOptions};
 
 /// A linear program per instant, solved from scratch by the simplex method (microlp):
