@@ -1,6 +1,6 @@
 //! The online methods (Section IV-B and Table I), one per file behind one trait: each maps
 //! the external wrench at one instant to optimal contact forces, reading only a
-//! [`ForceTable`].
+//! [`ForceTable`](crate::ForceTable).
 //!
 //! - [`walk`]: the exact, warm-started walk over simplicial bases (the default);
 //! - [`paper_walk`]: Section IV-B with eq. 11, as published;
@@ -31,9 +31,11 @@ pub trait Method {
     fn name(&self) -> &'static str;
     /// Solves for the external wrench `w_ext` (the hand produces `w = −w_ext`, eq. 4).
     ///
-    /// Every method refuses a non-finite `w_ext` ([`Error::NonFiniteWrench`]) and an answer
-    /// that is not finite in `f64` ([`Error::ResultNotFinite`]: the wrench is too large);
-    /// after an error `out` holds no answer to use, and the next instant can be solved.
+    /// Every method refuses a non-finite `w_ext`
+    /// ([`Error::NonFiniteWrench`](crate::Error::NonFiniteWrench)) and an answer that is not
+    /// finite in `f64` ([`Error::ResultNotFinite`](crate::Error::ResultNotFinite): the
+    /// wrench is too large); after an error `out` holds no answer to use, and the next
+    /// instant can be solved.
     fn solve(&mut self, w_ext: &Vec6, out: &mut Solution) -> Result<()>;
     /// Forgets what the previous instants taught (the warm start).
     fn reset(&mut self);

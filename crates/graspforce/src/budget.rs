@@ -136,7 +136,7 @@ fn vertices_bytes_per_vertex() -> usize {
 /// What a build makes, which sets its memory per vertex.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Product {
-    /// A whole table ([`ForceTable::build`](crate::ForceTable::build)):
+    /// A whole table ([`ForceTable::build`](crate::BuildTable::build)):
     /// [`bytes_per_vertex`] of its contacts.
     Table,
     /// The vertices alone, for quality ([`Facets::build`](crate::Facets::build)): no force

@@ -4,7 +4,7 @@
 //! Force closure, the Ferrari–Canny epsilon ([`Quality`]), the hardest external wrench
 //! and the least sigma for a given load (eq. 17, `p(w) = max_l w·u_l`) need only the
 //! vertices. [`Facets::build`] runs the same screen, whitening and gift wrapping as
-//! [`ForceTable::build`](crate::ForceTable::build), with the same tolerances, so it finds
+//! [`ForceTable::build`](crate::BuildTable::build), with the same tolerances, so it finds
 //! the same vertices in the same order and refuses the same grasps; it skips what only the
 //! online methods read: basis links, adjacency, force maps (eq. 11) and seeds.
 
@@ -29,8 +29,8 @@ impl Facets {
     /// The facets of `grasp`'s wrench hull, with default options.
     ///
     /// # Errors
-    /// As [`ForceTable::build`](crate::ForceTable::build): [`Error::NotForceClosure`] when
-    /// the origin is not strictly inside the hull, [`Error::Degenerate`] for what double
+    /// As [`ForceTable::build`](crate::BuildTable::build): [`Error::NotForceClosure`](crate::Error::NotForceClosure) when
+    /// the origin is not strictly inside the hull, [`Error::Degenerate`](crate::Error::Degenerate) for what double
     /// precision cannot tell apart, and the memory budget's errors.
     pub fn build(grasp: &Grasp) -> Result<Facets> {
         Facets::build_with(grasp, &BuildOptions::default())
@@ -76,8 +76,8 @@ impl Facets {
     /// (eq. 17).
     ///
     /// # Errors
-    /// [`Error::NonFiniteWrench`] for a component that is not finite,
-    /// [`Error::ResultNotFinite`] when sigma exceeds `f64`.
+    /// [`Error::NonFiniteWrench`](crate::Error::NonFiniteWrench) for a component that is not finite,
+    /// [`Error::ResultNotFinite`](crate::Error::ResultNotFinite) when sigma exceeds `f64`.
     pub fn sigma(&self, w_ext: &Vec6) -> Result<f64> {
         let w = hand_wrench(w_ext)?;
         let p = |w: &Vec6| {
