@@ -30,8 +30,8 @@
 //!
 //! ## Layout
 //!
-//! One way through, each module using only those before it (the order of the `mod` lines
-//! below): [`math`] (libm's `f64` functions) → [`linalg`] (6-vectors, 6×6 matrices) →
+//! One way through, each module using only those before it (the chain that the std
+//! crate's `tests/layering.rs` lists and checks): [`math`] (libm's `f64` functions) → [`linalg`] (6-vectors, 6×6 matrices) →
 //! [`text`] (numbers and contact lists in messages) → [`error`] → [`fallible`]
 //! (allocations that may fail) → [`cone`] → [`csr`] → [`grasp`] (contacts, contact models,
 //! tangent frames, primitive wrenches) → [`polytope`] (the polar polytope's data and

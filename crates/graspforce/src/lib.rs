@@ -122,7 +122,8 @@
 // The core's modules, at the paths this crate's modules use.
 pub(crate) use graspforce_core::{csr, force_map, linalg, scale, table};
 
-// The chain: each module uses only those before it (tests/layering.rs holds it).
+// Each module uses only those before it in the chain that tests/layering.rs lists (the
+// Layout section above).
 mod alloc;
 #[cfg(feature = "batch")]
 pub mod batch;

@@ -1,6 +1,7 @@
-//! The modules of each library crate form a one-way chain: the order of the `mod` lines of
-//! `lib.rs` (and, inside a module with submodules, of its own `mod` lines) is the chain,
-//! and a module may use only the modules before it. This test reads every `crate::` and
+//! The modules of each library crate form a one-way chain: the order in [`CHAINS`] (for a
+//! module with submodules not listed there, the order of its `mod` lines; `cargo fmt`
+//! sorts those, so the chains that are not alphabetical are listed) is the chain, and a
+//! module may use only the modules before it. This test reads every `crate::` and
 //! `super::` path in the code of `graspforce-core` and `graspforce` (`use` lines and inline
 //! paths; comments, doc comments, strings and `#[cfg(test)]` modules are left out) and
 //! fails on an arrow up the chain or a circle, naming the file, the line and the path.
@@ -11,6 +12,57 @@
 use std::collections::BTreeMap;
 use std::fs;
 use std::path::{Path, PathBuf};
+
+/// The chains, first module first: (crate directory, module path, modules in order). Each
+/// must list exactly the modules its `mod` lines declare.
+const CHAINS: &[(&str, &str, &[&str])] = &[
+    (
+        "graspforce-core",
+        "",
+        &[
+            "math",
+            "linalg",
+            "text",
+            "error",
+            "fallible",
+            "cone",
+            "csr",
+            "grasp",
+            "polytope",
+            "vertex_blocks",
+            "table",
+            "force_map",
+            "table_file",
+            "solution",
+            "kind",
+            "scale",
+            "mapped",
+            "methods",
+            "certificate",
+            "force_check",
+        ],
+    ),
+    ("graspforce-core", "polytope", &["basis", "scan", "check"]),
+    (
+        "graspforce",
+        "",
+        &[
+            "error",
+            "alloc",
+            "grasp",
+            "polytope",
+            "budget",
+            "build",
+            "quality",
+            "methods",
+            "facets",
+            "table_file",
+            "trajectory",
+            "exact",
+            "batch",
+        ],
+    ),
+];
 
 /// One use of a module by another: `from` uses `to` at `file:line` through `path`.
 #[derive(Debug, Clone)]
@@ -269,7 +321,22 @@ fn arrows_among_children(src: &Path, parent: &[String]) -> (Vec<String>, Vec<Arr
         module_file(src, parent).expect("the module's file")
     };
     let parent_code = code_of(&fs::read_to_string(&parent_file).expect("readable"));
-    let children = declared_modules(&parent_code);
+    let mut children = declared_modules(&parent_code);
+    let crate_dir = src.parent().and_then(Path::file_name).expect("crate dir");
+    let listed = CHAINS
+        .iter()
+        .find(|(c, p, _)| *c == crate_dir.to_str().expect("UTF-8") && *p == parent.join("::"));
+    if let Some((c, p, chain)) = listed {
+        let mut declared = children.clone();
+        declared.sort();
+        let mut wanted: Vec<String> = chain.iter().map(|m| m.to_string()).collect();
+        wanted.sort();
+        assert_eq!(
+            declared, wanted,
+            "{c} `{p}`: the chain must list every module"
+        );
+        children = chain.iter().map(|m| m.to_string()).collect();
+    }
     let names = reexports(&parent_code, &children);
     let mut arrows = Vec::new();
     for child in &children {
