@@ -83,6 +83,7 @@ impl VertexBlocks {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use alloc::vec::Vec;
 
     #[test]
     fn blocked_maximum_equals_the_plain_scan() {

@@ -21,8 +21,8 @@ use crate::grasp::Grasp;
 use crate::polytope::{self, Limits, Tolerances};
 
 /// The most primitive wrenches `K` the offline phase takes (ten contacts with 64
-/// sides are 640).
-pub const MAX_WRENCHES: usize = 4096;
+/// sides are 640): the core's, which validating a grasp checks against.
+pub use crate::grasp::MAX_WRENCHES;
 
 /// The default memory budget of a build when the address space is not limited: 4 GiB.
 pub const DEFAULT_MAX_BYTES: usize = 4 << 30;
@@ -136,7 +136,7 @@ fn vertices_bytes_per_vertex() -> usize {
 /// What a build makes, which sets its memory per vertex.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Product {
-    /// A whole table ([`ForceTable::build`](crate::ForceTable::build)):
+    /// A whole table ([`ForceTable::build`](crate::BuildTable::build)):
     /// [`bytes_per_vertex`] of its contacts.
     Table,
     /// The vertices alone, for quality ([`Facets::build`](crate::Facets::build)): no force
