@@ -49,6 +49,15 @@ pub struct ForceTable {
     /// The largest `Σ_j |λ_j|` whose forces are surely finite, for the walk's overflow
     /// test: `f64::MAX / (8 max |s_jc|)`, with room for the six additions.
     lambda_limit: f64,
+    /// The largest `Σ_c |w_c|` for which the walk's answer is surely finite at every
+    /// basis (see [`ForceTable::walk_wrench_limit`]).
+    walk_wrench_limit: f64,
+    /// The largest `Σ_c |w_c|` for which eq. 17's products and the force maps' forces
+    /// are surely finite (see [`ForceTable::map_wrench_limit`]).
+    map_wrench_limit: f64,
+    /// Whether a generator has a torsion (a soft contact): otherwise every force map's
+    /// torsion row is zero.
+    has_torsion: bool,
 }
 
 impl ForceTable {
@@ -76,8 +85,12 @@ impl ForceTable {
             .iter()
             .flat_map(|e| e.force.iter().chain(std::iter::once(&e.torsion)))
             .fold(0.0f64, |m, x| m.max(x.abs()));
+        let lambda_limit = f64::MAX / (8.0 * largest.max(1.0));
         ForceTable {
-            lambda_limit: f64::MAX / (8.0 * largest.max(1.0)),
+            walk_wrench_limit: walk_wrench_limit(&polytope.bases, lambda_limit),
+            map_wrench_limit: map_wrench_limit(&grasp, &polytope.vertices, &force_maps),
+            has_torsion: wrenches.torsion.iter().any(|&x| x != 0.0),
+            lambda_limit,
             grasp,
             wrenches,
             edges,
@@ -169,6 +182,32 @@ impl ForceTable {
         self.lambda_limit
     }
 
+    /// The largest `Σ_c |w_c|` of a wrench for which the walk needs no overflow test: at
+    /// every basis `Σ_j |λ_j| <= 6 max|M_B^{-1}| Σ_c |w_c|` stays within half of
+    /// [`ForceTable::lambda_limit`], so `λ`, sigma and every force are finite. Zero when a
+    /// basis has an entry that is not finite (then every wrench takes the tested path).
+    #[inline]
+    pub(crate) fn walk_wrench_limit(&self) -> f64 {
+        self.walk_wrench_limit
+    }
+
+    /// The largest `Σ_c |w_c|` of a wrench for which every `w·u_l` (eq. 17), every force
+    /// map's `D_{i,l} w` (eq. 11) and its object-frame form are surely finite, so the
+    /// methods that read vertices and force maps need no overflow test: each is at most
+    /// `3 max|D, u| max|n, o, t| Σ_c |w_c|`, within `3/16` of `f64::MAX`. Zero when an entry
+    /// is not finite.
+    #[inline]
+    pub(crate) fn map_wrench_limit(&self) -> f64 {
+        self.map_wrench_limit
+    }
+
+    /// Whether a generator has a torsion about its contact's normal (a soft contact);
+    /// otherwise every force map's torsion row is zero.
+    #[inline]
+    pub(crate) fn has_torsion(&self) -> bool {
+        self.has_torsion
+    }
+
     /// Wall-clock time of the offline phase.
     pub fn offline_time(&self) -> Duration {
         self.offline
@@ -216,4 +255,39 @@ impl ForceTable {
         }
         best.0
     }
+}
+
+/// [`ForceTable::walk_wrench_limit`] of `bases`: `lambda_limit / (12 max |M_B^{-1}|)`
+/// (a factor 2 to spare for rounding) and at most `f64::MAX` (so that an infinite wrench
+/// is never within it), or 0 when an entry is not finite.
+fn walk_wrench_limit(bases: &[Basis], lambda_limit: f64) -> f64 {
+    let entries = || bases.iter().flat_map(|b| b.columns.iter().flatten());
+    if !entries().all(|x| x.is_finite()) {
+        return 0.0;
+    }
+    let largest = entries().fold(0.0f64, |m, x| m.max(x.abs()));
+    (lambda_limit / (12.0 * largest.max(f64::MIN_POSITIVE))).min(f64::MAX)
+}
+
+/// [`ForceTable::map_wrench_limit`]: `f64::MAX / (16 max|D, u| max(1, max|n, o, t|))`, at
+/// most `f64::MAX`, or 0 when an entry is not finite.
+fn map_wrench_limit(grasp: &Grasp, vertices: &[Vec6], force_maps: &[ForceMap]) -> f64 {
+    let entries = || {
+        vertices
+            .iter()
+            .flatten()
+            .chain(force_maps.iter().flatten().flatten())
+    };
+    let frames = || {
+        grasp
+            .contacts
+            .iter()
+            .flat_map(|c| c.normal.iter().chain(&c.tangent).chain(&c.bitangent))
+    };
+    if !entries().chain(frames()).all(|x| x.is_finite()) {
+        return 0.0;
+    }
+    let largest = |it: &mut dyn Iterator<Item = &f64>| it.fold(0.0f64, |m, x| m.max(x.abs()));
+    let (a, f) = (largest(&mut entries()), largest(&mut frames()));
+    (f64::MAX / (16.0 * a.max(f64::MIN_POSITIVE) * f.max(1.0))).min(f64::MAX)
 }

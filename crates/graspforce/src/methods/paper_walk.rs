@@ -3,7 +3,7 @@
 use super::{Method, MethodKind, hand_wrench, solve_scaled, write_mapped};
 use crate::error::Result;
 use crate::linalg::{Vec6, dot6};
-use crate::solution::Solution;
+use crate::solution::{ContactForce, Solution, Status};
 use crate::table::ForceTable;
 
 /// Section IV-B as published: from the previous solution vertex, move to the first
@@ -42,8 +42,18 @@ impl Method for PaperWalk<'_> {
     }
 
     fn solve(&mut self, w_ext: &Vec6, out: &mut Solution) -> Result<()> {
-        let w = hand_wrench(w_ext)?;
-        solve_scaled(&w, out, MethodKind::Paper, |w, out| self.solve_hand(w, out))
+        // A sum within the table's bound proves `w_ext` finite (the sum is NaN or infinite
+        // otherwise) and every number of the answer finite: no test after the forces.
+        // Other wrenches take the tested path, which rescales an answer that overflowed.
+        let size = w_ext.iter().fold(0.0, |s, x| s + x.abs());
+        if !(size <= self.table.map_wrench_limit()) {
+            return self.solve_tested(w_ext, out);
+        }
+        let w = w_ext.map(|x| -x);
+        let (l, sigma, steps) = self.walk(&w);
+        write_forces(self.table, l, &w, sigma, steps, out);
+        self.current = l as u32;
+        Ok(())
     }
 
     fn reset(&mut self) {
@@ -52,8 +62,27 @@ impl Method for PaperWalk<'_> {
 }
 
 impl PaperWalk<'_> {
-    /// The walk and the forces for the hand wrench `w`.
+    /// [`Method::solve`] for a wrench outside the table's bound: not finite, or large
+    /// enough that the answer is tested (and rescaled if it overflowed).
+    #[cold]
+    #[inline(never)]
+    fn solve_tested(&mut self, w_ext: &Vec6, out: &mut Solution) -> Result<()> {
+        let w = hand_wrench(w_ext)?;
+        solve_scaled(&w, out, MethodKind::Paper, |w, out| self.solve_hand(w, out))
+    }
+
+    /// The walk and the tested forces for the hand wrench `w`.
     fn solve_hand(&mut self, w: &Vec6, out: &mut Solution) -> Result<()> {
+        let (l1, v1, steps) = self.walk(w);
+        write_mapped(self.table, l1, w, v1, steps, out, MethodKind::Paper)?;
+        self.current = l1 as u32;
+        Ok(())
+    }
+
+    /// From the previous solution vertex, to the first neighbour with a larger `w·u_l`
+    /// until none is larger: the vertex, its `w·u_l` (sigma) and the steps taken.
+    #[inline(always)]
+    fn walk(&self, w: &Vec6) -> (usize, f64, u32) {
         let w = *w;
         let t = self.table;
         let vertices = t.vertices();
@@ -72,8 +101,79 @@ impl PaperWalk<'_> {
             }
             break;
         }
-        write_mapped(t, l1, &w, v1, steps, out, MethodKind::Paper)?;
-        self.current = l1 as u32;
-        Ok(())
+        (l1, v1, steps)
+    }
+}
+
+/// Forces by the maps of vertex `l`, `f_i = D_{i,l} w` (eq. 11), for a wrench within
+/// [`ForceTable::map_wrench_limit`], so every number is finite without a test (the
+/// tested form is `write_mapped`). A table without soft contacts has zero torsion rows,
+/// and their products are not formed.
+#[inline(always)]
+fn write_forces(t: &ForceTable, l: usize, w: &Vec6, sigma: f64, steps: u32, out: &mut Solution) {
+    let torsion = t.has_torsion();
+    for ((f, d), c) in out
+        .forces
+        .iter_mut()
+        .zip(t.force_maps(l))
+        .zip(&t.grasp().contacts)
+    {
+        let local = [dot6(&d[0], w), dot6(&d[1], w), dot6(&d[2], w)];
+        *f = ContactForce {
+            local,
+            object: c.to_object(&local),
+            torsion: if torsion { dot6(&d[3], w) } else { 0.0 },
+        };
+    }
+    out.sigma = sigma;
+    out.vertex = l as u32;
+    out.basis = None;
+    out.steps = steps;
+    out.status = Status::ForceMap;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Grasp, trajectory};
+
+    /// At the table's wrench bound the untested path's answer is finite and is the scaled
+    /// answer of a unit wrench; just past it, the tested path's is the same. A bound too
+    /// large for `f64` would show here as infinite forces.
+    #[test]
+    fn wrenches_at_the_bound_have_finite_scaled_answers() {
+        for (text, name) in [
+            (
+                include_str!("../../../../examples/teapot_b.toml"),
+                "teapot_b",
+            ),
+            (
+                include_str!("../../../../examples/teapot_a_soft.toml"),
+                "soft",
+            ),
+        ] {
+            let table = ForceTable::build(&Grasp::from_toml_str(text, name).unwrap()).unwrap();
+            let limit = table.map_wrench_limit();
+            assert!(limit > 0.0 && limit.is_finite(), "{name}: {limit:e}");
+            let unit = trajectory::teapot_wrench(0.7);
+            let mut want = Solution::new(&table);
+            PaperWalk::new(&table).solve(&unit, &mut want).unwrap();
+            let norm: f64 = unit.iter().map(|x| x.abs()).sum();
+            for side in [0.999, 1.001] {
+                let scale = limit * side / norm;
+                let w = unit.map(|x| x * scale);
+                let mut got = Solution::new(&table);
+                PaperWalk::new(&table).solve(&w, &mut got).unwrap();
+                assert_eq!(got.vertex, want.vertex, "{name} at {side}");
+                let close =
+                    |a: f64, b: f64| (a - b * scale).abs() <= 1e-12 * scale * (1.0 + b.abs());
+                assert!(close(got.sigma, want.sigma), "{name} at {side}: sigma");
+                for (f, g) in got.forces.iter().zip(&want.forces) {
+                    for (a, b) in f.numbers().zip(g.numbers()) {
+                        assert!(a.is_finite() && close(*a, *b), "{name} at {side}: {a:e}");
+                    }
+                }
+            }
+        }
     }
 }

@@ -28,6 +28,8 @@ pub struct Solver<'t> {
     max_steps: u32,
     /// The largest `Σ_j |λ_j|` whose forces are surely finite (the table's, computed once).
     lambda_limit: f64,
+    /// The largest `Σ_c |w_c|` whose answer is surely finite (the table's).
+    wrench_limit: f64,
 }
 
 impl<'t> Solver<'t> {
@@ -38,6 +40,7 @@ impl<'t> Solver<'t> {
             current: None,
             max_steps: default_step_bound(table),
             lambda_limit: table.lambda_limit(),
+            wrench_limit: table.walk_wrench_limit(),
         }
     }
 
@@ -75,6 +78,35 @@ impl<'t> Solver<'t> {
     /// [`Error::ResultNotFinite`] when `w_ext` is so large that sigma or a force is not
     /// finite in `f64` (`out` then holds no answer to use).
     pub fn solve(&mut self, w_ext: &Vec6, out: &mut Solution) -> Result<()> {
+        // One test before the walk instead of two around it: a sum within the table's
+        // bound proves `w_ext` finite (the sum is NaN or infinite otherwise) and every
+        // number of the answer finite, at any basis. Other wrenches take the tested path.
+        let size = w_ext.iter().fold(0.0, |s, x| s + x.abs());
+        if !(size <= self.wrench_limit) {
+            return self.solve_tested(w_ext, out);
+        }
+        let w = w_ext.map(|x| -x);
+        let t = self.table;
+        let b = match self.current {
+            Some(b) => b,
+            None => cold_start(t, &w),
+        };
+        let walked = walk(t, b, &w, self.max_steps);
+        if walked.status == Status::Fallback {
+            uncovered(&walked.lambda, w_ext)?;
+        }
+        self.current = Some(walked.basis);
+        write_solution(t, &walked, out);
+        Ok(())
+    }
+}
+
+impl Solver<'_> {
+    /// [`Solver::solve`] for a wrench outside the table's bound: not finite, or large
+    /// enough that the answer is tested after the walk (and rescaled if it overflowed).
+    #[cold]
+    #[inline(never)]
+    fn solve_tested(&mut self, w_ext: &Vec6, out: &mut Solution) -> Result<()> {
         let w = hand_wrench(w_ext)?;
         let t = self.table;
         let b = match self.current {
@@ -91,19 +123,11 @@ impl<'t> Solver<'t> {
         if walked.status == Status::Fallback {
             uncovered(&walked.lambda, w_ext)?;
         }
-        let Walked {
-            basis: b,
-            lambda,
-            steps,
-            status,
-        } = walked;
-        self.current = Some(b);
-        write_solution(t, b, &lambda, steps, status, out);
+        self.current = Some(walked.basis);
+        write_solution(t, &walked, out);
         Ok(())
     }
-}
 
-impl Solver<'_> {
     /// The walk again for a wrench so large that `M_B^{-1} w` overflowed on the way, or
     /// whose answer may be near `f64::MAX`: the LP is homogeneous (`λ(c w) = c λ(w)`), so
     /// the walk is run on `w` scaled by a power of two to a largest component near 1
@@ -120,15 +144,11 @@ impl Solver<'_> {
         if walked.status == Status::Fallback {
             uncovered(&walked.lambda, w_ext)?;
         }
-        let lambda = walked.lambda.map(|x| x * factor);
-        write_solution(
-            self.table,
-            walked.basis,
-            &lambda,
-            walked.steps,
-            walked.status,
-            out,
-        );
+        let walked = Walked {
+            lambda: walked.lambda.map(|x| x * factor),
+            ..walked
+        };
+        write_solution(self.table, &walked, out);
         // Every number, each tested (`x * 0` is NaN exactly when `x` is not finite).
         let total = out
             .forces
@@ -260,29 +280,36 @@ fn cold_start(t: &ForceTable, w: &Vec6) -> u32 {
 
 /// Forces from basis coordinates: `f_i = Σ_{k ∈ B, contact i} λ_k s_k` (eq. 6).
 ///
-/// Basis members are sorted by wrench index and wrench indices are grouped by contact, so one pass over the contacts consumes the members in order and
-/// writes every contact once, with no zero-fill.
-#[inline]
-fn write_solution(
-    t: &ForceTable,
-    b: u32,
-    lambda: &Vec6,
-    steps: u32,
-    status: Status,
-    out: &mut Solution,
-) {
+/// Basis members are sorted by wrench index and wrench indices are grouped by contact, so
+/// the members of one contact are consecutive: one pass over the six members sums each
+/// contact's force and writes it once, when the next contact's members begin or at the
+/// end; contacts without a member are written as zero.
+#[inline(always)]
+fn write_solution(t: &ForceTable, walked: &Walked, out: &mut Solution) {
+    let Walked {
+        basis: b,
+        ref lambda,
+        steps,
+        status,
+    } = *walked;
     let basis = &t.bases()[b as usize];
     let edges = t.edges();
-    let mut j = 0;
-    for (c, f) in out.forces.iter_mut().enumerate() {
-        let mut sum = ContactForce::default();
-        while j < 6 && basis.contacts[j] as usize == c {
-            sum.add_scaled(lambda[j], &edges[basis.members[j] as usize]);
-            j += 1;
+    let forces = &mut out.forces[..];
+    let mut c = 0;
+    let mut sum = ContactForce::default();
+    for j in 0..6 {
+        let cj = basis.contacts[j] as usize;
+        debug_assert!(cj >= c, "basis members must be grouped by contact");
+        if cj > c {
+            forces[c] = sum;
+            forces[c + 1..cj].fill(ContactForce::default());
+            sum = ContactForce::default();
+            c = cj;
         }
-        *f = sum;
+        sum.add_scaled(lambda[j], &edges[basis.members[j] as usize]);
     }
-    debug_assert_eq!(j, 6, "basis members must be grouped by contact");
+    forces[c] = sum;
+    forces[c + 1..].fill(ContactForce::default());
     out.sigma = lambda.iter().sum();
     out.vertex = basis.facet;
     out.basis = Some(b);
@@ -290,4 +317,50 @@ fn write_solution(
     out.lambda = *lambda;
     out.steps = steps;
     out.status = status;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Grasp, trajectory};
+
+    /// At the table's wrench bound the untested path's answer is finite and is the scaled
+    /// answer of a unit wrench (the LP is homogeneous); just past it, the tested path's is
+    /// the same. A bound too large for `f64` would show here as infinite forces.
+    #[test]
+    fn wrenches_at_the_bound_have_finite_scaled_answers() {
+        for (text, name) in [
+            (
+                include_str!("../../../../examples/teapot_a.toml"),
+                "teapot_a",
+            ),
+            (
+                include_str!("../../../../examples/teapot_a_soft.toml"),
+                "soft",
+            ),
+        ] {
+            let table = ForceTable::build(&Grasp::from_toml_str(text, name).unwrap()).unwrap();
+            let limit = table.walk_wrench_limit();
+            assert!(limit > 0.0 && limit.is_finite(), "{name}: {limit:e}");
+            let unit = trajectory::teapot_wrench(0.3);
+            let mut want = Solution::new(&table);
+            Solver::new(&table).solve(&unit, &mut want).unwrap();
+            let norm: f64 = unit.iter().map(|x| x.abs()).sum();
+            for side in [0.999, 1.001] {
+                let scale = limit * side / norm;
+                let w = unit.map(|x| x * scale);
+                let mut got = Solution::new(&table);
+                Solver::new(&table).solve(&w, &mut got).unwrap();
+                assert_eq!(got.basis, want.basis, "{name} at {side}");
+                let close =
+                    |a: f64, b: f64| (a - b * scale).abs() <= 1e-12 * scale * (1.0 + b.abs());
+                assert!(close(got.sigma, want.sigma), "{name} at {side}: sigma");
+                for (f, g) in got.forces.iter().zip(&want.forces) {
+                    for (a, b) in f.numbers().zip(g.numbers()) {
+                        assert!(a.is_finite() && close(*a, *b), "{name} at {side}: {a:e}");
+                    }
+                }
+            }
+        }
+    }
 }
