@@ -46,7 +46,8 @@ impl Method for PaperWalk<'_> {
         // otherwise) and every number of the answer finite: no test after the forces.
         // Other wrenches take the tested path, which rescales an answer that overflowed.
         let size = w_ext.iter().fold(0.0, |s, x| s + x.abs());
-        if !(size <= self.table.map_wrench_limit()) {
+        let within = size <= self.table.map_wrench_limit(); // false for NaN
+        if !within {
             return self.solve_tested(w_ext, out);
         }
         let w = w_ext.map(|x| -x);

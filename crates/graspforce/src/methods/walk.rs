@@ -82,7 +82,8 @@ impl<'t> Solver<'t> {
         // bound proves `w_ext` finite (the sum is NaN or infinite otherwise) and every
         // number of the answer finite, at any basis. Other wrenches take the tested path.
         let size = w_ext.iter().fold(0.0, |s, x| s + x.abs());
-        if !(size <= self.wrench_limit) {
+        let within = size <= self.wrench_limit; // false for NaN
+        if !within {
             return self.solve_tested(w_ext, out);
         }
         let w = w_ext.map(|x| -x);
