@@ -4,7 +4,7 @@
 //! bound too large for `f64` would show here as infinite forces.
 
 use graspforce::prelude::*;
-use graspforce::{ForceTable, Grasp, Method, PaperWalk, Solution, Solver, trajectory};
+use graspforce::{AllVertices, ForceTable, Grasp, Method, PaperWalk, Solution, Solver, trajectory};
 
 /// Solves `unit` scaled to 0.999 and 1.001 times `limit` (in `Σ_c |w_c|`) with a fresh
 /// method from `method`, and compares with the unit answer scaled.
@@ -61,6 +61,18 @@ fn the_paper_walk_is_finite_and_homogeneous_at_its_bound() {
         let limit = table.map_wrench_limit();
         scaled_answers_hold(name, &table, limit, unit, || {
             Box::new(PaperWalk::new(&table))
+        });
+    }
+}
+
+#[test]
+fn all_vertices_is_finite_and_homogeneous_at_its_bound() {
+    for (text, name) in [(TEAPOT_A, "teapot_a"), (SOFT, "soft")] {
+        let table = table(text, name);
+        let unit = trajectory::teapot_wrench(1.1);
+        let limit = table.map_wrench_limit();
+        scaled_answers_hold(name, &table, limit, unit, || {
+            Box::new(AllVertices::new(&table))
         });
     }
 }

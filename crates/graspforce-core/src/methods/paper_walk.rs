@@ -3,9 +3,9 @@
 use super::{Method, MethodKind};
 use crate::error::Result;
 use crate::linalg::{Vec6, dot6};
-use crate::mapped::write_mapped;
+use crate::mapped::{within_map_limit, write_mapped, write_mapped_within};
 use crate::scale::{hand_wrench, solve_scaled};
-use crate::solution::{ContactForce, Solution, Status};
+use crate::solution::Solution;
 use crate::table::ForceTable;
 
 /// Section IV-B as published: from the previous solution vertex, move to the first
@@ -47,14 +47,12 @@ impl Method for PaperWalk<'_> {
         // A sum within the table's bound proves `w_ext` finite (the sum is NaN or infinite
         // otherwise) and every number of the answer finite: no test after the forces.
         // Other wrenches take the tested path, which rescales an answer that overflowed.
-        let size = w_ext.iter().fold(0.0, |s, x| s + x.abs());
-        let within = size <= self.table.map_wrench_limit(); // false for NaN
-        if !within {
+        if !within_map_limit(self.table, w_ext) {
             return self.solve_tested(w_ext, out);
         }
         let w = w_ext.map(|x| -x);
         let (l, sigma, steps) = self.walk(&w);
-        write_forces(self.table, l, &w, sigma, steps, out);
+        write_mapped_within(self.table, l, &w, sigma, steps, out);
         self.current = l as u32;
         Ok(())
     }
@@ -106,31 +104,4 @@ impl PaperWalk<'_> {
         }
         (l1, v1, steps)
     }
-}
-
-/// Forces by the maps of vertex `l`, `f_i = D_{i,l} w` (eq. 11), for a wrench within
-/// [`ForceTable::map_wrench_limit`], so every number is finite without a test (the
-/// tested form is `write_mapped`). A table without soft contacts has zero torsion rows,
-/// and their products are not formed.
-#[inline(always)]
-fn write_forces(t: &ForceTable, l: usize, w: &Vec6, sigma: f64, steps: u32, out: &mut Solution) {
-    let torsion = t.has_torsion();
-    for ((f, d), c) in out
-        .forces
-        .iter_mut()
-        .zip(t.force_maps(l))
-        .zip(&t.grasp().contacts)
-    {
-        let local = [dot6(&d[0], w), dot6(&d[1], w), dot6(&d[2], w)];
-        *f = ContactForce {
-            local,
-            object: c.to_object(&local),
-            torsion: if torsion { dot6(&d[3], w) } else { 0.0 },
-        };
-    }
-    out.sigma = sigma;
-    out.vertex = l as u32;
-    out.basis = None;
-    out.steps = steps;
-    out.status = Status::ForceMap;
 }
