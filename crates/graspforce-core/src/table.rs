@@ -279,33 +279,59 @@ impl ForceTable {
 /// (a factor 2 to spare for rounding) and at most `f64::MAX` (so that an infinite wrench
 /// is never within it), or 0 when an entry is not finite.
 fn walk_wrench_limit(bases: &[Basis], lambda_limit: f64) -> f64 {
-    let entries = || bases.iter().flat_map(|b| b.columns.iter().flatten());
-    if !entries().all(|x| x.is_finite()) {
-        return 0.0;
+    let largest = bases
+        .iter()
+        .fold(Magnitude::default(), |m, b| m.of(b.columns.as_flattened()));
+    match largest.finite() {
+        Some(largest) => (lambda_limit / (12.0 * largest.max(f64::MIN_POSITIVE))).min(f64::MAX),
+        None => 0.0,
     }
-    let largest = entries().fold(0.0f64, |m, x| m.max(x.abs()));
-    (lambda_limit / (12.0 * largest.max(f64::MIN_POSITIVE))).min(f64::MAX)
+}
+
+/// The largest `|x|` of the numbers seen, or not finite when one of them is not: the bit
+/// patterns of non-negative `f64`s order as the numbers do, with infinity and then NaN
+/// above every finite one, so an integer maximum does both in one pass (and vectorizes).
+#[derive(Clone, Copy, Default)]
+struct Magnitude(u64);
+
+impl Magnitude {
+    #[inline]
+    fn of(self, numbers: &[f64]) -> Magnitude {
+        // Four independent lanes, so the loop is not one long chain of dependent maxima.
+        let mut lanes = [self.0; 4];
+        let chunks = numbers.chunks_exact(4);
+        let rest = chunks.remainder();
+        for chunk in chunks {
+            for (m, x) in lanes.iter_mut().zip(chunk) {
+                *m = (*m).max(x.to_bits() & !(1 << 63));
+            }
+        }
+        for x in rest {
+            lanes[0] = lanes[0].max(x.to_bits() & !(1 << 63));
+        }
+        Magnitude(lanes.into_iter().max().unwrap_or(self.0))
+    }
+
+    /// The largest magnitude, or `None` when a number was not finite.
+    fn finite(self) -> Option<f64> {
+        let x = f64::from_bits(self.0);
+        x.is_finite().then_some(x)
+    }
 }
 
 /// [`ForceTable::map_wrench_limit`]: `f64::MAX / (16 max|D, u| max(1, max|n, o, t|))`, at
 /// most `f64::MAX`, or 0 when an entry is not finite.
 fn map_wrench_limit(grasp: &Grasp, vertices: &[Vec6], force_maps: &[ForceMap]) -> f64 {
-    let entries = || {
-        vertices
-            .iter()
-            .flatten()
-            .chain(force_maps.iter().flatten().flatten())
-    };
-    let frames = || {
-        grasp
-            .contacts
-            .iter()
-            .flat_map(|c| c.normal.iter().chain(&c.tangent).chain(&c.bitangent))
-    };
-    if !entries().chain(frames()).all(|x| x.is_finite()) {
-        return 0.0;
+    let entries = Magnitude::default()
+        .of(vertices.as_flattened())
+        .of(force_maps.as_flattened().as_flattened());
+    let frames = grasp.contacts.iter().fold(Magnitude::default(), |m, c| {
+        m.of(&c.normal).of(&c.tangent).of(&c.bitangent)
+    });
+    match (entries.finite(), frames.finite()) {
+        (Some(a), Some(f)) => {
+            (f64::MAX / (16.0 * a.max(f64::MIN_POSITIVE) * f.max(1.0))).min(f64::MAX)
+        }
+        _ => 0.0,
     }
-    let largest = |it: &mut dyn Iterator<Item = &f64>| it.fold(0.0f64, |m, x| m.max(x.abs()));
-    let (a, f) = (largest(&mut entries()), largest(&mut frames()));
-    (f64::MAX / (16.0 * a.max(f64::MIN_POSITIVE) * f.max(1.0))).min(f64::MAX)
 }
