@@ -2,7 +2,7 @@
 # Rows per second of `graspforce solve` on a long wrench stream, file to file and from
 # standard input to a pipe, with the peak resident memory of each run.
 #
-# The stream is the teapot trajectory (examples/teapot_a.toml's load, README Section V)
+# The stream is the teapot trajectory (examples/teapot_a.toml's load, the paper's Section V)
 # tiled: row i has t = i * 0.005 and the teapot wrench at t, written with 17 significant
 # digits (made once with awk, then reused). Each binary given runs every case in turn, so
 # their figures come from the same conditions; each case runs RUNS times and the median

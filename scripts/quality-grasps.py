@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Writes N random grasp files for timing `graspforce quality` (README, "Evaluating many
-grasps"): 3-5 point contacts on a sphere of radius 20-60 with inward normals tilted by up
+"""Writes N random grasp files for timing `graspforce quality` (docs/performance.md, "Evaluating
+many grasps"): 3-5 point contacts on a sphere of radius 20-60 with inward normals tilted by up
 to 0.5, friction 0.2-1.0, force bounds 1-20, 4-8 cone sides. Seeded, so the same N gives
 the same files.
 

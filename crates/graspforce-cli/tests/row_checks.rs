@@ -151,8 +151,9 @@ fn the_least_friction_advised_builds() {
     }
 }
 
-/// A contact copied 1 µm from another on the 66 mm teapot is refused by the rule the README
-/// states (1e-4 .. 1e-11 relative), naming both contacts and their distance.
+/// A contact copied 1 µm from another on the 66 mm teapot is refused by the rule of
+/// docs/method.md#known-limitations (1e-4 .. 1e-11 relative), naming both contacts and
+/// their distance.
 #[test]
 fn a_near_copy_is_refused_by_the_stated_rule() {
     let mut g = std::fs::read_to_string(example("teapot_a.toml")).unwrap();

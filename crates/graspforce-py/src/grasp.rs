@@ -474,7 +474,7 @@ impl Grasp {
     }
 
     /// Reads a grasp file: JSON when the name ends in .json, TOML otherwise (the format of
-    /// the README's "File formats"). Raises GraspError (ContactError for a contact's field,
+    /// docs/file-formats.md). Raises GraspError (ContactError for a contact's field,
     /// with `.contact` from 1 and `.field`) naming the file, the contact and the field of
     /// anything invalid, and OSError (FileNotFoundError, PermissionError, ...) for a file
     /// that cannot be read.

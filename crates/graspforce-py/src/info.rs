@@ -1,6 +1,6 @@
 //! The object `graspforce info --json` prints for a built table, from the library's public
 //! API: the polytope's figures (vertices, adjacency, bases), the Ferrari–Canny quality,
-//! and the contacts' models and generators (the README's "info --json keys").
+//! and the contacts' models and generators (docs/file-formats.md, "`info --json`").
 
 use graspforce::{ContactModel, ForceTable, Quality};
 use serde_json::{Value, json};

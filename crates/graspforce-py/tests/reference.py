@@ -1,10 +1,10 @@
 """The linearized force problem written again in numpy, for the tests: contact frames,
-generators (paper eq. 5 for point contacts; the contact models of the README's "Contact
-models"), primitive wrenches (eq. 9 with the torsion), the LP (eq. 7-8) solved by
+generators (paper eq. 5 for point contacts; the contact models of docs/contact-models.md),
+primitive wrenches (eq. 9 with the torsion), the LP (eq. 7-8) solved by
 scipy.optimize.linprog (HiGHS), and the checks of an answer (cones, limit surfaces,
 equilibrium). Nothing here calls graspforce.
 
-A grasp is described by a dict with the fields of a grasp file (README "File formats"):
+A grasp is described by a dict with the fields of a grasp file (docs/file-formats.md):
 {"friction_sides": n, "cone_approximation": ..., "contacts": [{"position", "normal",
 "friction", "max_force", "model", "torsional_friction", "friction_sides", "tangent"}]}.
 """

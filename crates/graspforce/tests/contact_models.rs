@@ -498,8 +498,8 @@ fn soft_contacts_tend_to_point_contacts_as_torsional_friction_vanishes() {
 /// The limit continued to 1e-5 and 1e-6 of the grasp's size, as the issue asks.
 #[test]
 #[ignore = "known limitation: soft contacts with torsional friction between about 1e-11 \
-            and 1e-4 of the grasp's size are refused (Error::Degenerate; see the README's known \
-            limitations), so the limit cannot be followed to 1e-6"]
+            and 1e-4 of the grasp's size are refused (Error::Degenerate; see \
+            docs/method.md#known-limitations), so the limit cannot be followed to 1e-6"]
 fn soft_contacts_tend_to_point_contacts_down_to_a_millionth_of_the_size() {
     for (name, gaps) in soft_gaps(&[1e-2, 1e-4, 1e-5, 1e-6]) {
         assert_gaps_fall(name, &gaps);
