@@ -31,17 +31,23 @@
 //! ## Layout
 //!
 //! One way through, each module using only those before it (the chain that the std
-//! crate's `tests/layering.rs` lists and checks): [`math`] (libm's `f64` functions) → [`linalg`] (6-vectors, 6×6 matrices) →
-//! [`text`] (numbers and contact lists in messages) → [`error`] → [`fallible`]
-//! (allocations that may fail) → [`cone`] → [`csr`] → [`grasp`] (contacts, contact models,
-//! tangent frames, primitive wrenches) → [`polytope`] (the polar polytope's data and
-//! checks) → [`vertex_blocks`] (eq. 17's scan) → [`table`] → [`force_map`] (eq. 11) →
-//! [`table_file`] (bytes, decoding, verification) → [`solution`] → [`kind`] (the methods'
-//! names) → [`scale`] (overflow scaling for every method) → [`mapped`] (forces by eq. 11) → [`methods`] →
-//! [`certificate`] → [`force_check`].
+//! crate's `tests/layering.rs` lists and checks): [`math`] (libm's `f64` functions) →
+//! [`linalg`] (6-vectors, 6×6 matrices) → [`text`] (numbers and contact lists in
+//! messages) → [`error`] → [`fallible`] (allocations that may fail) → [`cone`] → [`csr`] →
+//! [`grasp`] (contacts, contact models, tangent frames, primitive wrenches) → [`polytope`]
+//! (the polar polytope's data and checks) → [`vertex_blocks`] (eq. 17's scan) → [`table`]
+//! → [`force_map`] (eq. 11) → [`table_file`] (bytes, decoding, verification) →
+//! [`solution`] → [`kind`] (the methods' names) → [`scale`] (overflow scaling for every
+//! method) → [`mapped`] (forces by eq. 11) → [`methods`] → [`certificate`] →
+//! [`force_check`].
+//!
+//! ## Features and targets
 //!
 //! With the `std` feature (the std crate turns it on) the offline scans detect AVX2 at
-//! run time; the results are the same bit for bit.
+//! run time; the results are the same bit for bit. Without it the crate needs only
+//! `alloc`, and its dependencies (serde, postcard, crc32fast, thiserror, nalgebra, libm)
+//! are used without their default features, so it builds for a microcontroller:
+//! `cargo build -p graspforce-core --target thumbv7em-none-eabihf`.
 
 #![no_std]
 #![deny(missing_docs)]

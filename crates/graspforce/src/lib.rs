@@ -106,16 +106,25 @@
 //!
 //! ## Layout
 //!
-//! One way through, each module using only those before it: [`Grasp`] (the core's, and
-//! its file reader) → [`polytope`] (the offline search; knows wrenches, not contacts) →
-//! [`budget`] (how large a table will be) → the offline pipeline ([`BuildTable::build`]:
-//! polytope, force maps `D_{i,l}` of eq. 11, seeds) → [`ForceTable`] (the core's; saved
-//! and loaded by [`table_file`]) → [`methods`] (the core's walks, and the LP baseline) →
-//! [`Solution`] and its [`Certificate`]. Beside them: [`Quality`] (the Ferrari–Canny
-//! epsilon), `batch` (many grasps at once on every core: force closure, epsilon,
-//! vertices, sigma), [`trajectory`] (the paper's wrench stream, CSV streams), and
-//! `exact` (the reference with the exact circular cones, a second-order cone program by
-//! Clarabel: the bound the linearization approaches).
+//! One way through, each module using only those before it (the chain that
+//! `tests/layering.rs` lists and checks; a submodule may also use its parent's items):
+//! `error` ([`Error`], wrapping the core's [`CoreError`]) → `alloc` (allocations that may
+//! fail) → `grasp` (the core's [`Grasp`], and its file reader [`GraspFile`]) → [`polytope`]
+//! (the offline search by dual pivoting; knows wrenches, not contacts) → [`budget`] (how
+//! large a table will be) → `build` ([`BuildTable`]: the screen, then polytope, force maps
+//! `D_{i,l}` of eq. 11 and seeds) → `quality` ([`Quality`], the Ferrari–Canny epsilon) →
+//! [`methods`] ([`MethodSolver`], and the LP baseline `Simplex`) → `facets` ([`Facets`],
+//! the quality-only path) → [`table_file`] ([`TableFileIo`]: saved atomically, loaded
+//! within a budget) → [`trajectory`] (the paper's wrench stream, CSV streams) → `exact`
+//! (the reference with the exact circular cones, a second-order cone program by Clarabel:
+//! the bound the linearization approaches) → `batch` (many grasps at once on every core:
+//! force closure, epsilon, vertices, sigma).
+//!
+//! ## Features
+//!
+//! `simplex` (`Simplex`, by microlp), `exact` (the `exact` module, by clarabel) and
+//! `batch` (the `batch` module, on rayon), all on by default. Without `simplex`,
+//! `MethodKind::Simplex.solver()` answers [`Error::Solver`] naming the feature.
 
 #![warn(missing_docs)]
 
