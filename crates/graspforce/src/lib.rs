@@ -126,7 +126,7 @@
 //! `batch` (the `batch` module, on rayon), all on by default. Without `simplex`,
 //! `MethodKind::Simplex.solver()` answers [`Error::Solver`] naming the feature.
 
-#![warn(missing_docs)]
+#![deny(missing_docs)]
 
 // The core's modules, at the paths this crate's modules use.
 pub(crate) use graspforce_core::{csr, force_map, linalg, scale, table};

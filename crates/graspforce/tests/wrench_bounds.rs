@@ -4,26 +4,26 @@
 //! bound too large for `f64` would show here as infinite forces.
 
 use graspforce::prelude::*;
-use graspforce::{AllVertices, ForceTable, Grasp, Method, PaperWalk, Solution, Solver, trajectory};
+use graspforce::{ForceTable, Grasp, MethodKind, Solution, trajectory};
 
 /// Solves `unit` scaled to 0.999 and 1.001 times `limit` (in `Σ_c |w_c|`) with a fresh
-/// method from `method`, and compares with the unit answer scaled.
-fn scaled_answers_hold<'t>(
+/// solver of `kind`, and compares with the unit answer scaled.
+fn scaled_answers_hold(
     name: &str,
-    table: &'t ForceTable,
+    table: &ForceTable,
     limit: f64,
     unit: [f64; 6],
-    mut method: impl FnMut() -> Box<dyn Method + 't>,
+    kind: MethodKind,
 ) {
     assert!(limit > 0.0 && limit.is_finite(), "{name}: {limit:e}");
     let mut want = Solution::new(table);
-    method().solve(&unit, &mut want).unwrap();
+    kind.solver(table).solve(&unit, &mut want).unwrap();
     let norm: f64 = unit.iter().map(|x| x.abs()).sum();
     for side in [0.999, 1.001] {
         let scale = limit * side / norm;
         let w = unit.map(|x| x * scale);
         let mut got = Solution::new(table);
-        method().solve(&w, &mut got).unwrap();
+        kind.solver(table).solve(&w, &mut got).unwrap();
         assert_eq!(got.vertex, want.vertex, "{name} at {side}");
         let close = |a: f64, b: f64| (a - b * scale).abs() <= 1e-12 * scale * (1.0 + b.abs());
         assert!(close(got.sigma, want.sigma), "{name} at {side}: sigma");
@@ -49,7 +49,7 @@ fn the_walk_is_finite_and_homogeneous_at_its_bound() {
         let table = table(text, name);
         let unit = trajectory::teapot_wrench(0.3);
         let limit = table.walk_wrench_limit();
-        scaled_answers_hold(name, &table, limit, unit, || Box::new(Solver::new(&table)));
+        scaled_answers_hold(name, &table, limit, unit, MethodKind::Walk);
     }
 }
 
@@ -59,9 +59,7 @@ fn the_paper_walk_is_finite_and_homogeneous_at_its_bound() {
         let table = table(text, name);
         let unit = trajectory::teapot_wrench(0.7);
         let limit = table.map_wrench_limit();
-        scaled_answers_hold(name, &table, limit, unit, || {
-            Box::new(PaperWalk::new(&table))
-        });
+        scaled_answers_hold(name, &table, limit, unit, MethodKind::Paper);
     }
 }
 
@@ -71,8 +69,6 @@ fn all_vertices_is_finite_and_homogeneous_at_its_bound() {
         let table = table(text, name);
         let unit = trajectory::teapot_wrench(1.1);
         let limit = table.map_wrench_limit();
-        scaled_answers_hold(name, &table, limit, unit, || {
-            Box::new(AllVertices::new(&table))
-        });
+        scaled_answers_hold(name, &table, limit, unit, MethodKind::AllVertices);
     }
 }
