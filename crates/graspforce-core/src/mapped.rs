@@ -20,29 +20,12 @@ pub fn write_mapped(
     out: &mut Solution,
     method: MethodKind,
 ) -> Result<()> {
+    write_mapped_within(t, l, w, sigma, steps, out);
     let mut finite = Finite::new();
     finite.add(sigma);
-    for ((f, d), c) in out
-        .forces
-        .iter_mut()
-        .zip(t.force_maps(l))
-        .zip(&t.grasp().contacts)
-    {
-        let local = [dot6(&d[0], w), dot6(&d[1], w), dot6(&d[2], w)];
-        *f = ContactForce {
-            local,
-            object: c.to_object(&local),
-            torsion: dot6(&d[3], w),
-        };
-        for x in f.numbers() {
-            finite.add(*x);
-        }
+    for x in out.forces.iter().flat_map(|f| f.numbers()) {
+        finite.add(*x);
     }
-    out.sigma = sigma;
-    out.vertex = l as u32;
-    out.basis = None;
-    out.steps = steps;
-    out.status = Status::ForceMap;
     finite.or_too_large(w, method)
 }
 
