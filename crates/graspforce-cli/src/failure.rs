@@ -25,21 +25,15 @@ impl Failure {
     }
 }
 
-/// A library error in the command line's words: the flag or command that changes it.
+/// A library error in the command line's words: its message, then the flag or command
+/// that makes its [`remedy`](graspforce::Error::remedy) (the memory budget, a rebuilt table).
 pub fn phrase(e: &graspforce::Error) -> String {
-    use graspforce::Error;
-    match e {
-        Error::OverBudget { .. }
-        | Error::BudgetReached { .. }
-        | Error::PilotOverBudget { .. }
-        | Error::OutOfMemory { .. }
-        | Error::TableTooLarge { .. }
-        | Error::InputTooLarge {
-            what: "table file", ..
-        } => {
+    use graspforce::Remedy;
+    match e.remedy() {
+        Some(Remedy::RaiseMemoryBudget | Remedy::LowerMemoryBudget) => {
             format!("{e} (--max-memory)")
         }
-        Error::TableFile { .. } => format!("{e}; `graspforce build GRASP -o TABLE` writes one"),
+        Some(Remedy::RebuildTable) => format!("{e}; `graspforce build GRASP -o TABLE` writes one"),
         _ => e.to_string(),
     }
 }

@@ -3,6 +3,58 @@
 //! valid; the std crate's `Error` converts from it with the same messages.
 
 use alloc::string::String;
+use alloc::vec::Vec;
+
+/// What a user can change so that a refused request goes through, in the library's words:
+/// each front end phrases it with its own flag or argument names (the command line's
+/// `--max-memory`, Python's `max_memory=`), and none rewords an error by its variant.
+/// [`Error::remedy`] (and the std crate's `Error::remedy`) gives it.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum Remedy {
+    /// Raise the memory budget: the table, or the build of one, needs more memory than the
+    /// budget allows (the message may name other ways to fit, such as fewer cone sides).
+    RaiseMemoryBudget,
+    /// Lower the memory budget to what the system gives: an allocation within the budget
+    /// was refused by the system (the address-space limit, or the memory left).
+    LowerMemoryBudget,
+    /// Rebuild the table file from its grasp: the file is not a table, is of another
+    /// version, or is damaged.
+    RebuildTable,
+    /// Change the grasp as listed: together the changes give a grasp that builds (or is
+    /// refused only as not force-closure, when a change takes away what held the grasp).
+    ChangeGrasp(Vec<GraspChange>),
+    /// Use fewer friction cone sides (`friction_sides`): at most `most`, when some number of
+    /// sides (from 3) fits.
+    FewerConeSides {
+        /// The most cone sides that fit, or `None` when even 3 do not (then fewer contacts,
+        /// or point contacts for soft ones, are the way).
+        most: Option<usize>,
+    },
+}
+
+/// One change to a grasp that a refused build advises (see [`Remedy::ChangeGrasp`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum GraspChange {
+    /// Set a field of a contact to this value.
+    Set {
+        /// The contact, 1-based.
+        contact: usize,
+        /// The field: `friction`, `torsional_friction` or `max_force`.
+        field: &'static str,
+        /// The value that builds; values beyond it (further from the refused one) build too.
+        value: f64,
+    },
+    /// Make a contact an exact copy of another (the same position, normal, frame, friction,
+    /// model and force bound): two contacts merged into one place.
+    Merge {
+        /// The contact to change, 1-based.
+        contact: usize,
+        /// The contact it becomes a copy of, 1-based.
+        of: usize,
+    },
+}
 
 /// Everything that can go wrong in the core.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -99,6 +151,19 @@ pub enum Error {
         /// The memory budget, in bytes (0 when unknown).
         budget: usize,
     },
+}
+
+impl Error {
+    /// What the user can change so that the request goes through, when the error names
+    /// one (a damaged table file: rebuild it; an allocation refused within a known budget:
+    /// lower the budget). `None` when the message's own advice is about the input itself.
+    pub fn remedy(&self) -> Option<Remedy> {
+        match self {
+            Error::TableFile { .. } => Some(Remedy::RebuildTable),
+            Error::OutOfMemory { budget, .. } if *budget > 0 => Some(Remedy::LowerMemoryBudget),
+            _ => None,
+        }
+    }
 }
 
 /// Shorthand for results of the core.

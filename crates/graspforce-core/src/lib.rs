@@ -78,7 +78,7 @@ pub mod text;
 pub mod vertex_blocks;
 
 pub use certificate::Certificate;
-pub use error::{Error, Result};
+pub use error::{Error, GraspChange, Remedy, Result};
 pub use force_check::{CONE_TOLERANCE, EQUILIBRIUM_TOLERANCE, ForceFault, RowCheck, check_forces};
 pub use grasp::model;
 pub use grasp::{

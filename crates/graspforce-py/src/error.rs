@@ -12,7 +12,7 @@
 //! grasp files and on the command line; rows of arrays (`W_ext[17]`, grasp 3 of a batch) are
 //! numpy indices, from 0.
 
-use graspforce::{Error, Grasp};
+use graspforce::{Error, Grasp, Remedy};
 use numpy::PyArray1;
 use pyo3::exceptions::{PyOSError, PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -331,18 +331,14 @@ pub fn about_row(name: &str, row: usize, e: &Error) -> PyErr {
 }
 
 /// A library error as the command line words it, naming the Python argument or method
-/// that changes it where the command names a flag or a command.
+/// that makes its [`remedy`](graspforce::Error::remedy) where the command names a flag or a
+/// command.
 pub fn phrase(e: &Error) -> String {
-    match e {
-        Error::OverBudget { .. }
-        | Error::BudgetReached { .. }
-        | Error::PilotOverBudget { .. }
-        | Error::OutOfMemory { .. }
-        | Error::TableTooLarge { .. }
-        | Error::InputTooLarge {
-            what: "table file", ..
-        } => format!("{e} (the max_memory argument, in bytes)"),
-        Error::TableFile { .. } => {
+    match e.remedy() {
+        Some(Remedy::RaiseMemoryBudget | Remedy::LowerMemoryBudget) => {
+            format!("{e} (the max_memory argument, in bytes)")
+        }
+        Some(Remedy::RebuildTable) => {
             format!("{e}; `Grasp.load(path).build().save(table_path)` writes one")
         }
         _ => e.to_string(),

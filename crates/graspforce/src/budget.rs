@@ -244,6 +244,9 @@ pub(crate) fn check_wrenches(grasp: &Grasp) -> Result<()> {
             friction_sides: grasp.friction_sides,
             wrenches,
             max: MAX_WRENCHES,
+            max_sides: (3..=MAX_WRENCHES)
+                .take_while(|&n| grasp.with_sides(n).wrench_count() <= MAX_WRENCHES)
+                .last(),
         });
     }
     Ok(())
@@ -358,5 +361,36 @@ mod tests {
         assert_eq!(lean, Product::Vertices.bytes_per_vertex(4));
         assert!((573..800).contains(&lean), "{lean}");
         assert!(Product::Table.bytes_per_vertex(200) > 30 * lean);
+    }
+
+    /// A grasp of `m` point contacts around a circle, with `n`-sided cones.
+    fn ring(m: usize, n: usize) -> Grasp {
+        let mut text = format!("friction_sides = {n}\n");
+        for i in 0..m {
+            let a = i as f64 * std::f64::consts::TAU / m as f64;
+            let (s, c) = a.sin_cos();
+            text += &format!(
+                "[[contacts]]\nposition = [{c}, {s}, 0.0]\nnormal = [{}, {}, 0.0]\n\
+                 friction = 0.5\nmax_force = 1.0\n",
+                -c, -s
+            );
+        }
+        Grasp::from_toml_str(&text, "t").unwrap()
+    }
+
+    #[test]
+    fn too_many_wrenches_names_the_most_cone_sides_that_fit() {
+        use crate::Remedy;
+        // 100 point contacts with n sides make 100 n primitive wrenches: 40 sides make
+        // 4000, 41 make 4100, past the 4096 the offline phase takes.
+        assert_eq!(MAX_WRENCHES, 4096);
+        let e = check_wrenches(&ring(100, 48)).unwrap_err();
+        assert_eq!(e.remedy(), Some(Remedy::FewerConeSides { most: Some(40) }));
+        assert!(check_wrenches(&ring(100, 40)).is_ok());
+        assert!(check_wrenches(&ring(100, 41)).is_err());
+        // 1366 contacts with 3 sides make 4098: no number of sides fits.
+        let e = check_wrenches(&ring(1366, 8)).unwrap_err();
+        assert_eq!(e.remedy(), Some(Remedy::FewerConeSides { most: None }));
+        assert!(check_wrenches(&ring(1365, 3)).is_ok());
     }
 }

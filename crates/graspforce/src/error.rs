@@ -6,27 +6,8 @@
 use graspforce_core::text::contacts_text;
 use std::path::PathBuf;
 
-/// One change to a grasp that a refusal as [`Error::Degenerate`] advises.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Remedy {
-    /// Set a field of a contact to this value.
-    Set {
-        /// The contact, 1-based.
-        contact: usize,
-        /// The field: `friction`, `torsional_friction` or `max_force`.
-        field: &'static str,
-        /// The value that builds; values beyond it (further from the refused one) build too.
-        value: f64,
-    },
-    /// Make a contact an exact copy of another (the same position, normal, frame, friction,
-    /// model and force bound): two contacts merged into one place.
-    Merge {
-        /// The contact to change, 1-based.
-        contact: usize,
-        /// The contact it becomes a copy of, 1-based.
-        of: usize,
-    },
-}
+/// What the user can change, and one change to a grasp: the core's, re-exported.
+pub use graspforce_core::error::{GraspChange, Remedy};
 
 /// Everything that can go wrong between a grasp file and a force.
 #[derive(Debug, thiserror::Error)]
@@ -103,6 +84,9 @@ pub enum Error {
         wrenches: usize,
         /// The most the offline phase takes.
         max: usize,
+        /// The most cone sides (`friction_sides`, from 3) with which the grasp has at most
+        /// `max` primitive wrenches, or `None` when even 3 make too many.
+        max_sides: Option<usize>,
     },
 
     /// The table's estimated size exceeds the memory budget; nothing was built.
@@ -259,7 +243,7 @@ pub enum Error {
         /// The changes that [`Error::Degenerate::advice`] names, to apply by program:
         /// together they give a grasp that builds (or is refused only as not
         /// force-closure, when the change takes away what held the grasp).
-        remedies: Vec<Remedy>,
+        remedies: Vec<GraspChange>,
     },
 
     /// An error of the core of a kind this crate's variants do not name (the core's error
@@ -454,10 +438,37 @@ impl From<graspforce_core::Error> for Error {
 
 impl Error {
     /// The changes a refusal as [`Error::Degenerate`] advises (none for other errors).
-    pub fn remedies(&self) -> &[Remedy] {
+    pub fn remedies(&self) -> &[GraspChange] {
         match self {
             Error::Degenerate { remedies, .. } => remedies,
             _ => &[],
+        }
+    }
+
+    /// What the user can change so that the request goes through, when the error names
+    /// one, independent of any front end (which phrases it with its own flag or argument
+    /// names): raise the memory budget for a table or a build that does not fit in it,
+    /// lower it when the system refused an allocation within it, rebuild a damaged table
+    /// file, change a degenerate grasp as [`Error::remedies`] lists, use fewer cone sides
+    /// for a grasp with too many primitive wrenches. `None` when the message's own advice
+    /// is about the input itself (a contact's field, a file's syntax, a path).
+    pub fn remedy(&self) -> Option<Remedy> {
+        match self {
+            Error::OverBudget { .. }
+            | Error::BudgetReached { .. }
+            | Error::PilotOverBudget { .. }
+            | Error::TableTooLarge { .. }
+            | Error::InputTooLarge {
+                what: "table file", ..
+            } => Some(Remedy::RaiseMemoryBudget),
+            Error::OutOfMemory { .. } => Some(Remedy::LowerMemoryBudget),
+            Error::TableFile { .. } => Some(Remedy::RebuildTable),
+            Error::Degenerate { remedies, .. } => Some(Remedy::ChangeGrasp(remedies.clone())),
+            Error::TooManyWrenches { max_sides, .. } => {
+                Some(Remedy::FewerConeSides { most: *max_sides })
+            }
+            Error::Core(e) => e.remedy(),
+            _ => None,
         }
     }
 }
@@ -522,5 +533,58 @@ mod tests {
                 budget: 1073741824
             }
         ));
+    }
+
+    /// Each error names the remedy its message advises, which the front ends phrase: the
+    /// memory budget for a table or build that does not fit, the system's refusal, a
+    /// rebuilt table, the degenerate grasp's changes; none for a contact's own field.
+    #[test]
+    fn each_error_names_its_remedy() {
+        use super::{GraspChange, Remedy};
+        let over = Error::OverBudget {
+            vertices: 10,
+            bytes: 1 << 30,
+            pilot_vertices: 5,
+            pilot_sides: 6,
+            budget: 1 << 20,
+            max_sides: Some(8),
+        };
+        assert_eq!(over.remedy(), Some(Remedy::RaiseMemoryBudget));
+        let table = |what| Error::InputTooLarge {
+            origin: "t".into(),
+            what,
+            limit: 1 << 20,
+        };
+        assert_eq!(
+            table("table file").remedy(),
+            Some(Remedy::RaiseMemoryBudget)
+        );
+        assert_eq!(table("grasp file").remedy(), None);
+        let oom = Error::OutOfMemory {
+            bytes: 1 << 20,
+            budget: 1 << 30,
+        };
+        assert_eq!(oom.remedy(), Some(Remedy::LowerMemoryBudget));
+        let damaged = Error::from(Core::TableFile {
+            origin: "t.gft".into(),
+            problem: "is corrupted".into(),
+        });
+        assert_eq!(damaged.remedy(), Some(Remedy::RebuildTable));
+        let change = GraspChange::Merge { contact: 2, of: 1 };
+        let degenerate = Error::Degenerate {
+            contacts: vec![1, 2],
+            reason: "they touch".into(),
+            advice: "merge them".into(),
+            remedies: vec![change],
+        };
+        assert_eq!(degenerate.remedy(), Some(Remedy::ChangeGrasp(vec![change])));
+        assert_eq!(degenerate.remedies(), &[change]);
+        let normal = Error::from(Core::Contact {
+            origin: "g.toml".into(),
+            contact: 2,
+            field: "normal",
+            problem: "is [0.0, 0.0, 0.0], zero; give a nonzero inward normal".into(),
+        });
+        assert_eq!(normal.remedy(), None);
     }
 }

@@ -162,7 +162,7 @@ pub mod prelude {
 #[cfg(feature = "batch")]
 pub use batch::Evaluation;
 pub use build::{BuildOptions, BuildTable};
-pub use error::{Error, Remedy, Result};
+pub use error::{Error, GraspChange, Remedy, Result};
 #[cfg(feature = "exact")]
 pub use exact::{ExactSolution, ExactSolver};
 pub use facets::Facets;

@@ -13,7 +13,7 @@ mod common;
 
 use common::*;
 use graspforce::prelude::*;
-use graspforce::{Error, ForceTable, Grasp, GraspSpec, Remedy, Solution, Solver};
+use graspforce::{Error, ForceTable, Grasp, GraspChange, GraspSpec, Solution, Solver};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use std::collections::BTreeMap;
@@ -355,11 +355,11 @@ fn near_degenerate_grasps_build_exactly_or_are_refused_by_name() {
 }
 
 /// `spec` with a refusal's remedies applied (contacts 1-based).
-fn apply(spec: &GraspSpec, remedies: &[Remedy]) -> GraspSpec {
+fn apply(spec: &GraspSpec, remedies: &[GraspChange]) -> GraspSpec {
     let mut s = spec.clone();
     for r in remedies {
         match *r {
-            Remedy::Set {
+            GraspChange::Set {
                 contact,
                 field,
                 value,
@@ -372,7 +372,9 @@ fn apply(spec: &GraspSpec, remedies: &[Remedy]) -> GraspSpec {
                     other => panic!("a remedy for an unknown field {other}"),
                 }
             }
-            Remedy::Merge { contact, of } => s.contacts[contact - 1] = s.contacts[of - 1].clone(),
+            GraspChange::Merge { contact, of } => {
+                s.contacts[contact - 1] = s.contacts[of - 1].clone()
+            }
         }
     }
     s
@@ -471,7 +473,7 @@ fn every_refusals_advice_applied_builds() {
     let mut open_after = 0;
     for (name, spec) in &grasps {
         let mut current = spec.clone();
-        let mut seen: Vec<Vec<Remedy>> = Vec::new();
+        let mut seen: Vec<Vec<GraspChange>> = Vec::new();
         for round in 0.. {
             assert!(
                 round < 4,
@@ -505,7 +507,7 @@ fn every_refusals_advice_applied_builds() {
                     );
                     for r in &remedies {
                         match *r {
-                            Remedy::Set { contact, value, .. } => {
+                            GraspChange::Set { contact, value, .. } => {
                                 assert!(contacts.contains(&contact), "{name}: {r:?}: {text}");
                                 let said = match value {
                                     0.0 => "exactly 0".to_owned(),
@@ -516,7 +518,7 @@ fn every_refusals_advice_applied_builds() {
                                     "{name}: the message does not say the value of {r:?}: {text}"
                                 );
                             }
-                            Remedy::Merge { contact, of } => {
+                            GraspChange::Merge { contact, of } => {
                                 assert!(contacts.contains(&contact), "{name}: {r:?}: {text}");
                                 assert!(contacts.contains(&of), "{name}: {r:?}: {text}");
                             }

@@ -12,7 +12,7 @@
 //! contact has `n` of them). Between [`SNAP`] and the thresholds below, the grasp is
 //! refused with [`Error::Degenerate`], naming the contacts.
 
-use crate::error::{Error, Remedy};
+use crate::error::{Error, GraspChange};
 use crate::grasp::model::torsion_levels;
 use crate::grasp::{ContactModel, Grasp, PrimitiveWrenches};
 use crate::linalg::{Vec6, norm6};
@@ -143,7 +143,7 @@ fn numbers(values: impl Iterator<Item = f64>) -> String {
 /// Screens `grasp`, whose primitive wrenches are `pw`.
 ///
 /// One rule per check, each refusing on the contacts whose own value caused it and
-/// advising a value that passes the same rule ([`Remedy`]): thin friction cones
+/// advising a value that passes the same rule ([`GraspChange`]): thin friction cones
 /// ([`THIN`]), soft contacts' torsion too small ([`THIN_TORSION`]) or too large
 /// ([`THICK_TORSION`]) beside the grasp's size, and wrenches of two contacts closer than
 /// [`APART`] unless within [`SNAP`].
@@ -230,7 +230,7 @@ pub(super) fn screen(grasp: &Grasp, pw: &PrimitiveWrenches) -> Result<Screen, Er
             ),
             remedies: thick_torsion
                 .iter()
-                .map(|&i| Remedy::Set {
+                .map(|&i| GraspChange::Set {
                     contact: i + 1,
                     field: "torsional_friction",
                     value: most,
@@ -262,7 +262,7 @@ pub(super) fn screen(grasp: &Grasp, pw: &PrimitiveWrenches) -> Result<Screen, Er
             remedies: thin_torsion
                 .iter()
                 .zip(&least)
-                .map(|(&i, &value)| Remedy::Set {
+                .map(|(&i, &value)| GraspChange::Set {
                     contact: i + 1,
                     field: "torsional_friction",
                     value,
@@ -297,7 +297,7 @@ pub(super) fn screen(grasp: &Grasp, pw: &PrimitiveWrenches) -> Result<Screen, Er
             remedies: thin
                 .iter()
                 .zip(&least)
-                .map(|(&i, &value)| Remedy::Set {
+                .map(|(&i, &value)| GraspChange::Set {
                     contact: i + 1,
                     field: "friction",
                     value,
@@ -417,7 +417,7 @@ fn median_bound(grasp: &Grasp) -> f64 {
 
 /// Merges for pairs `(a, b)` (0-based, `a < b`): `b` becomes a copy of `a`, each contact
 /// changed once, into a contact that is not changed itself.
-fn merges(pairs: impl Iterator<Item = (usize, usize)>) -> Vec<Remedy> {
+fn merges(pairs: impl Iterator<Item = (usize, usize)>) -> Vec<GraspChange> {
     let mut into: Vec<(usize, usize)> = Vec::new();
     for (a, b) in pairs {
         // Follow a chain: a contact already merged into another stands for that one.
@@ -427,7 +427,7 @@ fn merges(pairs: impl Iterator<Item = (usize, usize)>) -> Vec<Remedy> {
         }
     }
     into.iter()
-        .map(|&(b, a)| Remedy::Merge {
+        .map(|&(b, a)| GraspChange::Merge {
             contact: b + 1,
             of: a + 1,
         })
@@ -442,7 +442,7 @@ pub(super) fn diagnose(grasp: &Grasp, features: &[Feature]) -> Error {
     let mut contacts: Vec<usize> = Vec::new();
     let mut reasons: Vec<String> = Vec::new();
     let mut advice: Vec<String> = Vec::new();
-    let mut remedies: Vec<Remedy> = Vec::new();
+    let mut remedies: Vec<GraspChange> = Vec::new();
     let mut advise = |a: String| {
         if !advice.contains(&a) {
             advice.push(a);
@@ -465,7 +465,7 @@ pub(super) fn diagnose(grasp: &Grasp, features: &[Feature]) -> Error {
                     "set the friction of contact {} to 0 or at least {value:e}",
                     i + 1
                 ));
-                remedies.push(Remedy::Set {
+                remedies.push(GraspChange::Set {
                     contact: i + 1,
                     field: "friction",
                     value,
@@ -485,7 +485,7 @@ pub(super) fn diagnose(grasp: &Grasp, features: &[Feature]) -> Error {
                      torsional_friction at least {value:e}",
                     i + 1
                 ));
-                remedies.push(Remedy::Set {
+                remedies.push(GraspChange::Set {
                     contact: i + 1,
                     field: "torsional_friction",
                     value,
@@ -504,7 +504,7 @@ pub(super) fn diagnose(grasp: &Grasp, features: &[Feature]) -> Error {
                     "use a torsional_friction at most {value:e} at contact {}",
                     i + 1
                 ));
-                remedies.push(Remedy::Set {
+                remedies.push(GraspChange::Set {
                     contact: i + 1,
                     field: "torsional_friction",
                     value,
@@ -536,7 +536,7 @@ pub(super) fn diagnose(grasp: &Grasp, features: &[Feature]) -> Error {
                     "keep force bounds within a factor {DELICATE_RATIO:e} of each other (the \
                      median is {value:e})"
                 ));
-                remedies.push(Remedy::Set {
+                remedies.push(GraspChange::Set {
                     contact: i + 1,
                     field: "max_force",
                     value,
@@ -550,7 +550,7 @@ pub(super) fn diagnose(grasp: &Grasp, features: &[Feature]) -> Error {
                     grasp.contacts[i].friction
                 ));
                 advise(format!("set the friction of contact {} exactly 0", i + 1));
-                remedies.push(Remedy::Set {
+                remedies.push(GraspChange::Set {
                     contact: i + 1,
                     field: "friction",
                     value: 0.0,
@@ -567,7 +567,7 @@ pub(super) fn diagnose(grasp: &Grasp, features: &[Feature]) -> Error {
                     "set the torsional friction of contact {} exactly 0",
                     i + 1
                 ));
-                remedies.push(Remedy::Set {
+                remedies.push(GraspChange::Set {
                     contact: i + 1,
                     field: "torsional_friction",
                     value: 0.0,
