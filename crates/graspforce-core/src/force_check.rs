@@ -57,6 +57,7 @@ pub struct RowCheck {
 
 /// Why an answer's forces fail their check.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum ForceFault {
     /// A number of the answer (sigma, a force or a torsion) is not finite.
     #[error(

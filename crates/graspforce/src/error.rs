@@ -11,6 +11,7 @@ pub use graspforce_core::error::{GraspChange, Remedy};
 
 /// Everything that can go wrong between a grasp file and a force.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
     /// A file could not be read or written.
     #[error("{}: {action}: {source}", path.display())]

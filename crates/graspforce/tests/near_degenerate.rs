@@ -375,6 +375,7 @@ fn apply(spec: &GraspSpec, remedies: &[GraspChange]) -> GraspSpec {
             GraspChange::Merge { contact, of } => {
                 s.contacts[contact - 1] = s.contacts[of - 1].clone()
             }
+            other => panic!("a change this test does not apply: {other:?}"),
         }
     }
     s
@@ -522,6 +523,7 @@ fn every_refusals_advice_applied_builds() {
                                 assert!(contacts.contains(&contact), "{name}: {r:?}: {text}");
                                 assert!(contacts.contains(&of), "{name}: {r:?}: {text}");
                             }
+                            other => panic!("{name}: a change this test does not know: {other:?}"),
                         }
                     }
                     assert!(
