@@ -18,6 +18,13 @@ impl From<graspforce::Error> for Failure {
     }
 }
 
+impl From<graspforce::trajectory::UnknownTrajectory> for Failure {
+    /// A trajectory name is an argument's word: a usage error.
+    fn from(e: graspforce::trajectory::UnknownTrajectory) -> Self {
+        Failure::Usage(e.to_string())
+    }
+}
+
 impl Failure {
     /// A library error about one file.
     pub fn about(path: &std::path::Path, e: graspforce::Error) -> Failure {

@@ -1,6 +1,6 @@
 //! The core's error type: what can go wrong validating a grasp, reading a table's bytes,
 //! and solving an instant. Every message says what is wrong, where, and what would be
-//! valid; the std crate's `Error` converts from it with the same messages.
+//! valid; the std crate's `Error` holds it as `Error::Core`, with the same messages.
 
 use alloc::string::String;
 use alloc::vec::Vec;
@@ -92,10 +92,6 @@ pub enum Error {
         /// What is wrong.
         problem: String,
     },
-
-    /// A method name that is not known.
-    #[error("unknown method `{0}`: choose one of walk, paper, all-vertices, simplex")]
-    UnknownMethod(String),
 
     /// A wrench given to a solver has a NaN or infinite component.
     #[error("the external wrench {0:?} has a non-finite component")]

@@ -85,6 +85,7 @@ pub use grasp::{
     ConeApproximation, Contact, ContactModel, ContactSpec, Grasp, GraspSpec, LARGEST_WRENCH,
     MAX_WRENCHES, PrimitiveWrenches, SMALLEST_SCALE, default_tangent,
 };
+pub use kind::UnknownMethod;
 pub use linalg::{Mat6, Vec6};
 pub use methods::{AllVertices, Method, MethodKind, PaperWalk, Solver};
 pub use solution::{ContactForce, Solution, Status};

@@ -14,7 +14,8 @@ use crate::error::{self, field_error, grasp_error, guard, integer_refused, type_
 use crate::grasp::{Grasp, sides};
 use graspforce::batch::evaluate_with;
 use graspforce::{
-    BuildOptions, ConeApproximation, ContactModel, ContactSpec, Error, Evaluation, GraspSpec, Vec6,
+    BuildOptions, ConeApproximation, ContactModel, ContactSpec, CoreError, Error, Evaluation,
+    GraspSpec, Vec6,
 };
 use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::exceptions::PyRuntimeError;
@@ -37,7 +38,10 @@ fn wrench_arg(wrench: Option<&Bound<'_, PyAny>>) -> PyResult<Option<Vec6>> {
     if w.iter().all(|x| x.is_finite()) {
         Ok(Some(w))
     } else {
-        Err(error::about("wrench", &Error::NonFiniteWrench(w)))
+        Err(error::about(
+            "wrench",
+            &Error::Core(CoreError::NonFiniteWrench(w)),
+        ))
     }
 }
 
@@ -348,20 +352,18 @@ fn grasp_of_rows(
         cone_approximation: ConeApproximation::Inscribed,
         contacts,
     };
-    graspforce::Grasp::from_spec(&spec, "evaluate_arrays").map_err(
-        |e| match graspforce::Error::from(e) {
-            Error::Contact {
-                contact,
-                field,
-                problem,
-                ..
-            } => format!(
-                "grasp {g}, contact {contact} (positions[{g}, {}]): `{field}` {problem}",
-                contact - 1
-            ),
-            e => format!("grasp {g}: {}", error::phrase(&e)),
-        },
-    )
+    graspforce::Grasp::from_spec(&spec, "evaluate_arrays").map_err(|e| match e {
+        CoreError::Contact {
+            contact,
+            field,
+            problem,
+            ..
+        } => format!(
+            "grasp {g}, contact {contact} (positions[{g}, {}]): `{field}` {problem}",
+            contact - 1
+        ),
+        e => format!("grasp {g}: {}", error::phrase(&Error::Core(e))),
+    })
 }
 
 /// evaluate() for grasps given as arrays: G grasps of m point contacts each (Coulomb

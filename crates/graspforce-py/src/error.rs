@@ -12,7 +12,7 @@
 //! grasp files and on the command line; rows of arrays (`W_ext[17]`, grasp 3 of a batch) are
 //! numpy indices, from 0.
 
-use graspforce::{Error, Grasp, Remedy};
+use graspforce::{CoreError, Error, Grasp, Remedy};
 use numpy::PyArray1;
 use pyo3::exceptions::{PyOSError, PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -243,8 +243,10 @@ fn raise(e: &Error, message: String, row: Option<usize>) -> PyErr {
             )),
             None => PyOSError::new_err(message),
         },
-        Error::Contact { contact, field, .. } => contact_error(message, Some(*contact), field),
-        Error::Field { field, .. } => field_error(message, field),
+        Error::Core(CoreError::Contact { contact, field, .. }) => {
+            contact_error(message, Some(*contact), field)
+        }
+        Error::Core(CoreError::Field { field, .. }) => field_error(message, field),
         Error::NotForceClosure { unresisted, .. } => with(
             NotForceClosureError::new_err(message),
             &[("unresisted_wrench", Value::Wrench(*unresisted))],
@@ -271,10 +273,12 @@ fn raise(e: &Error, message: String, row: Option<usize>) -> PyErr {
         Error::InputTooLarge {
             what: "table file", ..
         } => BudgetError::new_err(message),
-        Error::TableFile { .. } => TableFileError::new_err(message),
-        Error::NonFiniteWrench(w)
-        | Error::ResultNotFinite { w_ext: w, .. }
-        | Error::Inaccurate { w_ext: w, .. } => with(
+        Error::Core(CoreError::TableFile { .. }) => TableFileError::new_err(message),
+        Error::Core(
+            CoreError::NonFiniteWrench(w)
+            | CoreError::ResultNotFinite { w_ext: w, .. }
+            | CoreError::Inaccurate { w_ext: w, .. },
+        ) => with(
             WrenchError::new_err(message),
             &[
                 ("wrench", Value::Wrench(Some(*w))),

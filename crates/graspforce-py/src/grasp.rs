@@ -172,16 +172,16 @@ impl Contact {
             cone_approximation: ConeApproximation::Inscribed,
             contacts: vec![spec],
         };
-        match graspforce::Grasp::from_spec(&one, "Contact").map_err(graspforce::Error::from) {
+        match graspforce::Grasp::from_spec(&one, "Contact") {
             Ok(_) => Ok(Contact {
                 spec: one.contacts.into_iter().next().expect("one contact"),
             }),
-            Err(graspforce::Error::Contact { field, problem, .. }) => Err(contact_error(
+            Err(graspforce::CoreError::Contact { field, problem, .. }) => Err(contact_error(
                 format!("Contact: `{field}` {problem}"),
                 None,
                 field,
             )),
-            Err(e) => Err(error::library(&e)),
+            Err(e) => Err(error::library(&e.into())),
         }
     }
 

@@ -320,10 +320,11 @@ pub fn checked(
 ) -> graspforce::Result<()> {
     match graspforce::check_forces(table, w_ext, sol) {
         Ok(_) => Ok(()),
-        Err(fault) => Err(graspforce::Error::Inaccurate {
+        Err(fault) => Err(graspforce::CoreError::Inaccurate {
             method: "walk",
             w_ext: *w_ext,
             problem: fault.to_string(),
-        }),
+        }
+        .into()),
     }
 }

@@ -301,6 +301,6 @@ fn build_error(
             bytes,
             budget: options.max_bytes,
         },
-        BuildError::Numerical(m) => Error::Numerical(m),
+        BuildError::Numerical(m) => Error::Core(graspforce_core::Error::Numerical(m)),
     }
 }

@@ -1,7 +1,9 @@
 //! The library's error type: every message says what is wrong, where, and what would be valid.
 //!
-//! The core's errors ([`graspforce_core::Error`]: grasp validation, table bytes, the online
-//! methods) convert into the variants of the same names here, with the same messages.
+//! One error per layer: this crate's [`Error`] names what its own layer does (files,
+//! parsing, the budget, the build, the exact cones) and holds the core's
+//! ([`graspforce_core::Error`]: grasp validation, table bytes, the online methods) as
+//! [`Error::Core`], with the core's message.
 
 use graspforce_core::text::contacts_text;
 use std::path::PathBuf;
@@ -32,30 +34,6 @@ pub enum Error {
         origin: String,
         /// The parser's message, with line and column where it has them.
         message: String,
-    },
-
-    /// One contact of a grasp has an invalid field.
-    #[error("{origin}: contact {contact}: `{field}` {problem}")]
-    Contact {
-        /// The file name, or `<input>`.
-        origin: String,
-        /// 1-based contact number, in file order.
-        contact: usize,
-        /// The field name as written in the file.
-        field: &'static str,
-        /// What is wrong and what would be valid.
-        problem: String,
-    },
-
-    /// A grasp-level field is invalid.
-    #[error("{origin}: `{field}` {problem}")]
-    Field {
-        /// The file name, or `<input>`.
-        origin: String,
-        /// The field name as written in the file.
-        field: &'static str,
-        /// What is wrong and what would be valid.
-        problem: String,
     },
 
     /// The origin is not strictly inside the convex hull of the primitive wrenches, so some
@@ -142,15 +120,6 @@ pub enum Error {
         problem: String,
     },
 
-    /// A table file is not one, is of another version, or is damaged: rebuild it.
-    #[error("{origin}: the table file {problem}")]
-    TableFile {
-        /// The file name.
-        origin: String,
-        /// What is wrong.
-        problem: String,
-    },
-
     /// A table file is larger than the memory budget; nothing was read.
     #[error(
         "{origin}: the table file is {bytes} bytes, more than the memory budget of {budget} \
@@ -165,31 +134,6 @@ pub enum Error {
         budget: usize,
     },
 
-    /// A trajectory name that is not built in.
-    #[error("unknown trajectory `{0}`: the built-in trajectory is `teapot`")]
-    UnknownTrajectory(String),
-
-    /// A method name that is not known.
-    #[error("unknown method `{0}`: choose one of walk, paper, all-vertices, simplex")]
-    UnknownMethod(String),
-
-    /// A wrench given to a solver has a NaN or infinite component.
-    #[error("the external wrench {0:?} has a non-finite component")]
-    NonFiniteWrench([f64; 6]),
-
-    /// A baseline solver failed on a wrench (for example the LP solver reported an error).
-    #[error("{method}: {message}")]
-    Solver {
-        /// The method's name.
-        method: &'static str,
-        /// What it reported.
-        message: String,
-    },
-
-    /// The offline phase met a numerical inconsistency it could not resolve.
-    #[error("offline phase: {0}")]
-    Numerical(String),
-
     /// An input file (a grasp file, or a table file read from a device or a pipe) holds more
     /// bytes than may be read; reading stopped there and nothing was parsed.
     #[error("{origin}: the {what} is larger than {}, the most that is read{}", limit_text(*limit), advice(.what))]
@@ -200,33 +144,6 @@ pub enum Error {
         what: &'static str,
         /// The most bytes accepted; `limit + 1` were read.
         limit: u64,
-    },
-
-    /// An online method's answer for one (finite) external wrench is not finite in `f64`:
-    /// the wrench is too large for the grasp's force bounds (sigma or a force overflows).
-    /// Nothing else is wrong; the next instant can be solved, and the solver's warm start is
-    /// kept.
-    #[error(
-        "{method}: the external wrench {w_ext:?} is too large: sigma or a contact force is \
-         not finite in f64"
-    )]
-    ResultNotFinite {
-        /// The method's name.
-        method: &'static str,
-        /// The external wrench of the instant.
-        w_ext: [f64; 6],
-    },
-
-    /// A baseline method's answer failed its own check (equilibrium, friction cones or
-    /// optimality, to working precision), so it is not reported as optimal.
-    #[error("{method}: the answer for the external wrench {w_ext:?} failed its check: {problem}")]
-    Inaccurate {
-        /// The method's name.
-        method: &'static str,
-        /// The external wrench of the instant.
-        w_ext: [f64; 6],
-        /// Which check failed, and by how much.
-        problem: String,
     },
 
     /// The grasp is too degenerate to build reliably in double precision (friction cones
@@ -247,10 +164,11 @@ pub enum Error {
         remedies: Vec<GraspChange>,
     },
 
-    /// An error of the core of a kind this crate's variants do not name (the core's error
-    /// is non-exhaustive); its message is the core's.
+    /// An error of the core (grasp validation, a table file's bytes, the online methods
+    /// and the baselines that share their errors), with the core's message: each message
+    /// is written once, in the layer that raises it.
     #[error(transparent)]
-    Core(graspforce_core::Error),
+    Core(#[from] graspforce_core::Error),
 
     /// Even the pilot build of [`crate::budget::estimate`], with few cone sides, outgrew the
     /// memory budget (or the budget holds no vertex at all: `pilot_vertices` 0); nothing
@@ -391,52 +309,6 @@ pub fn human_bytes(bytes: usize) -> String {
     }
 }
 
-impl From<graspforce_core::Error> for Error {
-    /// The variant of the same name, with the same fields and message.
-    fn from(e: graspforce_core::Error) -> Error {
-        use graspforce_core::Error as Core;
-        match e {
-            Core::Contact {
-                origin,
-                contact,
-                field,
-                problem,
-            } => Error::Contact {
-                origin,
-                contact,
-                field,
-                problem,
-            },
-            Core::Field {
-                origin,
-                field,
-                problem,
-            } => Error::Field {
-                origin,
-                field,
-                problem,
-            },
-            Core::TableFile { origin, problem } => Error::TableFile { origin, problem },
-            Core::UnknownMethod(name) => Error::UnknownMethod(name),
-            Core::NonFiniteWrench(w) => Error::NonFiniteWrench(w),
-            Core::Solver { method, message } => Error::Solver { method, message },
-            Core::Numerical(message) => Error::Numerical(message),
-            Core::ResultNotFinite { method, w_ext } => Error::ResultNotFinite { method, w_ext },
-            Core::Inaccurate {
-                method,
-                w_ext,
-                problem,
-            } => Error::Inaccurate {
-                method,
-                w_ext,
-                problem,
-            },
-            Core::OutOfMemory { bytes, budget } => Error::OutOfMemory { bytes, budget },
-            other => Error::Core(other),
-        }
-    }
-}
-
 impl Error {
     /// The changes a refusal as [`Error::Degenerate`] advises (none for other errors).
     pub fn remedies(&self) -> &[GraspChange] {
@@ -463,7 +335,6 @@ impl Error {
                 what: "table file", ..
             } => Some(Remedy::RaiseMemoryBudget),
             Error::OutOfMemory { .. } => Some(Remedy::LowerMemoryBudget),
-            Error::TableFile { .. } => Some(Remedy::RebuildTable),
             Error::Degenerate { remedies, .. } => Some(Remedy::ChangeGrasp(remedies.clone())),
             Error::TooManyWrenches { max_sides, .. } => {
                 Some(Remedy::FewerConeSides { most: *max_sides })
@@ -479,29 +350,12 @@ mod tests {
     use super::Error;
     use graspforce_core::Error as Core;
 
-    /// Every core error converts to the variant of the same name with the same message
-    /// (an allocation's, which the build words with its budget, aside), and none falls
-    /// through to [`Error::Core`].
+    /// Every core error converts into [`Error::Core`] and keeps the core's message, written
+    /// once there.
     #[test]
     fn the_core_errors_keep_their_messages() {
-        let w = [1.0, 2.0, 3.0, 4.0, 5.0, f64::NAN];
+        let w = [1.0, 2.0, 3.0, 4.0, 5.0, f64::INFINITY];
         let all = [
-            Core::Contact {
-                origin: "g.toml".into(),
-                contact: 2,
-                field: "normal",
-                problem: "is [0.0, 0.0, 0.0], zero; give a nonzero inward normal".into(),
-            },
-            Core::Field {
-                origin: "g.toml".into(),
-                field: "friction_sides",
-                problem: "is 2".into(),
-            },
-            Core::TableFile {
-                origin: "t.gft".into(),
-                problem: "is corrupted".into(),
-            },
-            Core::UnknownMethod("fast".into()),
             Core::NonFiniteWrench(w),
             Core::Solver {
                 method: "simplex",
@@ -512,28 +366,21 @@ mod tests {
                 method: "walk",
                 w_ext: w,
             },
-            Core::Inaccurate {
-                method: "walk",
-                w_ext: w,
-                problem: "off".into(),
+            Core::TableFile {
+                origin: "t.gft".into(),
+                problem: "is corrupted".into(),
             },
         ];
         for core in all {
             let e = Error::from(core.clone());
-            assert!(!matches!(e, Error::Core(_)), "{core:?}");
+            assert!(matches!(&e, Error::Core(c) if *c == core), "{core:?}");
             assert_eq!(e.to_string(), core.to_string());
         }
-        let oom = Error::from(Core::OutOfMemory {
-            bytes: 1 << 20,
-            budget: 1 << 30,
-        });
-        assert!(matches!(
-            oom,
-            Error::OutOfMemory {
-                bytes: 1048576,
-                budget: 1073741824
-            }
-        ));
+        let e = Error::from(Core::NonFiniteWrench(w));
+        assert_eq!(
+            e.to_string(),
+            "the external wrench [1.0, 2.0, 3.0, 4.0, 5.0, inf] has a non-finite component"
+        );
     }
 
     /// Each error names the remedy its message advises, which the front ends phrase: the

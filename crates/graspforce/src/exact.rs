@@ -52,6 +52,7 @@ use crate::error::{Error, Result};
 use crate::grasp::Grasp;
 use crate::linalg::Vec6;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus};
+use graspforce_core::Error as CoreError;
 use graspforce_core::solution::ContactForce;
 
 mod linearized;
@@ -174,7 +175,7 @@ fn solve_scaled<'s>(
     for (b, d) in b.iter_mut().zip(unit) {
         *b = -d;
     }
-    solver.update_b(b).map_err(|e| Error::Solver {
+    solver.update_b(b).map_err(|e| CoreError::Solver {
         method,
         message: format!("cannot update the cone program: {e}"),
     })?;
@@ -190,7 +191,7 @@ fn solve_scaled<'s>(
     Ok(sol)
 }
 
-/// An answer with every number finite, or [`Error::ResultNotFinite`].
+/// An answer with every number finite, or [`CoreError::ResultNotFinite`].
 fn finite(solution: ExactSolution, w_ext: &Vec6, method: &'static str) -> Result<ExactSolution> {
     let ok = solution.sigma.is_finite()
         && solution
@@ -200,10 +201,11 @@ fn finite(solution: ExactSolution, w_ext: &Vec6, method: &'static str) -> Result
     if ok {
         Ok(solution)
     } else {
-        Err(Error::ResultNotFinite {
+        Err(CoreError::ResultNotFinite {
             method,
             w_ext: *w_ext,
-        })
+        }
+        .into())
     }
 }
 
@@ -232,7 +234,7 @@ impl ExactSolver {
         let mut b = vec![0.0; program.rows];
         b[2] = 1.0;
         let solver = DefaultSolver::new(&p, &program.q, &program.a, &b, &program.cones, settings())
-            .map_err(|e| Error::Solver {
+            .map_err(|e| CoreError::Solver {
                 method: "exact",
                 message: format!("cannot set up the cone program: {e}"),
             })?;
@@ -253,13 +255,13 @@ impl ExactSolver {
     /// `sigma_exact` and the optimal forces (with each soft contact's torsion) for the
     /// external wrench `w_ext` `[fx, fy, fz, tx, ty, tz]` (module docs).
     ///
-    /// Errors: [`Error::NonFiniteWrench`] for a NaN or infinite component;
+    /// Errors: [`CoreError::NonFiniteWrench`] for a NaN or infinite component;
     /// [`Error::ExactNotSolved`] when the conic solver ends in any status but `Solved`
     /// (`PrimalInfeasible` when no forces in the exact sets balance the wrench);
-    /// [`Error::ResultNotFinite`] when the answer overflows `f64`.
+    /// [`CoreError::ResultNotFinite`] when the answer overflows `f64`.
     pub fn solve(&mut self, w_ext: &Vec6) -> Result<ExactSolution> {
         if w_ext.iter().any(|x| !x.is_finite()) {
-            return Err(Error::NonFiniteWrench(*w_ext));
+            return Err(CoreError::NonFiniteWrench(*w_ext).into());
         }
         let Some((unit, scale)) = scaled_wrench(&self.row_scale, w_ext) else {
             return Ok(zero_answer(self.grasp.len()));
@@ -501,7 +503,7 @@ max_force = 10.0
         assert_eq!(solver.solve(&[0.0; 6]).unwrap().sigma, 0.0);
         assert!(matches!(
             solver.solve(&[f64::NAN, 0.0, 0.0, 0.0, 0.0, 0.0]),
-            Err(Error::NonFiniteWrench(_))
+            Err(Error::Core(CoreError::NonFiniteWrench(_)))
         ));
     }
 }

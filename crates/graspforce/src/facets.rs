@@ -76,8 +76,8 @@ impl Facets {
     /// (eq. 17).
     ///
     /// # Errors
-    /// [`Error::NonFiniteWrench`](crate::Error::NonFiniteWrench) for a component that is not finite,
-    /// [`Error::ResultNotFinite`](crate::Error::ResultNotFinite) when sigma exceeds `f64`.
+    /// [`CoreError::NonFiniteWrench`](crate::CoreError::NonFiniteWrench) for a component that is not finite,
+    /// [`CoreError::ResultNotFinite`](crate::CoreError::ResultNotFinite) when sigma exceeds `f64`.
     pub fn sigma(&self, w_ext: &Vec6) -> Result<f64> {
         let w = hand_wrench(w_ext)?;
         let p = |w: &Vec6| {

@@ -82,7 +82,7 @@
 //! A table can be saved with [`TableFileIo::save`] and loaded with [`TableFileIo::load`],
 //! so a controller need not run the offline phase at start-up. A non-finite wrench (a
 //! glitched sensor sample) is an error value, and the solver keeps its warm start; so is
-//! a wrench whose answer is too large for `f64` ([`Error::ResultNotFinite`]).
+//! a wrench whose answer is too large for `f64` ([`CoreError::ResultNotFinite`]).
 //!
 //! ## Contact models
 //!
@@ -124,7 +124,7 @@
 //!
 //! `simplex` (`Simplex`, by microlp), `exact` (the `exact` module, by clarabel) and
 //! `batch` (the `batch` module, on rayon), all on by default. Without `simplex`,
-//! `MethodKind::Simplex.solver()` answers [`Error::Solver`] naming the feature.
+//! `MethodKind::Simplex.solver()` answers [`CoreError::Solver`] naming the feature.
 
 #![deny(missing_docs)]
 
@@ -168,8 +168,9 @@ pub use exact::{ExactSolution, ExactSolver};
 pub use facets::Facets;
 pub use grasp::{GraspFile, MAX_GRASP_BYTES};
 /// The core's error, which the online methods and the grasp validation return (it
-/// converts into [`Error`] with `?`, with the same message).
+/// converts into [`Error::Core`] with `?`, with the same message).
 pub use graspforce_core::Error as CoreError;
+pub use graspforce_core::UnknownMethod;
 pub use graspforce_core::{
     AllVertices, CONE_TOLERANCE, Certificate, ConeApproximation, Contact, ContactForce,
     ContactModel, ContactSpec, EQUILIBRIUM_TOLERANCE, Edge, ForceFault, ForceMap, ForceTable,

@@ -24,7 +24,7 @@ use crate::table::ForceTable;
 pub trait MethodSolver {
     /// A solver of this kind over `table`. Without the `simplex` feature,
     /// [`MethodKind::Simplex`] gives a method whose every answer is an
-    /// [`Error::Solver`](crate::Error::Solver) naming the feature.
+    /// [`CoreError::Solver`](crate::CoreError::Solver) naming the feature.
     fn solver<'t>(self, table: &'t ForceTable) -> Box<dyn Method + 't>;
 }
 

@@ -46,11 +46,29 @@ pub fn teapot() -> Vec<WrenchSample> {
         .collect()
 }
 
-/// A built-in trajectory by name.
-pub fn named(name: &str) -> Result<Vec<WrenchSample>> {
+/// The names of the built-in trajectories.
+pub const TRAJECTORIES: [&str; 1] = ["teapot"];
+
+/// A trajectory name that is not built in: an argument's word, not an error of the
+/// library's computations (the command line reports it as a usage error).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown trajectory `{name}`: the built-in trajectory is `{}`", choices.join("`, `"))]
+#[non_exhaustive]
+pub struct UnknownTrajectory {
+    /// The name given.
+    pub name: String,
+    /// The names that are valid ([`TRAJECTORIES`]).
+    pub choices: &'static [&'static str],
+}
+
+/// A built-in trajectory by name (one of [`TRAJECTORIES`]).
+pub fn named(name: &str) -> std::result::Result<Vec<WrenchSample>, UnknownTrajectory> {
     match name {
         "teapot" => Ok(teapot()),
-        other => Err(Error::UnknownTrajectory(other.to_owned())),
+        other => Err(UnknownTrajectory {
+            name: other.to_owned(),
+            choices: &TRAJECTORIES,
+        }),
     }
 }
 
@@ -452,6 +470,21 @@ pub fn write_csv<W: std::io::Write>(samples: &[WrenchSample], out: W) -> std::io
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Every built-in name gives its trajectory; another is refused with the name given and
+    /// the names that are valid.
+    #[test]
+    fn a_trajectory_by_name() {
+        for name in TRAJECTORIES {
+            assert!(!named(name).unwrap().is_empty(), "{name}");
+        }
+        let e = named("kettle").unwrap_err();
+        assert_eq!((e.name.as_str(), e.choices), ("kettle", &TRAJECTORIES[..]));
+        assert_eq!(
+            e.to_string(),
+            "unknown trajectory `kettle`: the built-in trajectory is `teapot`"
+        );
+    }
 
     /// The word-at-a-time search against a byte-by-byte one, on every length up to 40 and
     /// every place of the byte, with bytes around it that differ from it by one bit, by

@@ -522,7 +522,7 @@ fn wide_grasps(count: usize, seed: u64) -> Vec<GraspSpec> {
 }
 
 /// The simplex method against the LP oracle: sigma to 1e-9 relative and the wrench
-/// balanced to 1e-9, or the instant flagged ([`Error::Inaccurate`]); returns the flagged.
+/// balanced to 1e-9, or the instant flagged ([`CoreError::Inaccurate`]); returns the flagged.
 fn simplex_exact_or_flagged(name: &str, spec: &GraspSpec, ws: &[W6]) -> usize {
     let g = Grasp::from_spec(spec, name).unwrap();
     // Grasps the offline phase refuses (or trips on) are not the simplex method's test.

@@ -1,6 +1,7 @@
 //! Where a wrench stream comes from ([`WrenchSource`]): a built-in trajectory, a CSV file,
 //! or standard input; and its name in titles and messages.
 
+use crate::failure::Failure;
 use crate::io::paths::is_dash;
 use std::path::PathBuf;
 
@@ -19,15 +20,15 @@ pub struct WrenchSource {
 
 impl WrenchSource {
     /// The samples, all in memory (`solve` reads them one at a time instead).
-    pub fn load(&self) -> graspforce::Result<Vec<graspforce::WrenchSample>> {
-        match (&self.trajectory, &self.wrenches) {
-            (Some(name), _) => graspforce::trajectory::named(name),
+    pub fn load(&self) -> Result<Vec<graspforce::WrenchSample>, Failure> {
+        Ok(match (&self.trajectory, &self.wrenches) {
+            (Some(name), _) => graspforce::trajectory::named(name)?,
             (None, Some(path)) if is_dash(path) => {
-                graspforce::trajectory::parse_csv(std::io::stdin().lock(), "standard input")
+                graspforce::trajectory::parse_csv(std::io::stdin().lock(), "standard input")?
             }
-            (None, Some(path)) => graspforce::trajectory::read_csv(path),
+            (None, Some(path)) => graspforce::trajectory::read_csv(path)?,
             (None, None) => unreachable!("clap requires one source"),
-        }
+        })
     }
 }
 

@@ -9,6 +9,7 @@ use crate::grasp::{Grasp, PrimitiveWrenches};
 use crate::linalg::Vec6;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSolver, SupportedConeT};
+use graspforce_core::Error as CoreError;
 use graspforce_core::solution::ContactForce;
 
 /// The LP `minimize Σ_k λ_k subject to Σ_k λ_k w_k = −w_ext, λ >= 0` (eq. 7–8) on the
@@ -65,11 +66,12 @@ impl LinearizedSolver {
         ];
         let mut b = vec![0.0; 6 + k];
         b[2] = 1.0;
-        let solver =
-            DefaultSolver::new(&p, &q, &a, &b, &cones, settings()).map_err(|e| Error::Solver {
+        let solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings()).map_err(|e| {
+            CoreError::Solver {
                 method: "linearized",
                 message: format!("cannot set up the linear program: {e}"),
-            })?;
+            }
+        })?;
         Ok(LinearizedSolver {
             grasp: grasp.clone(),
             wrenches,
@@ -87,13 +89,13 @@ impl LinearizedSolver {
     /// sigma of the linearized problem and its forces, `f_i = Σ_k λ_k s_k` and `tau_i =
     /// Σ_k λ_k tau_k` over contact `i`'s generators, for the external wrench `w_ext`.
     ///
-    /// Errors: [`Error::NonFiniteWrench`] for a NaN or infinite component;
-    /// [`Error::Solver`] when the interior-point method ends in any status but `Solved`
+    /// Errors: [`CoreError::NonFiniteWrench`] for a NaN or infinite component;
+    /// [`CoreError::Solver`] when the interior-point method ends in any status but `Solved`
     /// (`PrimalInfeasible` when the grasp's generators cannot balance the wrench);
-    /// [`Error::ResultNotFinite`] when the answer overflows `f64`.
+    /// [`CoreError::ResultNotFinite`] when the answer overflows `f64`.
     pub fn solve(&mut self, w_ext: &Vec6) -> Result<ExactSolution> {
         if w_ext.iter().any(|x| !x.is_finite()) {
-            return Err(Error::NonFiniteWrench(*w_ext));
+            return Err(CoreError::NonFiniteWrench(*w_ext).into());
         }
         let m = self.grasp.len();
         let Some((unit, scale)) = scaled_wrench(&self.row_scale, w_ext) else {
@@ -105,7 +107,7 @@ impl LinearizedSolver {
                     status,
                     iterations,
                     w_ext,
-                } => Error::Solver {
+                } => Error::Core(CoreError::Solver {
                     method: "linearized",
                     message: format!(
                         "the interior-point method stopped with status {status} after \
@@ -117,7 +119,7 @@ impl LinearizedSolver {
                             ""
                         }
                     ),
-                },
+                }),
                 e => e,
             },
         )?;

@@ -4,6 +4,7 @@
 
 use super::{ConeApproximation, ContactModel, ContactSpec, Grasp, GraspSpec};
 use crate::error::{Error, Result};
+use graspforce_core::Error as CoreError;
 use serde::Deserialize;
 use std::path::Path;
 
@@ -345,7 +346,7 @@ impl RawGraspSpec {
             .enumerate()
             .map(|(i, c)| {
                 let vec3 = |field: &'static str, v: &RawVec3| {
-                    v.numbers().ok_or_else(|| Error::Contact {
+                    v.numbers().ok_or_else(|| CoreError::Contact {
                         origin: origin.to_owned(),
                         contact: i + 1,
                         field,
@@ -358,7 +359,7 @@ impl RawGraspSpec {
                 };
                 let model = match &c.model {
                     None => ContactModel::Point,
-                    Some(m) => parse_model(m).ok_or_else(|| Error::Contact {
+                    Some(m) => parse_model(m).ok_or_else(|| CoreError::Contact {
                         origin: origin.to_owned(),
                         contact: i + 1,
                         field: "model",
@@ -374,7 +375,7 @@ impl RawGraspSpec {
                     (Some(mu), _) => mu,
                     (None, ContactModel::Frictionless) => 0.0,
                     (None, model) => {
-                        return Err(Error::Contact {
+                        return Err(CoreError::Contact {
                             origin: origin.to_owned(),
                             contact: i + 1,
                             field: "friction",
@@ -383,7 +384,8 @@ impl RawGraspSpec {
                                  (a number >= 0), or set model = \"frictionless\"",
                                 model.name()
                             ),
-                        });
+                        }
+                        .into());
                     }
                 };
                 Ok(ContactSpec {
