@@ -127,7 +127,7 @@ impl Source {
             trajectory,
             wrenches: self.wrenches.clone(),
         };
-        Ok(source.load()?)
+        source.load()
     }
 }
 
