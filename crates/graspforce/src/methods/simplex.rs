@@ -20,7 +20,7 @@ use microlp::{ComparisonOp, OptimizationDirection, Problem, SolveOptions};
 /// (`polish`): the basis it points at is refactored in full precision from the exact
 /// coefficients, and primal simplex steps (Bland's rule) continue from there until the
 /// basis is primal and dual feasible to working precision. An answer that still fails
-/// the check is an error ([`Error::Inaccurate`](graspforce_core::Error::Inaccurate)), never a row reported as optimal.
+/// the check is an error ([`Error::Inaccurate`]), never a row reported as optimal.
 #[derive(Debug, Clone)]
 pub struct Simplex<'t> {
     table: &'t ForceTable,
