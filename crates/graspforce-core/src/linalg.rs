@@ -48,6 +48,7 @@ pub fn mat_t_vec6(m: &Mat6, v: &Vec6) -> Vec6 {
 macro_rules! wide {
     ($(#[$doc:meta])* $vis:vis $name:ident / $avx2:ident => $body:ident ($($arg:ident: $ty:ty),*) -> $ret:ty) => {
         $(#[$doc])*
+        #[inline]
         $vis fn $name($($arg: $ty),*) -> $ret {
             #[cfg(all(feature = "std", target_arch = "x86_64"))]
             if std::arch::is_x86_feature_detected!("avx2") {
@@ -92,6 +93,7 @@ pub fn norm6(a: &Vec6) -> f64 {
 }
 
 /// The matrix whose columns are the given vectors.
+#[inline]
 pub fn from_columns(cols: &[Vec6; 6]) -> Mat6 {
     let mut m = [[0.0; 6]; 6];
     for (j, c) in cols.iter().enumerate() {

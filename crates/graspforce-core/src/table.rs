@@ -297,19 +297,7 @@ struct Magnitude(u64);
 impl Magnitude {
     #[inline]
     fn of(self, numbers: &[f64]) -> Magnitude {
-        // Four independent lanes, so the loop is not one long chain of dependent maxima.
-        let mut lanes = [self.0; 4];
-        let chunks = numbers.chunks_exact(4);
-        let rest = chunks.remainder();
-        for chunk in chunks {
-            for (m, x) in lanes.iter_mut().zip(chunk) {
-                *m = (*m).max(x.to_bits() & !(1 << 63));
-            }
-        }
-        for x in rest {
-            lanes[0] = lanes[0].max(x.to_bits() & !(1 << 63));
-        }
-        Magnitude(lanes.into_iter().max().unwrap_or(self.0))
+        Magnitude(largest_bits(numbers, self.0))
     }
 
     /// The largest magnitude, or `None` when a number was not finite.
@@ -317,6 +305,23 @@ impl Magnitude {
         let x = f64::from_bits(self.0);
         x.is_finite().then_some(x)
     }
+}
+
+crate::linalg::wide! {
+    /// The largest of `start` and the bit patterns of `|x|` for the numbers `x`.
+    largest_bits / largest_bits_avx2 => largest_bits_portable(numbers: &[f64], start: u64) -> u64
+}
+
+/// With the sign bit cleared the patterns are non-negative as `i64`s, so a signed maximum
+/// orders them too: a reduction the compiler vectorizes (AVX2 has a signed 64-bit compare,
+/// no unsigned one).
+#[inline(always)]
+fn largest_bits_portable(numbers: &[f64], start: u64) -> u64 {
+    let largest = numbers
+        .iter()
+        .map(|x| (x.to_bits() & !(1 << 63)) as i64)
+        .fold(start as i64, i64::max);
+    largest as u64
 }
 
 /// [`ForceTable::map_wrench_limit`]: `f64::MAX / (16 max|D, u| max(1, max|n, o, t|))`, at
@@ -333,5 +338,30 @@ fn map_wrench_limit(grasp: &Grasp, vertices: &[Vec6], force_maps: &[ForceMap]) -
             (f64::MAX / (16.0 * a.max(f64::MIN_POSITIVE) * f.max(1.0))).min(f64::MAX)
         }
         _ => 0.0,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Magnitude;
+
+    /// The largest magnitude of numbers of either sign (over the vectorized body and its
+    /// remainder), and `None` when one of them is infinite or NaN, wherever it sits.
+    #[test]
+    fn magnitude_is_the_largest_absolute_value_or_not_finite() {
+        let mut x: [f64; 11] = core::array::from_fn(|i| (i as f64 - 5.0) * 0.75);
+        x[3] = -1e300;
+        assert_eq!(Magnitude::default().of(&x).finite(), Some(1e300));
+        assert_eq!(Magnitude::default().of(&x[4..]).finite(), Some(3.75));
+        assert_eq!(Magnitude::default().of(&[]).finite(), Some(0.0));
+        for bad in [f64::INFINITY, f64::NEG_INFINITY, f64::NAN, -f64::NAN] {
+            for at in [0, 6, 10] {
+                let mut y = x;
+                y[at] = bad;
+                assert_eq!(Magnitude::default().of(&y).finite(), None, "{bad} at {at}");
+                let split = Magnitude::default().of(&y[..5]).of(&y[5..]);
+                assert_eq!(split.finite(), None, "{bad} at {at}, in two parts");
+            }
+        }
     }
 }

@@ -22,6 +22,7 @@ impl Columns {
     }
 
     /// `out[k] = v·w_k`, summed in the same order as [`crate::linalg::dot6`].
+    #[inline]
     pub fn dots(&self, v: &Vec6, out: &mut [f64]) {
         dots(&self.c, v, out);
     }
@@ -30,6 +31,7 @@ impl Columns {
     /// and returns the step `min s_k / r_k` over wrenches that block, those with
     /// `r_k weight_k > threshold` (`weight` is 0 for wrenches already tight), with a
     /// wrench that attains it; or infinity when none blocks.
+    #[inline]
     pub fn ratio_test(
         &self,
         row: &Vec6,
@@ -51,6 +53,7 @@ impl Columns {
     /// (a contact with a far larger force bound than the others) when `u` is nearly
     /// orthogonal to it.
     #[allow(clippy::too_many_arguments)]
+    #[inline]
     pub fn tight(
         &self,
         slack: &[f64],
