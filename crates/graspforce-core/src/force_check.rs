@@ -101,6 +101,30 @@ impl ForceFault {
     }
 }
 
+impl Solution {
+    /// This answer's check for the external wrench `w_ext` on `table`'s grasp, as a front
+    /// end makes it before it reports the forces: [`check_forces`] (equilibrium, eq. 4, and
+    /// the cones, eq. 5–6). Allocates nothing.
+    ///
+    /// ```
+    /// # use graspforce_core::{ForceTable, Method, Solution, Solver};
+    /// # fn row(table: &ForceTable, w_ext: &[f64; 6]) -> graspforce_core::Result<()> {
+    /// let mut walk = Solver::new(table);
+    /// let mut answer = Solution::new(table);
+    /// walk.solve(w_ext, &mut answer)?;
+    /// match answer.check(table, w_ext) {
+    ///     Ok(c) => println!("equilibrium residual {:.1e}", c.residual),
+    ///     Err(fault) => println!("not reported: {fault}"),
+    /// }
+    /// # Ok(())
+    /// # }
+    /// ```
+    #[inline]
+    pub fn check(&self, table: &ForceTable, w_ext: &Vec6) -> Result<RowCheck, ForceFault> {
+        check_forces(table, w_ext, self)
+    }
+}
+
 /// A norm without overflow: the numbers are already scaled near 1.
 fn norm(v: &[f64]) -> f64 {
     v.iter().map(|x| x * x).sum::<f64>().sqrt()

@@ -88,4 +88,6 @@ pub use grasp::{
 pub use linalg::{Mat6, Vec6};
 pub use methods::{AllVertices, Method, MethodKind, PaperWalk, Solver};
 pub use solution::{ContactForce, Solution, Status};
-pub use table::{Edge, ForceMap, ForceTable, Seed};
+#[allow(deprecated)]
+pub use table::Edge;
+pub use table::{ForceMap, ForceTable, Generator, Seed};

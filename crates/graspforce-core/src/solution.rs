@@ -2,7 +2,7 @@
 //! how the answer was reached.
 
 use crate::linalg::Vec6;
-use crate::table::{Edge, ForceTable};
+use crate::table::{ForceTable, Generator};
 use alloc::vec;
 use alloc::vec::Vec;
 
@@ -21,9 +21,9 @@ pub struct ContactForce {
 }
 
 impl ContactForce {
-    /// Adds `l` times a generator's contribution ([`Edge`]).
+    /// Adds `l` times a generator's contribution ([`Generator`]).
     #[inline(always)]
-    pub fn add_scaled(&mut self, l: f64, e: &Edge) {
+    pub fn add_scaled(&mut self, l: f64, e: &Generator) {
         for (x, y) in self
             .local
             .iter_mut()

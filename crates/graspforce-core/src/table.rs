@@ -15,9 +15,10 @@ use serde::{Deserialize, Serialize};
 /// torsion `tau_n` about the normal (a zero row unless the contact is soft).
 pub type ForceMap = [[f64; 6]; 4];
 
-/// What a primitive wrench contributes to its contact's force per unit `λ`.
+/// A generator `s_ij` (eq. 5) as the online methods use it: what its primitive wrench
+/// `w_k = G_i s_ij` (eq. 9) contributes to its contact's force per unit `λ_k`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Edge {
+pub struct Generator {
     /// `s_ij` in the local frame `(n, o, t)`, then in the object frame `(x, y, z)`.
     pub force: [f64; 6],
     /// The torsion about the contact's normal (0 unless the contact is soft).
@@ -25,6 +26,13 @@ pub struct Edge {
     /// The contact (0-based).
     pub contact: u32,
 }
+
+/// The former name of [`Generator`].
+#[deprecated(
+    since = "0.2.0",
+    note = "renamed `Generator`: one word for a generator and its force"
+)]
+pub type Edge = Generator;
 
 /// A starting point for the first instant: a vertex and a basis on it that is optimal for
 /// one of a fixed set of directions.
@@ -41,7 +49,7 @@ pub struct Seed {
 pub struct ForceTable {
     grasp: Grasp,
     wrenches: PrimitiveWrenches,
-    edges: Vec<Edge>,
+    generators: Vec<Generator>,
     polytope: Polytope,
     blocks: VertexBlocks,
     force_maps: Vec<ForceMap>,
@@ -62,7 +70,7 @@ pub struct ForceTable {
 }
 
 impl ForceTable {
-    /// A table from its parts; edges, vertex blocks and basis members' contacts derived.
+    /// A table from its parts; generators, vertex blocks and basis members' contacts derived.
     ///
     /// The parts are taken as they are: this is the offline build's constructor (the std
     /// crate's `ForceTable::build`, which checks what it made) and the loader's (after
@@ -76,10 +84,10 @@ impl ForceTable {
         seeds: Vec<Seed>,
         offline: Duration,
     ) -> ForceTable {
-        let edges: Vec<Edge> = (0..wrenches.len())
+        let generators: Vec<Generator> = (0..wrenches.len())
             .map(|k| {
                 let (l, o) = (wrenches.local[k], wrenches.object[k]);
-                Edge {
+                Generator {
                     force: [l[0], l[1], l[2], o[0], o[1], o[2]],
                     torsion: wrenches.torsion[k],
                     contact: wrenches.contact[k],
@@ -87,7 +95,7 @@ impl ForceTable {
             })
             .collect();
         polytope.assign_contacts(&wrenches.contact);
-        let largest = edges
+        let largest = generators
             .iter()
             .flat_map(|e| e.force.iter().chain(core::iter::once(&e.torsion)))
             .fold(0.0f64, |m, x| m.max(x.abs()));
@@ -99,7 +107,7 @@ impl ForceTable {
             lambda_limit,
             grasp,
             wrenches,
-            edges,
+            generators,
             blocks: VertexBlocks::new(&polytope.vertices),
             polytope,
             force_maps,
@@ -118,10 +126,16 @@ impl ForceTable {
         &self.wrenches
     }
 
-    /// Per-wrench force contributions, indexed like the wrenches.
+    /// The generators' force contributions, indexed like the primitive wrenches.
     #[inline]
-    pub fn edges(&self) -> &[Edge] {
-        &self.edges
+    pub fn generators(&self) -> &[Generator] {
+        &self.generators
+    }
+
+    /// The former name of [`ForceTable::generators`].
+    #[deprecated(since = "0.2.0", note = "renamed `generators`")]
+    pub fn edges(&self) -> &[Generator] {
+        &self.generators
     }
 
     /// The polar polytope.
@@ -239,7 +253,7 @@ impl ForceTable {
         size_of::<ForceTable>()
             + p.bases.capacity() * size_of::<Basis>()
             + self.force_maps.capacity() * size_of::<ForceMap>()
-            + self.edges.capacity() * size_of::<Edge>()
+            + self.generators.capacity() * size_of::<Generator>()
             + self.seeds.capacity() * size_of::<Seed>()
             + self.blocks.heap_bytes()
             + (p.vertices.capacity() + p.internal.capacity()) * size_of::<Vec6>()

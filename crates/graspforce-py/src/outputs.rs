@@ -311,14 +311,14 @@ pub fn into_array<'py, T: numpy::Element>(
         .map_err(|e| grasp_error(format!("{}: {e}", NAMES[k])))
 }
 
-/// The library's check of an answer's forces ([`graspforce::check_forces`]: equilibrium
+/// The library's check of an answer's forces ([`graspforce::Solution::check`]: equilibrium
 /// and cones, relative to the instant), as an error of the instant when it fails.
 pub fn checked(
     table: &ForceTable,
     w_ext: &Vec6,
     sol: &graspforce::Solution,
 ) -> graspforce::Result<()> {
-    match graspforce::check_forces(table, w_ext, sol) {
+    match sol.check(table, w_ext) {
         Ok(_) => Ok(()),
         Err(fault) => Err(graspforce::Error::Inaccurate {
             method: "walk",

@@ -167,12 +167,14 @@ pub use error::{Error, Remedy, Result};
 pub use exact::{ExactSolution, ExactSolver};
 pub use facets::Facets;
 pub use grasp::{GraspFile, MAX_GRASP_BYTES};
+#[allow(deprecated)]
+pub use graspforce_core::Edge;
 /// The core's error, which the online methods and the grasp validation return (it
 /// converts into [`Error`] with `?`, with the same message).
 pub use graspforce_core::Error as CoreError;
 pub use graspforce_core::{
     AllVertices, CONE_TOLERANCE, Certificate, ConeApproximation, Contact, ContactForce,
-    ContactModel, ContactSpec, EQUILIBRIUM_TOLERANCE, Edge, ForceFault, ForceMap, ForceTable,
+    ContactModel, ContactSpec, EQUILIBRIUM_TOLERANCE, ForceFault, ForceMap, ForceTable, Generator,
     Grasp, GraspSpec, LARGEST_WRENCH, Mat6, Method, MethodKind, PaperWalk, PrimitiveWrenches,
     RowCheck, SMALLEST_SCALE, Seed, Solution, Solver, Status, Vec6, check_forces, default_tangent,
     model,

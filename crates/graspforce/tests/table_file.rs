@@ -181,7 +181,7 @@ fn a_version_1_table_file_still_loads() {
     let w = old.wrenches();
     assert_eq!((w.len(), w.first.as_slice()), (16, &[0, 4, 8, 12, 16][..]));
     assert!(w.torsion.iter().all(|&t| t == 0.0));
-    assert!(old.edges().iter().all(|e| e.torsion == 0.0));
+    assert!(old.generators().iter().all(|e| e.torsion == 0.0));
     for (a, b) in w.wrench.iter().zip(&theirs) {
         for r in 0..6 {
             assert!(
@@ -291,7 +291,7 @@ fn a_version_2_table_of_a_mixed_grasp_round_trips() {
         assert_eq!(loaded.wrenches(), built.wrenches());
         assert_eq!(loaded.vertices(), built.vertices());
         assert_eq!(loaded.bases(), built.bases());
-        assert_eq!(loaded.edges(), built.edges());
+        assert_eq!(loaded.generators(), built.generators());
         assert!(built.wrenches().torsion.iter().any(|&t| t != 0.0));
         let wrenches = common::random_wrenches(&mut rng, 300, 40.0, common::grasp_length(&spec));
         for kind in MethodKind::ALL {

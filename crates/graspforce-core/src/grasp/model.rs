@@ -133,8 +133,8 @@ pub fn circumscribed_factor(model: ContactModel, friction: f64, torsion: f64, si
     }
 }
 
-/// One generator: the local force `[f_n, f_o, f_t]` and the torsion about the normal.
-pub type Generator = ([f64; 3], f64);
+/// One generator `s_ij` in its contact's frame: the local force `[f_n, f_o, f_t]` and the torsion about the normal.
+pub type LocalGenerator = ([f64; 3], f64);
 
 /// Calls `emit` with every generator of one contact, in a fixed order: for a point contact
 /// the edges of eq. 5 (`j = 1..=n`); for a frictionless one `[f^U, 0, 0]`; for a soft one
@@ -147,7 +147,7 @@ pub fn generators(
     max_force: f64,
     sides: usize,
     scale: f64,
-    emit: &mut dyn FnMut(Generator),
+    emit: &mut dyn FnMut(LocalGenerator),
 ) {
     let mu = friction * scale;
     match model {
@@ -158,7 +158,7 @@ pub fn generators(
     }
 }
 
-fn point_edges(mu: f64, max_force: f64, sides: usize, emit: &mut dyn FnMut(Generator)) {
+fn point_edges(mu: f64, max_force: f64, sides: usize, emit: &mut dyn FnMut(LocalGenerator)) {
     for j in 1..=sides {
         emit((crate::cone::edge(mu, max_force, j, sides), 0.0));
     }
@@ -175,7 +175,7 @@ pub fn soft_generators(
     mu_tau: f64,
     max_force: f64,
     sides: usize,
-    emit: &mut dyn FnMut(Generator),
+    emit: &mut dyn FnMut(LocalGenerator),
 ) {
     let f = max_force;
     if mu == 0.0 {
@@ -228,12 +228,12 @@ mod tests {
     use alloc::vec::Vec;
 
     /// A generator in the coordinates `(f_o/mu, f_t/mu, tau/mu_tau)` per unit `f_n`.
-    fn normalized(g: &Generator, mu: f64, mu_tau: f64, f: f64) -> [f64; 3] {
+    fn normalized(g: &LocalGenerator, mu: f64, mu_tau: f64, f: f64) -> [f64; 3] {
         let (s, tau) = g;
         [s[1] / (mu * f), s[2] / (mu * f), tau / (mu_tau * f)]
     }
 
-    fn all(model: ContactModel, mu: f64, mu_tau: f64, n: usize, scale: f64) -> Vec<Generator> {
+    fn all(model: ContactModel, mu: f64, mu_tau: f64, n: usize, scale: f64) -> Vec<LocalGenerator> {
         let mut out = Vec::new();
         generators(model, mu, mu_tau, 2.0, n, scale, &mut |g| out.push(g));
         out

@@ -296,7 +296,7 @@ fn write_solution(t: &ForceTable, walked: &Walked, out: &mut Solution) {
         status,
     } = *walked;
     let basis = &t.bases()[b as usize];
-    let edges = t.edges();
+    let generators = t.generators();
     let forces = &mut out.forces[..];
     let mut c = 0;
     let mut sum = ContactForce::default();
@@ -309,7 +309,7 @@ fn write_solution(t: &ForceTable, walked: &Walked, out: &mut Solution) {
             sum = ContactForce::default();
             c = cj;
         }
-        sum.add_scaled(lambda[j], &edges[basis.members[j] as usize]);
+        sum.add_scaled(lambda[j], &generators[basis.members[j] as usize]);
     }
     forces[c] = sum;
     forces[c + 1..].fill(ContactForce::default());

@@ -265,7 +265,7 @@ impl Method for Simplex<'_> {
         let t = self.table;
         out.forces.fill(ContactForce::default());
         let mut sigma = 0.0;
-        for (&l, e) in lambda.iter().zip(t.edges()) {
+        for (&l, e) in lambda.iter().zip(t.generators()) {
             out.forces[e.contact as usize].add_scaled(l, e);
             sigma += l;
         }

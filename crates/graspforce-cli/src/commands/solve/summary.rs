@@ -7,7 +7,6 @@ use crate::num::Num;
 use crate::words::count;
 use graspforce::{
     CONE_TOLERANCE, ForceFault, ForceTable, MethodKind, Solution, Status, WrenchSample,
-    check_forces,
 };
 use std::collections::BTreeMap;
 use std::time::Duration;
@@ -200,7 +199,7 @@ impl Stats {
     }
 }
 
-/// The library's check of an answer ([`check_forces`]): its equilibrium residual,
+/// The library's check of an answer ([`Solution::check`]): its equilibrium residual,
 /// relative to the load (or the largest contact wrench when larger), and its worst cone
 /// violation; an error for the instant when the forces fail it (equilibrium for every
 /// method, the cones for every method but `paper` and `all-vertices`, whose departures
@@ -210,7 +209,7 @@ pub(super) fn measure(
     s: &WrenchSample,
     sol: &Solution,
 ) -> Result<(f64, f64), String> {
-    match check_forces(table, &s.w_ext, sol) {
+    match sol.check(table, &s.w_ext) {
         Ok(c) => Ok((c.residual, c.cone_violation)),
         Err(ForceFault::NotFinite { .. }) => Err(format!(
             "the answer (sigma = {}) cannot be checked in double precision; give the \
