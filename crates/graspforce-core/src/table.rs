@@ -15,9 +15,10 @@ use serde::{Deserialize, Serialize};
 /// torsion `tau_n` about the normal (a zero row unless the contact is soft).
 pub type ForceMap = [[f64; 6]; 4];
 
-/// What a primitive wrench contributes to its contact's force per unit `λ`.
+/// A generator `s_ij` (eq. 5) as the online methods use it: what its primitive wrench
+/// `w_k = G_i s_ij` (eq. 9) contributes to its contact's force per unit `λ_k`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Edge {
+pub struct Generator {
     /// `s_ij` in the local frame `(n, o, t)`, then in the object frame `(x, y, z)`.
     pub force: [f64; 6],
     /// The torsion about the contact's normal (0 unless the contact is soft).
@@ -25,6 +26,13 @@ pub struct Edge {
     /// The contact (0-based).
     pub contact: u32,
 }
+
+/// The former name of [`Generator`].
+#[deprecated(
+    since = "0.2.0",
+    note = "renamed `Generator`: one word for a generator and its force"
+)]
+pub type Edge = Generator;
 
 /// A starting point for the first instant: a vertex and a basis on it that is optimal for
 /// one of a fixed set of directions.
@@ -41,7 +49,7 @@ pub struct Seed {
 pub struct ForceTable {
     grasp: Grasp,
     wrenches: PrimitiveWrenches,
-    edges: Vec<Edge>,
+    generators: Vec<Generator>,
     polytope: Polytope,
     blocks: VertexBlocks,
     force_maps: Vec<ForceMap>,
@@ -62,7 +70,7 @@ pub struct ForceTable {
 }
 
 impl ForceTable {
-    /// A table from its parts; edges, vertex blocks and basis members' contacts derived.
+    /// A table from its parts; generators, vertex blocks and basis members' contacts derived.
     ///
     /// The parts are taken as they are: this is the offline build's constructor (the std
     /// crate's `ForceTable::build`, which checks what it made) and the loader's (after
@@ -76,10 +84,10 @@ impl ForceTable {
         seeds: Vec<Seed>,
         offline: Duration,
     ) -> ForceTable {
-        let edges: Vec<Edge> = (0..wrenches.len())
+        let generators: Vec<Generator> = (0..wrenches.len())
             .map(|k| {
                 let (l, o) = (wrenches.local[k], wrenches.object[k]);
-                Edge {
+                Generator {
                     force: [l[0], l[1], l[2], o[0], o[1], o[2]],
                     torsion: wrenches.torsion[k],
                     contact: wrenches.contact[k],
@@ -87,7 +95,7 @@ impl ForceTable {
             })
             .collect();
         polytope.assign_contacts(&wrenches.contact);
-        let largest = edges
+        let largest = generators
             .iter()
             .flat_map(|e| e.force.iter().chain(core::iter::once(&e.torsion)))
             .fold(0.0f64, |m, x| m.max(x.abs()));
@@ -99,7 +107,7 @@ impl ForceTable {
             lambda_limit,
             grasp,
             wrenches,
-            edges,
+            generators,
             blocks: VertexBlocks::new(&polytope.vertices),
             polytope,
             force_maps,
@@ -118,10 +126,16 @@ impl ForceTable {
         &self.wrenches
     }
 
-    /// Per-wrench force contributions, indexed like the wrenches.
+    /// The generators' force contributions, indexed like the primitive wrenches.
     #[inline]
-    pub fn edges(&self) -> &[Edge] {
-        &self.edges
+    pub fn generators(&self) -> &[Generator] {
+        &self.generators
+    }
+
+    /// The former name of [`ForceTable::generators`].
+    #[deprecated(since = "0.2.0", note = "renamed `generators`")]
+    pub fn edges(&self) -> &[Generator] {
+        &self.generators
     }
 
     /// The polar polytope.
@@ -239,7 +253,7 @@ impl ForceTable {
         size_of::<ForceTable>()
             + p.bases.capacity() * size_of::<Basis>()
             + self.force_maps.capacity() * size_of::<ForceMap>()
-            + self.edges.capacity() * size_of::<Edge>()
+            + self.generators.capacity() * size_of::<Generator>()
             + self.seeds.capacity() * size_of::<Seed>()
             + self.blocks.heap_bytes()
             + (p.vertices.capacity() + p.internal.capacity()) * size_of::<Vec6>()
@@ -297,19 +311,7 @@ struct Magnitude(u64);
 impl Magnitude {
     #[inline]
     fn of(self, numbers: &[f64]) -> Magnitude {
-        // Four independent lanes, so the loop is not one long chain of dependent maxima.
-        let mut lanes = [self.0; 4];
-        let chunks = numbers.chunks_exact(4);
-        let rest = chunks.remainder();
-        for chunk in chunks {
-            for (m, x) in lanes.iter_mut().zip(chunk) {
-                *m = (*m).max(x.to_bits() & !(1 << 63));
-            }
-        }
-        for x in rest {
-            lanes[0] = lanes[0].max(x.to_bits() & !(1 << 63));
-        }
-        Magnitude(lanes.into_iter().max().unwrap_or(self.0))
+        Magnitude(largest_bits(numbers, self.0))
     }
 
     /// The largest magnitude, or `None` when a number was not finite.
@@ -317,6 +319,23 @@ impl Magnitude {
         let x = f64::from_bits(self.0);
         x.is_finite().then_some(x)
     }
+}
+
+crate::linalg::wide! {
+    /// The largest of `start` and the bit patterns of `|x|` for the numbers `x`.
+    largest_bits / largest_bits_avx2 => largest_bits_portable(numbers: &[f64], start: u64) -> u64
+}
+
+/// With the sign bit cleared the patterns are non-negative as `i64`s, so a signed maximum
+/// orders them too: a reduction the compiler vectorizes (AVX2 has a signed 64-bit compare,
+/// no unsigned one).
+#[inline(always)]
+fn largest_bits_portable(numbers: &[f64], start: u64) -> u64 {
+    let largest = numbers
+        .iter()
+        .map(|x| (x.to_bits() & !(1 << 63)) as i64)
+        .fold(start as i64, i64::max);
+    largest as u64
 }
 
 /// [`ForceTable::map_wrench_limit`]: `f64::MAX / (16 max|D, u| max(1, max|n, o, t|))`, at
@@ -333,5 +352,30 @@ fn map_wrench_limit(grasp: &Grasp, vertices: &[Vec6], force_maps: &[ForceMap]) -
             (f64::MAX / (16.0 * a.max(f64::MIN_POSITIVE) * f.max(1.0))).min(f64::MAX)
         }
         _ => 0.0,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Magnitude;
+
+    /// The largest magnitude of numbers of either sign (over the vectorized body and its
+    /// remainder), and `None` when one of them is infinite or NaN, wherever it sits.
+    #[test]
+    fn magnitude_is_the_largest_absolute_value_or_not_finite() {
+        let mut x: [f64; 11] = core::array::from_fn(|i| (i as f64 - 5.0) * 0.75);
+        x[3] = -1e300;
+        assert_eq!(Magnitude::default().of(&x).finite(), Some(1e300));
+        assert_eq!(Magnitude::default().of(&x[4..]).finite(), Some(3.75));
+        assert_eq!(Magnitude::default().of(&[]).finite(), Some(0.0));
+        for bad in [f64::INFINITY, f64::NEG_INFINITY, f64::NAN, -f64::NAN] {
+            for at in [0, 6, 10] {
+                let mut y = x;
+                y[at] = bad;
+                assert_eq!(Magnitude::default().of(&y).finite(), None, "{bad} at {at}");
+                let split = Magnitude::default().of(&y[..5]).of(&y[5..]);
+                assert_eq!(split.finite(), None, "{bad} at {at}, in two parts");
+            }
+        }
     }
 }
