@@ -15,7 +15,7 @@ fuzz_target!(|data: &[u8]| {
         .flatten()
     {
         // Keep builds small so the fuzzer stays fast.
-        if grasp.len() * grasp.friction_sides <= 48 {
+        if grasp.len() * grasp.friction_sides() <= 48 {
             let options = BuildOptions {
                 max_bytes: 64 << 20,
                 ..BuildOptions::default()

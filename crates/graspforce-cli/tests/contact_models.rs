@@ -179,7 +179,7 @@ fn check_rows(grasp_path: &Path, csv: &Csv, wrenches: &[[f64; 7]]) -> f64 {
         let mut moment = [w[4], w[5], w[6]];
         let mut scale: f64 = w[1..].iter().map(|x| x.abs()).sum();
         let mut sigma = 0.0;
-        for (i, c) in grasp.contacts.iter().enumerate() {
+        for (i, c) in grasp.contacts().iter().enumerate() {
             let get = |name: &str| row[col[format!("f{}_{name}", i + 1).as_str()]];
             let local = [get("n"), get("o"), get("t")];
             let object = [get("x"), get("y"), get("z")];
@@ -188,12 +188,12 @@ fn check_rows(grasp_path: &Path, csv: &Csv, wrenches: &[[f64; 7]]) -> f64 {
                 None => 0.0,
             };
             largest_torsion = largest_torsion.max(tau.abs());
-            let (r, n) = (c.position, c.normal);
-            let fmax = c.max_force;
+            let (r, n) = (c.position(), c.normal());
+            let fmax = c.max_force();
             // The same force in both frames: object = n f_n + o f_o + t f_t.
             for a in 0..3 {
                 let from_local =
-                    n[a] * local[0] + c.tangent[a] * local[1] + c.bitangent[a] * local[2];
+                    n[a] * local[0] + c.tangent()[a] * local[1] + c.bitangent()[a] * local[2];
                 assert!(
                     (from_local - object[a]).abs() <= 1e-9 * fmax,
                     "t = {}, contact {}: local {local:?} is not object {object:?}",
@@ -217,14 +217,14 @@ fn check_rows(grasp_path: &Path, csv: &Csv, wrenches: &[[f64; 7]]) -> f64 {
             let tol = 1e-9 * fmax;
             let tangential = local[1].hypot(local[2]);
             assert!(local[0] >= -tol, "t = {}, contact {} pulls", w[0], i + 1);
-            match c.model.name() {
+            match c.model().name() {
                 "frictionless" => {
                     assert!(tangential <= tol, "t = {}, contact {}", w[0], i + 1);
                     assert_eq!(tau, 0.0);
                 }
                 "point" => {
                     assert!(
-                        tangential <= c.friction * local[0] + tol,
+                        tangential <= c.friction() * local[0] + tol,
                         "t = {}, contact {} leaves its cone: {local:?}",
                         w[0],
                         i + 1
@@ -232,7 +232,7 @@ fn check_rows(grasp_path: &Path, csv: &Csv, wrenches: &[[f64; 7]]) -> f64 {
                     assert_eq!(tau, 0.0);
                 }
                 "soft" => {
-                    let (mu, mu_tau) = (c.friction, c.torsional_friction);
+                    let (mu, mu_tau) = (c.friction(), c.torsional_friction());
                     let radius = ((tangential / mu).powi(2) + (tau / mu_tau).powi(2)).sqrt();
                     assert!(
                         radius <= local[0] + tol,
@@ -511,18 +511,20 @@ fn unresisted(grasp_path: &Path) -> [f64; 6] {
     assert!((norm - 1.0).abs() < 1e-9, "{d:?}");
     let grasp = Grasp::load(grasp_path).unwrap();
     let mut count = 0;
-    for (i, c) in grasp.contacts.iter().enumerate() {
-        let sides = match c.model.name() {
+    for (i, c) in grasp.contacts().iter().enumerate() {
+        let sides = match c.model().name() {
             "frictionless" => 1,
             _ => grasp.sides_of(i),
         };
         for j in 1..=sides {
             let a = std::f64::consts::TAU * j as f64 / sides as f64;
-            let mu = if sides == 1 { 0.0 } else { c.friction };
+            let mu = if sides == 1 { 0.0 } else { c.friction() };
             let e: Vec<f64> = (0..3)
-                .map(|k| c.normal[k] + mu * (a.cos() * c.tangent[k] + a.sin() * c.bitangent[k]))
+                .map(|k| {
+                    c.normal()[k] + mu * (a.cos() * c.tangent()[k] + a.sin() * c.bitangent()[k])
+                })
                 .collect();
-            let r = c.position;
+            let r = c.position();
             let w = [
                 e[0],
                 e[1],

@@ -89,7 +89,7 @@ fn each_row_is_answered_before_the_next_is_written() {
         );
         // The forces balance the wrench: Σ G_i f_i = −w_ext.
         let mut sum = w;
-        for (c, f) in grasp.contacts.iter().zip(got[3..].chunks(6)) {
+        for (c, f) in grasp.contacts().iter().zip(got[3..].chunks(6)) {
             let wi = c.wrench_of(&[f[3], f[4], f[5]]);
             for (a, b) in sum.iter_mut().zip(wi) {
                 *a += b;

@@ -144,7 +144,7 @@ pub fn check_forces(
     let load = scaled(w_ext.map(unit));
     let mut sum = load;
     let mut size = norm(&load);
-    for (f, c) in sol.forces.iter().zip(&grasp.contacts) {
+    for (f, c) in sol.forces.iter().zip(grasp.contacts()) {
         let wi = scaled(c.wrench_with_torsion(&f.object.map(unit), unit(f.torsion)));
         size = size.max(norm(&wi));
         for (s, x) in sum.iter_mut().zip(wi) {
@@ -161,9 +161,9 @@ pub fn check_forces(
     };
     let mut cone_violation = 0.0f64;
     let mut worst_contact = 0;
-    for (i, (f, c)) in sol.forces.iter().zip(&grasp.contacts).enumerate() {
+    for (i, (f, c)) in sol.forces.iter().zip(grasp.contacts()).enumerate() {
         let local = f.local.map(unit);
-        let reference = unit(c.max_force).max(norm(&local)).max(size);
+        let reference = unit(c.max_force()).max(norm(&local)).max(size);
         let v = grasp.violation(i, &local, unit(f.torsion)) / reference;
         if v > cone_violation {
             cone_violation = v;

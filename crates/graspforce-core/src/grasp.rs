@@ -13,7 +13,7 @@ use alloc::borrow::ToOwned;
 use alloc::format;
 use alloc::string::String;
 use alloc::vec::Vec;
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
 pub mod model;
 
@@ -24,12 +24,14 @@ pub use model::{ConeApproximation, ContactModel};
 /// validated.
 pub const MAX_WRENCHES: usize = 4096;
 
-/// One contact as written in a grasp file (TOML or JSON).
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+/// One contact as a grasp file describes it (TOML or JSON): plain data, the input of
+/// [`Grasp::from_spec`], which validates it. It serializes in the grasp file's form; grasp
+/// files are read by the std crate's strict reader (`GraspFile`), which has the one schema
+/// that parses them.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct ContactSpec {
     /// The contact model (`point` when absent).
-    #[serde(default, skip_serializing_if = "is_default")]
+    #[serde(skip_serializing_if = "is_default")]
     pub model: ContactModel,
     /// Contact point `r_i` in the object frame.
     pub position: [f64; 3],
@@ -37,19 +39,18 @@ pub struct ContactSpec {
     pub normal: [f64; 3],
     /// Coulomb friction coefficient `mu_i >= 0` (0, or absent from a file, for a
     /// frictionless contact).
-    #[serde(default)]
     pub friction: f64,
     /// Force bound `f_i^U > 0`, the normal force that counts as one unit of sigma (eq. 3).
     pub max_force: f64,
     /// Optional first tangent `o_i`; projected onto the tangent plane and normalized.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub tangent: Option<[f64; 3]>,
     /// Soft contacts only: `mu_tau >= 0`, the largest torsion about the normal per unit
     /// normal force (a length, in the position's units).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub torsional_friction: Option<f64>,
     /// This contact's own number of cone sides, overriding the grasp's.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub friction_sides: Option<usize>,
 }
 
@@ -57,42 +58,142 @@ fn is_default<T: Default + PartialEq>(x: &T) -> bool {
     *x == T::default()
 }
 
-/// A grasp file: the number of cone sides and the contacts.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+/// A grasp as a grasp file describes it: the number of cone sides and the contacts. Plain
+/// data, the input of [`Grasp::from_spec`]; it serializes in the grasp file's form (see
+/// [`ContactSpec`]).
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct GraspSpec {
     /// `n >= 3`, the sides of each linearized friction cone (eq. 5), for every contact
     /// without its own.
     pub friction_sides: usize,
     /// Generators on the exact cones (`inscribed`, the default) or around them.
-    #[serde(default, skip_serializing_if = "is_default")]
+    #[serde(skip_serializing_if = "is_default")]
     pub cone_approximation: ConeApproximation,
     /// The contacts, numbered from 1 in messages.
     pub contacts: Vec<ContactSpec>,
 }
 
 /// A validated contact with its orthonormal frame `{n_i, o_i, t_i}`, `n_i = o_i × t_i`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+///
+/// Its fields are private: a contact comes from [`Grasp::from_spec`] (which validates a
+/// [`ContactSpec`]), from a grasp file through the std crate's strict reader, or from a
+/// table file through its loader, which validates what it decodes. The accessors return
+/// numbers, models and 3-vectors by value.
+#[derive(Debug, Clone, PartialEq)]
 pub struct Contact {
-    /// Contact point `r_i`.
-    pub position: [f64; 3],
-    /// Unit inward normal `n_i`.
-    pub normal: [f64; 3],
-    /// Unit tangent `o_i`.
-    pub tangent: [f64; 3],
-    /// Unit tangent `t_i = n_i × o_i`.
-    pub bitangent: [f64; 3],
-    /// `mu_i`.
-    pub friction: f64,
-    /// `f_i^U`.
-    pub max_force: f64,
-    /// The contact model.
-    pub model: ContactModel,
-    /// `mu_tau` of a soft contact (0 for the other models).
-    pub torsional_friction: f64,
-    /// This contact's own number of cone sides, if it has one.
-    pub friction_sides: Option<usize>,
+    position: [f64; 3],
+    normal: [f64; 3],
+    tangent: [f64; 3],
+    bitangent: [f64; 3],
+    friction: f64,
+    max_force: f64,
+    model: ContactModel,
+    torsional_friction: f64,
+    friction_sides: Option<usize>,
 }
+
+impl Contact {
+    /// Contact point `r_i` in the object frame.
+    #[inline]
+    pub fn position(&self) -> [f64; 3] {
+        self.position
+    }
+
+    /// Unit inward normal `n_i`.
+    #[inline]
+    pub fn normal(&self) -> [f64; 3] {
+        self.normal
+    }
+
+    /// Unit tangent `o_i`.
+    #[inline]
+    pub fn tangent(&self) -> [f64; 3] {
+        self.tangent
+    }
+
+    /// Unit tangent `t_i = n_i × o_i`.
+    #[inline]
+    pub fn bitangent(&self) -> [f64; 3] {
+        self.bitangent
+    }
+
+    /// The Coulomb friction coefficient `mu_i >= 0` (eq. 2).
+    #[inline]
+    pub fn friction(&self) -> f64 {
+        self.friction
+    }
+
+    /// The force bound `f_i^U > 0`, the normal force that counts as one unit of sigma
+    /// (eq. 3).
+    #[inline]
+    pub fn max_force(&self) -> f64 {
+        self.max_force
+    }
+
+    /// The contact model.
+    #[inline]
+    pub fn model(&self) -> ContactModel {
+        self.model
+    }
+
+    /// `mu_tau` of a soft contact, the largest torsion about the normal per unit normal
+    /// force (0 for the other models).
+    #[inline]
+    pub fn torsional_friction(&self) -> f64 {
+        self.torsional_friction
+    }
+
+    /// This contact's own number of cone sides `n` (eq. 5), if it has one.
+    #[inline]
+    pub fn friction_sides(&self) -> Option<usize> {
+        self.friction_sides
+    }
+
+    /// This contact with the frame `{n, o, t}` it was stored with (a table file, a
+    /// pickle), kept bit for bit: accepted when it is this, validated, frame to 1e-14 in
+    /// every component (validating a validated frame again moves it by a last bit at
+    /// most), so that what was written out reads back equal.
+    pub(crate) fn with_stored_frame(
+        self,
+        frame: [[f64; 3]; 3],
+        number: usize,
+        origin: &str,
+    ) -> Result<Contact> {
+        let own = [self.normal, self.tangent, self.bitangent];
+        for ((field, stored), own) in ["normal", "tangent", "bitangent"]
+            .into_iter()
+            .zip(&frame)
+            .zip(&own)
+        {
+            if !stored
+                .iter()
+                .zip(own)
+                .all(|(x, y)| (x - y).abs() <= STORED_FRAME)
+            {
+                return Err(Error::Contact {
+                    origin: origin.to_owned(),
+                    contact: number,
+                    field,
+                    problem: format!(
+                        "is {stored:?}, but validating the contact gives {own:?}: a stored \
+                         frame must be the validated one to {STORED_FRAME:e} (unit vectors, \
+                         orthonormal, t = n × o); write it again from a valid grasp"
+                    ),
+                });
+            }
+        }
+        let [normal, tangent, bitangent] = frame;
+        Ok(Contact {
+            normal,
+            tangent,
+            bitangent,
+            ..self
+        })
+    }
+}
+
+/// How far a stored frame may lie from the one validating its contact again gives.
+const STORED_FRAME: f64 = 1e-14;
 
 impl Contact {
     /// A local force `[f_n, f_o, f_t]` (eq. 1) expressed in the object frame.
@@ -132,15 +233,61 @@ impl Contact {
     }
 }
 
-/// A validated grasp.
+/// A validated grasp: its contacts, the number of cone sides `n` (eq. 5) and the cone
+/// approximation.
+///
+/// Its fields are private, so that nothing changes a grasp once validated: a grasp comes
+/// from [`Grasp::from_spec`], from a grasp file through the std crate's strict reader, or
+/// from a table file through its loader. To change one, change its [`Grasp::to_spec`] and
+/// validate that again ([`Grasp::with_sides`] and [`Grasp::with_approximation`] do it for
+/// the cone sides and the approximation).
+///
+/// A contact's fields cannot be written:
+///
+/// ```compile_fail,E0616
+/// use graspforce_core::grasp::{ContactSpec, Grasp, GraspSpec};
+///
+/// let spec = GraspSpec {
+///     friction_sides: 4,
+///     contacts: vec![ContactSpec {
+///         position: [0.0, 0.0, 1.0],
+///         normal: [0.0, 0.0, -1.0],
+///         friction: 0.5,
+///         max_force: 10.0,
+///         ..ContactSpec::default()
+///     }],
+///     ..GraspSpec::default()
+/// };
+/// let mut grasp = Grasp::from_spec(&spec, "one contact").unwrap();
+/// grasp.contacts[0].normal = [0.0; 3];
+/// ```
+///
+/// They are read through accessors:
+///
+/// ```
+/// use graspforce_core::grasp::{ContactSpec, Grasp, GraspSpec};
+///
+/// let spec = GraspSpec {
+///     friction_sides: 4,
+///     contacts: vec![ContactSpec {
+///         position: [0.0, 0.0, 1.0],
+///         normal: [0.0, 0.0, -2.0],
+///         friction: 0.5,
+///         max_force: 10.0,
+///         ..ContactSpec::default()
+///     }],
+///     ..GraspSpec::default()
+/// };
+/// let grasp = Grasp::from_spec(&spec, "one contact")?;
+/// assert_eq!(grasp.contacts()[0].normal(), [0.0, 0.0, -1.0]); // normalized
+/// assert_eq!(grasp.friction_sides(), 4);
+/// # Ok::<(), graspforce_core::Error>(())
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct Grasp {
-    /// The contacts, in file order.
-    pub contacts: Vec<Contact>,
-    /// `n`, sides of each linearized cone without its own.
-    pub friction_sides: usize,
-    /// Generators on the exact cones or around them.
-    pub cone_approximation: ConeApproximation,
+    contacts: Vec<Contact>,
+    friction_sides: usize,
+    cone_approximation: ConeApproximation,
 }
 
 /// The `K` primitive wrenches of a grasp, contact by contact in file order, each contact's
@@ -192,6 +339,65 @@ pub fn default_tangent(normal: &[f64; 3]) -> [f64; 3] {
 }
 
 impl Grasp {
+    /// The contacts `i = 1..=m`, in file order.
+    #[inline]
+    pub fn contacts(&self) -> &[Contact] {
+        &self.contacts
+    }
+
+    /// `n >= 3`, the sides of each linearized friction cone (eq. 5) of a contact without
+    /// its own ([`Grasp::sides_of`] gives each contact's).
+    #[inline]
+    pub fn friction_sides(&self) -> usize {
+        self.friction_sides
+    }
+
+    /// Generators on the exact cones or around them.
+    #[inline]
+    pub fn cone_approximation(&self) -> ConeApproximation {
+        self.cone_approximation
+    }
+
+    /// A grasp written out before (a pickle) and read back, its contacts' frames kept bit
+    /// for bit: `spec` as [`Grasp::to_spec`] gives it (each tangent `o_i` explicit) and
+    /// each contact's bitangent `t_i`. Validated as [`Grasp::from_spec`] validates `spec`;
+    /// each stored frame `{n_i, o_i, t_i}` must then be the validated one to 1e-14 (a
+    /// validated frame validated again moves by a last bit at most), and is kept as
+    /// stored, so that the grasp read back equals the one written.
+    pub fn restore(spec: &GraspSpec, bitangents: &[[f64; 3]], origin: &str) -> Result<Grasp> {
+        if bitangents.len() != spec.contacts.len() {
+            return Err(Error::Field {
+                origin: origin.to_owned(),
+                field: "contacts",
+                problem: format!(
+                    "are {}, but {} bitangents are given; give one for each contact",
+                    spec.contacts.len(),
+                    bitangents.len()
+                ),
+            });
+        }
+        let mut grasp = Grasp::from_spec(spec, origin)?;
+        let stored = spec.contacts.iter().zip(bitangents);
+        for (i, (c, (s, t))) in grasp.contacts.iter_mut().zip(stored).enumerate() {
+            let frame = [s.normal, s.tangent.unwrap_or(c.tangent), *t];
+            *c = c.clone().with_stored_frame(frame, i + 1, origin)?;
+        }
+        Ok(grasp)
+    }
+
+    /// A grasp of contacts as they are, for the table loader, which has checked them.
+    pub(crate) fn from_checked(
+        contacts: Vec<Contact>,
+        friction_sides: usize,
+        cone_approximation: ConeApproximation,
+    ) -> Grasp {
+        Grasp {
+            contacts,
+            friction_sides,
+            cone_approximation,
+        }
+    }
+
     /// Validates a specification: finite numbers, nonzero normals, `mu >= 0`, `f^U > 0`,
     /// `3 <= n <= 4096`, tangents not parallel to their normals, each model's own fields,
     /// and scales whose squares stay in `f64`'s range ([`LARGEST_WRENCH`],

@@ -56,7 +56,7 @@ pub fn write_mapped_within(
         .forces
         .iter_mut()
         .zip(t.force_maps(l))
-        .zip(&t.grasp().contacts)
+        .zip(t.grasp().contacts())
     {
         let local = [dot6(&d[0], w), dot6(&d[1], w), dot6(&d[2], w)];
         *f = ContactForce {

@@ -114,7 +114,7 @@ impl Solution {
     /// torsions `tau_i n_i`, in the object frame.
     pub fn resultant(&self, table: &ForceTable) -> Vec6 {
         let mut w = [0.0; 6];
-        for (f, c) in self.forces.iter().zip(&table.grasp().contacts) {
+        for (f, c) in self.forces.iter().zip(table.grasp().contacts()) {
             let wi = c.wrench_with_torsion(&f.object, f.torsion);
             for (a, b) in w.iter_mut().zip(wi) {
                 *a += b;
@@ -131,8 +131,8 @@ impl Solution {
     pub fn cone_violation(&self, table: &ForceTable) -> (f64, usize) {
         let g = table.grasp();
         let mut worst = (0.0, 0);
-        for (i, (f, c)) in self.forces.iter().zip(&g.contacts).enumerate() {
-            let v = g.violation(i, &f.local, f.torsion) / c.max_force;
+        for (i, (f, c)) in self.forces.iter().zip(g.contacts()).enumerate() {
+            let v = g.violation(i, &f.local, f.torsion) / c.max_force();
             if v > worst.0 {
                 worst = (v, i);
             }

@@ -132,7 +132,7 @@ impl ForceTable {
     /// Number of contacts `m`.
     #[inline]
     pub fn contacts(&self) -> usize {
-        self.grasp.contacts.len()
+        self.grasp.contacts().len()
     }
 
     /// Vertices `u_l` of the polar polytope, contiguous (eq. 17 scans them).
@@ -325,8 +325,8 @@ fn map_wrench_limit(grasp: &Grasp, vertices: &[Vec6], force_maps: &[ForceMap]) -
     let entries = Magnitude::default()
         .of(vertices.as_flattened())
         .of(force_maps.as_flattened().as_flattened());
-    let frames = grasp.contacts.iter().fold(Magnitude::default(), |m, c| {
-        m.of(&c.normal).of(&c.tangent).of(&c.bitangent)
+    let frames = grasp.contacts().iter().fold(Magnitude::default(), |m, c| {
+        m.of(&c.normal()).of(&c.tangent()).of(&c.bitangent())
     });
     match (entries.finite(), frames.finite()) {
         (Some(a), Some(f)) => {

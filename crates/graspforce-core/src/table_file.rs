@@ -23,6 +23,7 @@ use alloc::format;
 use alloc::string::String;
 use alloc::vec::Vec;
 
+mod contacts;
 mod decode;
 mod verify;
 mod wire;
@@ -34,7 +35,7 @@ pub const VERSION: u32 = 2;
 /// The bytes of the header: the magic, the version, the payload length and its CRC-32.
 pub const HEADER: usize = 8 + 4 + 8 + 4;
 
-use wire::{TableData, TableDataV1};
+use wire::{TableData, TableDataV1, WireContact};
 
 /// What the tests of the loader forge: the payload, its encoding, and a table assembled
 /// without the loader's checks. Not for use: no stability is promised.
@@ -42,7 +43,7 @@ use wire::{TableData, TableDataV1};
 #[doc(hidden)]
 pub mod forge {
     pub use super::encode;
-    pub use super::wire::TableData;
+    pub use super::wire::{TableData, WireContact};
 }
 
 impl ForceTable {
@@ -52,9 +53,9 @@ impl ForceTable {
         let p = self.polytope();
         let w = self.wrenches();
         let data = TableData {
-            friction_sides: self.grasp().friction_sides as u32,
-            cone_approximation: self.grasp().cone_approximation,
-            contacts: Cow::Borrowed(&self.grasp().contacts),
+            friction_sides: self.grasp().friction_sides() as u32,
+            cone_approximation: self.grasp().cone_approximation(),
+            contacts: Cow::Owned(self.grasp().contacts().iter().map(Into::into).collect()),
             wrench: Cow::Borrowed(&w.wrench),
             local: Cow::Borrowed(&w.local),
             object: Cow::Borrowed(&w.object),

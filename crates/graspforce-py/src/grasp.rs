@@ -414,6 +414,15 @@ impl Grasp {
     fn from_spec(spec: &GraspSpec, origin: &str) -> PyResult<graspforce::Grasp> {
         graspforce::Grasp::from_spec(spec, origin).map_err(|e| error::library(&e.into()))
     }
+
+    /// A pickled grasp: validated as [`Grasp::from_spec`], its frames kept as they were.
+    fn restore(
+        spec: &GraspSpec,
+        bitangents: &[[f64; 3]],
+        origin: &str,
+    ) -> PyResult<graspforce::Grasp> {
+        graspforce::Grasp::restore(spec, bitangents, origin).map_err(|e| error::library(&e.into()))
+    }
 }
 
 #[pymethods]
@@ -525,7 +534,7 @@ impl Grasp {
     #[getter]
     fn contacts(&self) -> Vec<Contact> {
         self.grasp
-            .contacts
+            .contacts()
             .iter()
             .map(|c| Contact { spec: c.to_spec() })
             .collect()
@@ -534,13 +543,13 @@ impl Grasp {
     /// n, the cone sides of every contact without its own.
     #[getter]
     fn friction_sides(&self) -> usize {
-        self.grasp.friction_sides
+        self.grasp.friction_sides()
     }
 
     /// "inscribed" or "circumscribed".
     #[getter]
     fn cone_approximation(&self) -> &'static str {
-        self.grasp.cone_approximation.name()
+        self.grasp.cone_approximation().name()
     }
 
     /// The grasp file it was read from, or None.
@@ -553,8 +562,13 @@ impl Grasp {
     /// o_i, row 2 t_i = n_i x o_i (local forces are [f_n, f_o, f_t] in this frame, eq. 1).
     #[getter]
     fn frames<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray3<f64>> {
-        let data: Vec<f64> = (self.grasp.contacts.iter())
-            .flat_map(|c| c.normal.into_iter().chain(c.tangent).chain(c.bitangent))
+        let data: Vec<f64> = (self.grasp.contacts().iter())
+            .flat_map(|c| {
+                c.normal()
+                    .into_iter()
+                    .chain(c.tangent())
+                    .chain(c.bitangent())
+            })
             .collect();
         arrays::cube(py, data, (self.grasp.len(), 3, 3))
     }
@@ -620,7 +634,7 @@ impl Grasp {
             "<graspforce.Grasp{from}: {} contacts ({}), {} sides, {} primitive wrenches>",
             self.grasp.len(),
             models.join(", "),
-            self.grasp.friction_sides,
+            self.grasp.friction_sides(),
             self.grasp.wrench_count()
         )
     }
@@ -636,25 +650,25 @@ impl Grasp {
         let py = slf.py();
         let g = &slf.get().grasp;
         let contacts: Vec<_> = g
-            .contacts
+            .contacts()
             .iter()
             .map(|c| {
                 (
-                    c.model.name(),
-                    c.position,
-                    c.normal,
-                    c.tangent,
-                    c.bitangent,
-                    c.friction,
-                    c.max_force,
-                    c.torsional_friction,
-                    c.friction_sides,
+                    c.model().name(),
+                    c.position(),
+                    c.normal(),
+                    c.tangent(),
+                    c.bitangent(),
+                    c.friction(),
+                    c.max_force(),
+                    c.torsional_friction(),
+                    c.friction_sides(),
                 )
             })
             .collect();
         let state = (
-            g.friction_sides,
-            g.cone_approximation.name(),
+            g.friction_sides(),
+            g.cone_approximation().name(),
             contacts,
             slf.get().origin.clone(),
         );
@@ -705,25 +719,10 @@ impl Grasp {
                 cone_approximation: approximation_named(&approximation)?,
                 contacts: specs,
             };
-            let mut grasp = Grasp::from_spec(&spec, "pickled Grasp")?;
             // Normalizing a unit vector again may move its last bit: the frames are restored as
-            // they were, once they agree with the validated ones.
-            for (c, (_, _, normal, tangent, bitangent, ..)) in
-                grasp.contacts.iter_mut().zip(&contacts)
-            {
-                let close = |a: &[f64; 3], b: &[f64; 3]| {
-                    a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-12)
-                };
-                if !(close(&c.normal, normal)
-                    && close(&c.tangent, tangent)
-                    && close(&c.bitangent, bitangent))
-                {
-                    return Err(grasp_error(
-                        "pickled Grasp: a contact frame is not orthonormal; the pickle is damaged",
-                    ));
-                }
-                (c.normal, c.tangent, c.bitangent) = (*normal, *tangent, *bitangent);
-            }
+            // they were, once they agree with the validated ones (to 1e-14).
+            let bitangents: Vec<[f64; 3]> = contacts.iter().map(|c| c.4).collect();
+            let grasp = Grasp::restore(&spec, &bitangents, "pickled Grasp")?;
             Ok(Grasp { grasp, origin })
         })
     }

@@ -25,7 +25,7 @@ pub fn json(t: &ForceTable) -> Value {
         .collect();
     let mut v = json!({
         "contacts": t.contacts(),
-        "friction_sides": t.grasp().friction_sides,
+        "friction_sides": t.grasp().friction_sides(),
         "primitive_wrenches": t.wrenches().len(),
         "vertices": p.len(),
         "max_adjacency": histogram.keys().copied().max().unwrap_or(0),
@@ -44,8 +44,8 @@ pub fn json(t: &ForceTable) -> Value {
     // Each model by name, in the order point, frictionless, soft, with its contacts (from 1).
     let models: serde_json::Map<String, Value> = (ContactModel::ALL.iter())
         .map(|m| {
-            let list: Vec<usize> = (g.contacts.iter().enumerate())
-                .filter(|(_, c)| c.model == *m)
+            let list: Vec<usize> = (g.contacts().iter().enumerate())
+                .filter(|(_, c)| c.model() == *m)
                 .map(|(i, _)| i + 1)
                 .collect();
             (m.name().to_owned(), json!(list))
@@ -53,6 +53,6 @@ pub fn json(t: &ForceTable) -> Value {
         .collect();
     v["models"] = Value::Object(models);
     v["generators"] = json!((0..g.len()).map(|i| g.generators_of(i)).collect::<Vec<_>>());
-    v["cone_approximation"] = json!(g.cone_approximation.name());
+    v["cone_approximation"] = json!(g.cone_approximation().name());
     v
 }

@@ -241,7 +241,7 @@ pub(crate) fn check_wrenches(grasp: &Grasp) -> Result<()> {
     if wrenches > MAX_WRENCHES {
         return Err(Error::TooManyWrenches {
             contacts: grasp.len(),
-            friction_sides: grasp.friction_sides,
+            friction_sides: grasp.friction_sides(),
             wrenches,
             max: MAX_WRENCHES,
         });
@@ -312,7 +312,7 @@ pub(crate) fn limits(
         pilot_sides: e.pilot.1,
         budget: max_bytes,
         max_sides: sides_within_for(product, &e, grasp, max_bytes)
-            .filter(|&n| n < grasp.friction_sides),
+            .filter(|&n| n < grasp.friction_sides()),
     })
 }
 
@@ -329,7 +329,7 @@ mod tests {
         )
         .unwrap();
         let e = estimate(&g, |p| {
-            assert_eq!(p.friction_sides, PILOT_SIDES);
+            assert_eq!(p.friction_sides(), PILOT_SIDES);
             Ok(1000)
         });
         assert_eq!(e.pilot, (1000, PILOT_SIDES));

@@ -131,14 +131,14 @@ fn settings() -> DefaultSettings<f64> {
 /// and the largest contact distance `L` (1 when every contact is at the origin).
 fn row_scale(grasp: &Grasp) -> Vec6 {
     let force = grasp
-        .contacts
+        .contacts()
         .iter()
-        .map(|c| c.max_force)
+        .map(|c| c.max_force())
         .fold(0.0, f64::max);
     let length = grasp
-        .contacts
+        .contacts()
         .iter()
-        .map(|c| crate::linalg::norm3(&c.position))
+        .map(|c| crate::linalg::norm3(&c.position()))
         .fold(0.0, f64::max);
     let length = if length > 0.0 { length } else { 1.0 };
     std::array::from_fn(|r| {
@@ -269,13 +269,13 @@ impl ExactSolver {
         let mut sigma = 0.0;
         let forces: Vec<ContactForce> = self
             .grasp
-            .contacts
+            .contacts()
             .iter()
             .enumerate()
             .map(|(i, c)| {
                 let x = &sol.x[first[i]..first[i + 1]];
-                let (local, torsion) = sets[i].force(x, scale * c.max_force);
-                sigma += local[0] / c.max_force;
+                let (local, torsion) = sets[i].force(x, scale * c.max_force());
+                sigma += local[0] / c.max_force();
                 ContactForce {
                     local,
                     object: c.to_object(&local),

@@ -109,8 +109,8 @@ fn toml_and_json_arrays_must_be_exactly_three_numbers() {
     }
     // Integers are numbers.
     let g = Grasp::from_toml_str(&four("[0, 0, 1]", "tangent = [1, 0, 0]"), "g").unwrap();
-    assert_eq!(g.contacts[0].position, [0.0, 0.0, -20.0]);
-    assert_eq!(g.contacts[0].tangent, [1.0, 0.0, 0.0]);
+    assert_eq!(g.contacts()[0].position(), [0.0, 0.0, -20.0]);
+    assert_eq!(g.contacts()[0].tangent(), [1.0, 0.0, 0.0]);
 }
 
 /// Sigma of every method on grasp `g` against the LP, on a few wrenches.
@@ -160,9 +160,9 @@ fn normals_and_tangents_of_any_finite_nonzero_size_build_the_same_grasp() {
         ("[0, 0, 3]", "tangent = [1e-310, 0, 0]"),
     ] {
         let g = Grasp::from_toml_str(&four(normal, tangent), normal).unwrap();
-        assert_eq!(g.contacts[0].normal, [0.0, 0.0, 1.0], "{normal}");
+        assert_eq!(g.contacts()[0].normal(), [0.0, 0.0, 1.0], "{normal}");
         if tangent.is_empty() || tangent.contains("e-310") {
-            assert_eq!(g.contacts[0].tangent, [1.0, 0.0, 0.0], "{tangent}");
+            assert_eq!(g.contacts()[0].tangent(), [1.0, 0.0, 0.0], "{tangent}");
         }
         let got = exact_on(&g, normal);
         if tangent.is_empty() {

@@ -145,9 +145,9 @@ fn the_check_refuses_unbalanced_forces_and_forces_outside_their_cones() {
     // The two fingertips face each other along x: pulling both (−10 N along each normal)
     // is an internal force, in equilibrium, and outside both cones.
     let mut pulled = sol.clone();
-    for (f, c) in pulled.forces.iter_mut().zip(&pinch.contacts) {
+    for (f, c) in pulled.forces.iter_mut().zip(pinch.contacts()) {
         f.local[0] -= 10.0;
-        for (x, n) in f.object.iter_mut().zip(c.normal) {
+        for (x, n) in f.object.iter_mut().zip(c.normal()) {
             *x -= 10.0 * n;
         }
     }

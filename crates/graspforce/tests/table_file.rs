@@ -171,10 +171,10 @@ fn a_version_1_table_file_still_loads() {
     assert_eq!(old.grasp(), &grasp);
     assert_eq!(old.grasp().model_counts(), [4, 0, 0]);
     assert!(old.grasp().all_point());
-    assert_eq!(old.grasp().friction_sides, 4);
-    assert_eq!(old.grasp().cone_approximation.name(), "inscribed");
-    for c in &old.grasp().contacts {
-        assert_eq!((c.torsional_friction, c.friction_sides), (0.0, None));
+    assert_eq!(old.grasp().friction_sides(), 4);
+    assert_eq!(old.grasp().cone_approximation().name(), "inscribed");
+    for c in old.grasp().contacts() {
+        assert_eq!((c.torsional_friction(), c.friction_sides()), (0.0, None));
     }
     let spec = grasp.to_spec();
     let theirs = model_wrenches(&spec);

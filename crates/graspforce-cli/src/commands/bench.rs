@@ -237,7 +237,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     for g in &grasps {
         bar.set_message(format!(
             "timing the grasp with {} cone sides",
-            g.friction_sides
+            g.friction_sides()
         ));
         rows.push(
             measure(
@@ -314,7 +314,7 @@ fn measure(
     });
     let t = timing::time_interleaved(&mut workloads, &mut out, budget)?;
     Ok(Row {
-        sides: g.friction_sides,
+        sides: g.friction_sides(),
         wrenches: table.wrenches().len(),
         vertices: table.vertices().len(),
         bases: table.bases().len(),

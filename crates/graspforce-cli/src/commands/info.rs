@@ -36,7 +36,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
                 };
                 let mut v = json!({
                     "contacts": grasp.len(),
-                    "friction_sides": grasp.friction_sides,
+                    "friction_sides": grasp.friction_sides(),
                     "primitive_wrenches": grasp.wrench_count(),
                     "force_closure": false,
                     "unresisted_wrench": unresisted,
@@ -91,8 +91,8 @@ impl Contacts {
     fn of(grasp: &Grasp) -> Contacts {
         let mut models: Vec<(&'static str, Vec<usize>)> =
             MODELS.iter().map(|&m| (m, Vec::new())).collect();
-        for (i, c) in grasp.contacts.iter().enumerate() {
-            let name = c.model.name();
+        for (i, c) in grasp.contacts().iter().enumerate() {
+            let name = c.model().name();
             match models.iter_mut().find(|(m, _)| *m == name) {
                 Some((_, list)) => list.push(i + 1),
                 None => models.push((name, vec![i + 1])),
@@ -119,10 +119,10 @@ impl Contacts {
             models,
             generators: (0..grasp.len()).map(|i| grasp.generators_of(i)).collect(),
             sets,
-            own_sides: (grasp.contacts.iter().enumerate())
-                .filter_map(|(i, c)| c.friction_sides.map(|n| (i + 1, n)))
+            own_sides: (grasp.contacts().iter().enumerate())
+                .filter_map(|(i, c)| c.friction_sides().map(|n| (i + 1, n)))
                 .collect(),
-            approximation: grasp.cone_approximation.name(),
+            approximation: grasp.cone_approximation().name(),
         }
     }
 
@@ -162,14 +162,14 @@ impl Contacts {
 /// push along the normal; a soft contact's two pure torsions (the poles of its limit
 /// surface) and rings of `n` at several torsion levels.
 fn generator_set(grasp: &Grasp, i: usize) -> String {
-    let c = &grasp.contacts[i];
+    let c = &grasp.contacts()[i];
     let (n, k) = (grasp.sides_of(i), grasp.generators_of(i));
-    match c.model.name() {
+    match c.model().name() {
         "frictionless" => "frictionless: 1 push along the normal".to_owned(),
-        "soft" if c.torsional_friction == 0.0 => {
+        "soft" if c.torsional_friction() == 0.0 => {
             format!("soft without torsional friction: {k} cone edges, as a point contact")
         }
-        "soft" if c.friction == 0.0 => {
+        "soft" if c.friction() == 0.0 => {
             format!("soft without friction: {k} poles (pure torsion about the normal)")
         }
         "soft" => format!(
@@ -205,7 +205,7 @@ impl Summary {
         Summary {
             of_contacts,
             contacts: t.contacts(),
-            sides: t.grasp().friction_sides,
+            sides: t.grasp().friction_sides(),
             wrenches: t.wrenches().len(),
             vertices: p.len(),
             degenerate: (0..p.len()).filter(|&l| t.incident(l).len() > 6).count(),

@@ -192,7 +192,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
                     .map(|f| f.object[0].hypot(f.object[1]).hypot(f.object[2]))
                     .fold(0.0, f64::max);
                 // A torsion is no arrow: the soft contacts' are named.
-                let torsions: Vec<String> = (grasp.contacts.iter().zip(&i.forces))
+                let torsions: Vec<String> = (grasp.contacts().iter().zip(&i.forces))
                     .enumerate()
                     .filter(|(_, (c, _))| is_soft(c))
                     .map(|(k, (_, f))| {
@@ -227,7 +227,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     } else {
         let title = format!("{name}: contact forces by {} over {what}", args.method);
         // A fourth panel, the soft contacts' torsions, makes the figure taller.
-        let height = match grasp.contacts.iter().any(is_soft) {
+        let height = match grasp.contacts().iter().any(is_soft) {
             true => 1150,
             false => 900,
         };

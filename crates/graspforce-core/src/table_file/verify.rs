@@ -2,9 +2,9 @@
 //! whitening, its bases and vertices to within [`EXACT`], the cover of each facet by its
 //! bases and the adjacency, its seeds, and its force maps.
 
-use super::TableData;
+use super::{TableData, contacts};
 use crate::csr::Csr;
-use crate::grasp::{Contact, Grasp};
+use crate::grasp::Grasp;
 use crate::linalg::{Vec6, dot6};
 use crate::polytope::{Basis, NO_NEIGHBOUR, Polytope};
 use crate::table::{ForceMap, ForceTable, Seed};
@@ -29,33 +29,7 @@ pub(super) fn assemble(d: TableData<'_>) -> core::result::Result<ForceTable, Str
     if n < 3 || m == 0 {
         return Err(format!("{m} contacts with {n} cone sides"));
     }
-    if d.contacts
-        .iter()
-        .any(|c| c.friction_sides.is_some_and(|s| s < 3))
-    {
-        return Err("a contact with fewer than 3 cone sides".to_owned());
-    }
-    let valid_contact = |c: &Contact| {
-        finite(
-            c.position
-                .iter()
-                .chain(&c.normal)
-                .chain(&c.tangent)
-                .chain(&c.bitangent)
-                .chain([c.friction, c.max_force, c.torsional_friction].iter()),
-        ) && c.friction >= 0.0
-            && c.torsional_friction >= 0.0
-            && c.max_force > 0.0
-    };
-    if !d.contacts.iter().all(valid_contact) {
-        return Err("a contact with a number that is not finite or out of range".to_owned());
-    }
-    check_contacts(&d.contacts)?;
-    let grasp = Grasp {
-        contacts: d.contacts.into_owned(),
-        friction_sides: n,
-        cone_approximation: d.cone_approximation,
-    };
+    let grasp = Grasp::from_checked(contacts::checked(&d.contacts)?, n, d.cone_approximation);
     if grasp.wrench_count() > crate::grasp::MAX_WRENCHES {
         return Err("too many primitive wrenches".to_owned());
     }
@@ -122,7 +96,7 @@ pub(super) fn assemble(d: TableData<'_>) -> core::result::Result<ForceTable, Str
 // numbers it shows and never uses (see the last item):
 //
 // - the contacts are the ones a grasp file would give (unit normals, orthonormal frames,
-//   finite primitive wrenches: [`check_contacts`]), and the primitive wrenches are
+//   finite primitive wrenches: `contacts::checked`), and the primitive wrenches are
 //   recomputed from them (eq. 9), the stored copies only compared;
 // - every index is in range and every basis inverts its members' matrix, lists incident
 //   wrenches, and has the stored vertex as `M_B^{-T} 1`; each vertex satisfies every
@@ -151,36 +125,6 @@ pub(super) fn assemble(d: TableData<'_>) -> core::result::Result<ForceTable, Str
 /// slacks (relative to the terms of each product). A built table sits near 1e-15; a table
 /// that passes gives sigma to about this relative accuracy.
 const EXACT: f64 = 1e-9;
-
-/// The contacts must be what validating their own numbers as a grasp file gives: unit
-/// normals and tangents, `t = n × o`, primitive wrenches finite.
-fn check_contacts(contacts: &[Contact]) -> core::result::Result<(), String> {
-    for (i, c) in contacts.iter().enumerate() {
-        let spec = c.to_spec();
-        let again = crate::grasp::validate_contact(&spec, i + 1, "the table")
-            .map_err(|e| format!("contact {}: {e}", i + 1))?;
-        let close =
-            |a: &[f64; 3], b: &[f64; 3]| a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-14);
-        if again.torsional_friction != c.torsional_friction {
-            return Err(format!(
-                "contact {}: a torsional friction on a {} contact",
-                i + 1,
-                c.model.name()
-            ));
-        }
-        if !(close(&again.normal, &c.normal)
-            && close(&again.tangent, &c.tangent)
-            && close(&again.bitangent, &c.bitangent))
-        {
-            return Err(format!(
-                "contact {}: its frame is not an orthonormal frame of unit normal, tangent and \
-                 n × o",
-                i + 1
-            ));
-        }
-    }
-    Ok(())
-}
 
 /// The largest errors of the numbers the online methods use, each relative to the terms
 /// that produce it: `M_B^{-1} M_B = I`, `u_B = M_B^{-T} 1` against the stored vertex on

@@ -16,7 +16,7 @@ use serde::{Deserialize, Serialize};
 pub struct TableData<'a> {
     pub friction_sides: u32,
     pub cone_approximation: ConeApproximation,
-    pub contacts: Cow<'a, [Contact]>,
+    pub contacts: Cow<'a, [WireContact]>,
     pub wrench: Cow<'a, [Vec6]>,
     pub local: Cow<'a, [[f64; 3]]>,
     pub object: Cow<'a, [[f64; 3]]>,
@@ -32,6 +32,39 @@ pub struct TableData<'a> {
     pub force_maps: Cow<'a, [ForceMap]>,
     pub seeds: Cow<'a, [Seed]>,
     pub offline_ns: u64,
+}
+
+/// A contact as the payload holds it: the fields of a [`Contact`], in its order (the
+/// layout of the files written while `Contact` itself was encoded). The loader checks
+/// each before it becomes a `Contact` (`verify`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[allow(missing_docs)]
+pub struct WireContact {
+    pub position: [f64; 3],
+    pub normal: [f64; 3],
+    pub tangent: [f64; 3],
+    pub bitangent: [f64; 3],
+    pub friction: f64,
+    pub max_force: f64,
+    pub model: ContactModel,
+    pub torsional_friction: f64,
+    pub friction_sides: Option<usize>,
+}
+
+impl From<&Contact> for WireContact {
+    fn from(c: &Contact) -> WireContact {
+        WireContact {
+            position: c.position(),
+            normal: c.normal(),
+            tangent: c.tangent(),
+            bitangent: c.bitangent(),
+            friction: c.friction(),
+            max_force: c.max_force(),
+            model: c.model(),
+            torsional_friction: c.torsional_friction(),
+            friction_sides: c.friction_sides(),
+        }
+    }
 }
 
 /// A version 1 contact: a point contact with friction.
@@ -69,10 +102,10 @@ pub(super) struct TableDataV1 {
 impl TableDataV1 {
     /// The same table in today's payload: every contact a point contact, every torsion 0.
     pub(super) fn upgrade(self) -> TableData<'static> {
-        let contacts: Vec<Contact> = self
+        let contacts: Vec<WireContact> = self
             .contacts
             .into_iter()
-            .map(|c| Contact {
+            .map(|c| WireContact {
                 position: c.position,
                 normal: c.normal,
                 tangent: c.tangent,

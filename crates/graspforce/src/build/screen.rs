@@ -149,9 +149,9 @@ fn numbers(values: impl Iterator<Item = f64>) -> String {
 /// [`APART`] unless within [`SNAP`].
 pub(super) fn screen(grasp: &Grasp, pw: &PrimitiveWrenches) -> Result<Screen, Error> {
     let length = grasp
-        .contacts
+        .contacts()
         .iter()
-        .map(|c| crate::linalg::norm3(&c.position))
+        .map(|c| crate::linalg::norm3(&c.position()))
         .fold(0.0f64, f64::max);
     let inv_length = if length > 0.0 { 1.0 / length } else { 1.0 };
     // A grasp whose contacts all sit at the origin has no moments to compare a torsion
@@ -163,13 +163,13 @@ pub(super) fn screen(grasp: &Grasp, pw: &PrimitiveWrenches) -> Result<Screen, Er
     let mut thin = Vec::new();
     let mut thin_torsion = Vec::new();
     let mut thick_torsion = Vec::new();
-    for (i, c) in grasp.contacts.iter().enumerate() {
+    for (i, c) in grasp.contacts().iter().enumerate() {
         let n = grasp.sides_of(i);
         let ks = pw.of_contact(i);
-        if c.model == ContactModel::Soft && c.torsional_friction > 0.0 {
+        if c.model() == ContactModel::Soft && c.torsional_friction() > 0.0 {
             // The torsion rings' profile (its sagitta between latitudes), relative to the
             // grasp's moments.
-            let relative = c.torsional_friction * inv_length;
+            let relative = c.torsional_friction() * inv_length;
             let t = relative * torsion_sagitta(n);
             if relative > THICK_TORSION {
                 thick_torsion.push(i);
@@ -188,14 +188,14 @@ pub(super) fn screen(grasp: &Grasp, pw: &PrimitiveWrenches) -> Result<Screen, Er
                 features.push(Feature::ThickTorsion(i));
             }
         }
-        if c.friction == 0.0 || c.model == ContactModel::Frictionless {
+        if c.friction() == 0.0 || c.model() == ContactModel::Frictionless {
             continue;
         }
-        let t = thinness(c.friction, n);
-        if c.friction <= SNAP {
+        let t = thinness(c.friction(), n);
+        if c.friction() <= SNAP {
             // The cone is its axis within round-off: the frictionless contact (a soft one
             // keeps its torsion).
-            let axis = c.normal.map(|x| x * c.max_force);
+            let axis = c.normal().map(|x| x * c.max_force());
             for k in ks {
                 wrenches[k] = c.wrench_with_torsion(&axis, pw.torsion[k]);
             }
@@ -221,7 +221,7 @@ pub(super) fn screen(grasp: &Grasp, pw: &PrimitiveWrenches) -> Result<Screen, Er
                 numbers(
                     thick_torsion
                         .iter()
-                        .map(|&i| grasp.contacts[i].torsional_friction)
+                        .map(|&i| grasp.contacts()[i].torsional_friction())
                 )
             ),
             advice: format!(
@@ -252,7 +252,7 @@ pub(super) fn screen(grasp: &Grasp, pw: &PrimitiveWrenches) -> Result<Screen, Er
                 numbers(
                     thin_torsion
                         .iter()
-                        .map(|&i| grasp.contacts[i].torsional_friction)
+                        .map(|&i| grasp.contacts()[i].torsional_friction())
                 )
             ),
             advice: format!(
@@ -288,7 +288,7 @@ pub(super) fn screen(grasp: &Grasp, pw: &PrimitiveWrenches) -> Result<Screen, Er
                 "friction {} makes the edges of a friction cone (eq. 5) so close that the \
                  facets of the convex hull of the primitive wrenches they form differ only \
                  within round-off",
-                numbers(thin.iter().map(|&i| grasp.contacts[i].friction))
+                numbers(thin.iter().map(|&i| grasp.contacts()[i].friction()))
             ),
             advice: format!(
                 "Set `friction = 0` for a frictionless contact, or at least {}",
@@ -393,8 +393,8 @@ pub(super) fn screen(grasp: &Grasp, pw: &PrimitiveWrenches) -> Result<Screen, Er
     }
     features.extend(closest.iter().map(|&(a, b, d)| Feature::Close(a, b, d)));
     let median = median_bound(grasp);
-    for (i, c) in grasp.contacts.iter().enumerate() {
-        let r = c.max_force / median;
+    for (i, c) in grasp.contacts().iter().enumerate() {
+        let r = c.max_force() / median;
         if r.max(1.0 / r) > DELICATE_RATIO {
             features.push(Feature::Bound(i, r));
         }
@@ -410,7 +410,7 @@ pub(super) fn screen(grasp: &Grasp, pw: &PrimitiveWrenches) -> Result<Screen, Er
 
 /// The median force bound of `grasp`'s contacts.
 fn median_bound(grasp: &Grasp) -> f64 {
-    let mut bounds: Vec<f64> = grasp.contacts.iter().map(|c| c.max_force).collect();
+    let mut bounds: Vec<f64> = grasp.contacts().iter().map(|c| c.max_force()).collect();
     bounds.sort_unstable_by(f64::total_cmp);
     bounds[bounds.len() / 2]
 }
@@ -454,12 +454,12 @@ pub(super) fn diagnose(grasp: &Grasp, features: &[Feature]) -> Error {
         match *f {
             Feature::Thin(i) => {
                 contacts.push(i + 1);
-                let c = &grasp.contacts[i];
+                let c = &grasp.contacts()[i];
                 let value = least_friction(DELICATE_THIN, grasp.sides_of(i));
                 reasons.push(format!(
                     "contact {} has a thin friction cone (friction {:e})",
                     i + 1,
-                    c.friction,
+                    c.friction(),
                 ));
                 advise(format!(
                     "set the friction of contact {} to 0 or at least {value:e}",
@@ -478,7 +478,7 @@ pub(super) fn diagnose(grasp: &Grasp, features: &[Feature]) -> Error {
                     "soft contact {} has a torsional friction {:e}, small beside the grasp's \
                      size",
                     i + 1,
-                    grasp.contacts[i].torsional_friction
+                    grasp.contacts()[i].torsional_friction()
                 ));
                 advise(format!(
                     "use model = \"point\" at contact {} for a contact without torsion, or \
@@ -498,7 +498,7 @@ pub(super) fn diagnose(grasp: &Grasp, features: &[Feature]) -> Error {
                     "soft contact {} has a torsional friction {:e}, large beside the grasp's \
                      size",
                     i + 1,
-                    grasp.contacts[i].torsional_friction
+                    grasp.contacts()[i].torsional_friction()
                 ));
                 advise(format!(
                     "use a torsional_friction at most {value:e} at contact {}",
@@ -547,7 +547,7 @@ pub(super) fn diagnose(grasp: &Grasp, features: &[Feature]) -> Error {
                 reasons.push(format!(
                     "the friction of contact {} ({:e}) is within round-off of 0",
                     i + 1,
-                    grasp.contacts[i].friction
+                    grasp.contacts()[i].friction()
                 ));
                 advise(format!("set the friction of contact {} exactly 0", i + 1));
                 remedies.push(Remedy::Set {
@@ -561,7 +561,7 @@ pub(super) fn diagnose(grasp: &Grasp, features: &[Feature]) -> Error {
                 reasons.push(format!(
                     "the torsional friction of contact {} ({:e}) is within round-off of 0",
                     i + 1,
-                    grasp.contacts[i].torsional_friction
+                    grasp.contacts()[i].torsional_friction()
                 ));
                 advise(format!(
                     "set the torsional friction of contact {} exactly 0",

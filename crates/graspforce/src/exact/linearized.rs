@@ -125,7 +125,7 @@ impl LinearizedSolver {
         let mut forces = vec![ContactForce::default(); m];
         let mut sigma = 0.0;
         for (i, f) in forces.iter_mut().enumerate() {
-            let c = &self.grasp.contacts[i];
+            let c = &self.grasp.contacts()[i];
             for k in pw.of_contact(i) {
                 // Round-off may leave a coefficient just below zero.
                 let l = scale * sol.x[k].max(0.0);
@@ -135,7 +135,7 @@ impl LinearizedSolver {
                 f.torsion += l * pw.torsion[k];
             }
             f.object = c.to_object(&f.local);
-            sigma += f.local[0] / c.max_force;
+            sigma += f.local[0] / c.max_force();
         }
         let answer = ExactSolution {
             sigma,

@@ -31,8 +31,8 @@ impl ExactSet {
     /// `mu_tau = 0` is a point contact, one with `mu = 0` transmits torsion alone, one with
     /// both 0 is frictionless.
     pub(crate) fn of(c: &Contact) -> ExactSet {
-        let (mu, mu_tau) = (c.friction, c.torsional_friction);
-        match c.model {
+        let (mu, mu_tau) = (c.friction(), c.torsional_friction());
+        match c.model() {
             ContactModel::Frictionless => ExactSet::Normal,
             ContactModel::Point if mu == 0.0 => ExactSet::Normal,
             ContactModel::Point => ExactSet::Cone { mu },
@@ -84,7 +84,7 @@ impl ExactSet {
     /// then `mu_tau f^U [0; n_i]`.
     fn columns(self, c: &Contact) -> Vec<Vec6> {
         let (mu, mu_tau) = self.factors();
-        let f = c.max_force;
+        let f = c.max_force();
         let unit = |a: usize, size: f64| {
             let mut e = [0.0; 3];
             e[a] = size;
@@ -122,7 +122,7 @@ impl Program {
     /// per [`ExactSet::Cone`] or [`ExactSet::Soft`] contact, its variables themselves in a
     /// second-order cone (`A = −I`, so `s = x`).
     pub(crate) fn new(grasp: &Grasp, row_scale: &Vec6) -> Program {
-        let sets: Vec<ExactSet> = grasp.contacts.iter().map(ExactSet::of).collect();
+        let sets: Vec<ExactSet> = grasp.contacts().iter().map(ExactSet::of).collect();
         let mut first = Vec::with_capacity(sets.len() + 1);
         let mut n = 0;
         for s in &sets {
@@ -139,7 +139,7 @@ impl Program {
                 vals.push(v);
             }
         };
-        for (i, (s, c)) in sets.iter().zip(&grasp.contacts).enumerate() {
+        for (i, (s, c)) in sets.iter().zip(grasp.contacts()).enumerate() {
             for (j, w) in s.columns(c).iter().enumerate() {
                 for r in 0..6 {
                     push(r, first[i] + j, row_scale[r] * w[r]);
@@ -193,19 +193,20 @@ impl Program {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::grasp::ContactSpec;
 
     fn contact(model: ContactModel, mu: f64, mu_tau: f64) -> Contact {
-        Contact {
+        let spec = ContactSpec {
+            model,
             position: [0.0, 0.0, 1.0],
             normal: [0.0, 0.0, -1.0],
-            tangent: [1.0, 0.0, 0.0],
-            bitangent: [0.0, -1.0, 0.0],
             friction: mu,
             max_force: 2.0,
-            model,
-            torsional_friction: mu_tau,
+            tangent: Some([1.0, 0.0, 0.0]),
+            torsional_friction: (model == ContactModel::Soft).then_some(mu_tau),
             friction_sides: None,
-        }
+        };
+        crate::grasp::validate_contact(&spec, 1, "test").unwrap()
     }
 
     #[test]

@@ -19,16 +19,16 @@ tangent = [0.0, 0.0, 3.0]
 #[test]
 fn frames_follow_the_convention() {
     let g = Grasp::from_toml_str(TWO, "t").unwrap();
-    let c = &g.contacts[0];
-    assert_eq!(c.normal, [0.0, 0.0, 1.0]);
-    assert_eq!(c.tangent, [1.0, 0.0, 0.0]);
-    assert_eq!(c.bitangent, [0.0, 1.0, 0.0]);
-    let c = &g.contacts[1];
-    assert_eq!(c.tangent, [0.0, 0.0, 1.0]);
+    let c = &g.contacts()[0];
+    assert_eq!(c.normal(), [0.0, 0.0, 1.0]);
+    assert_eq!(c.tangent(), [1.0, 0.0, 0.0]);
+    assert_eq!(c.bitangent(), [0.0, 1.0, 0.0]);
+    let c = &g.contacts()[1];
+    assert_eq!(c.tangent(), [0.0, 0.0, 1.0]);
     // n = o × t for both.
-    for c in &g.contacts {
-        let n = cross3(&c.tangent, &c.bitangent);
-        for (x, y) in n.iter().zip(&c.normal) {
+    for c in g.contacts() {
+        let n = cross3(&c.tangent(), &c.bitangent());
+        for (x, y) in n.iter().zip(&c.normal()) {
             assert!((x - y).abs() < 1e-15);
         }
     }
@@ -52,10 +52,27 @@ fn primitive_wrench_is_force_and_moment_of_the_edge() {
 #[test]
 fn json_and_toml_agree() {
     let g = Grasp::from_toml_str(TWO, "t").unwrap();
+    // TWO's numbers as written (the normal not normalized, the tangent as given).
     let json = serde_json::to_string(&GraspSpec {
         friction_sides: 4,
         cone_approximation: ConeApproximation::Inscribed,
-        contacts: toml::from_str::<GraspSpec>(TWO).unwrap().contacts,
+        contacts: vec![
+            ContactSpec {
+                position: [0.0, 0.0, -1.0],
+                normal: [0.0, 0.0, 2.0],
+                friction: 0.5,
+                max_force: 10.0,
+                ..ContactSpec::default()
+            },
+            ContactSpec {
+                position: [1.0, 0.0, 0.0],
+                normal: [-1.0, 0.0, 0.0],
+                friction: 0.5,
+                max_force: 5.0,
+                tangent: Some([0.0, 0.0, 3.0]),
+                ..ContactSpec::default()
+            },
+        ],
     })
     .unwrap();
     assert_eq!(Grasp::from_json_str(&json, "j").unwrap(), g);

@@ -108,19 +108,19 @@ impl Oracle {
                 );
                 let mut total = *w_ext;
                 let mut size = w_ext.iter().map(|x| x.abs()).sum::<f64>();
-                for (f, c) in sol.forces.iter().zip(&self.grasp.contacts) {
+                for (f, c) in sol.forces.iter().zip(self.grasp.contacts()) {
                     let wi = c.wrench_with_torsion(&f.object, f.torsion);
                     for (a, b) in total.iter_mut().zip(wi) {
                         *a += b;
                         size += b.abs();
                     }
                     let local = [
-                        dot3(&f.object, &c.normal),
-                        dot3(&f.object, &c.tangent),
-                        dot3(&f.object, &c.bitangent),
+                        dot3(&f.object, &c.normal()),
+                        dot3(&f.object, &c.tangent()),
+                        dot3(&f.object, &c.bitangent()),
                     ];
                     for (a, b) in local.iter().zip(&f.local) {
-                        assert!((a - b).abs() <= 1e-9 * c.max_force, "{what}, {kind}");
+                        assert!((a - b).abs() <= 1e-9 * c.max_force(), "{what}, {kind}");
                     }
                 }
                 // Forces then moments, each against its own size.
@@ -322,13 +322,10 @@ fn forgeries() -> Vec<(&'static str, Forge)> {
     ]
 }
 
-/// A table assembled without the loader's checks, as a defeated build could leave it.
-fn unchecked(d: TableData<'_>) -> ForceTable {
-    let grasp = Grasp {
-        contacts: d.contacts.into_owned(),
-        friction_sides: d.friction_sides as usize,
-        cone_approximation: d.cone_approximation,
-    };
+/// A table assembled without the loader's checks, as a defeated build could leave it; its
+/// contacts and cone sides, which the forgery left alone, are `grasp`'s.
+fn unchecked(d: TableData<'_>, grasp: &Grasp) -> ForceTable {
+    let grasp = grasp.clone();
     let wrenches = grasp.primitive_wrenches();
     let polytope = Polytope {
         whitening: d.whitening,
@@ -385,7 +382,7 @@ fn the_walk_refuses_an_answer_from_a_facet_its_bases_do_not_cover() {
         drop_basis(&mut d, at, 0.0);
         // The loader refuses it.
         assert!(ForceTable::from_bytes(&encode(&d), "x").is_err());
-        let t = unchecked(d);
+        let t = unchecked(d, &grasp);
         let mut solver = crate::Solver::new(&t);
         let mut sol = Solution::new(&t);
         for (w_ext, sigma) in &wrenches {

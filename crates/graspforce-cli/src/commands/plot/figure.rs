@@ -237,15 +237,15 @@ pub fn forces<DB: DrawingBackend>(
     };
     let normal = each(&|s, i| s.forces[i].local[0]);
     let tang = each(&|s, i| tangential(&s.forces[i]));
-    let limit = each(&|s, i| grasp.contacts[i].friction * s.forces[i].local[0]);
+    let limit = each(&|s, i| grasp.contacts()[i].friction() * s.forces[i].local[0]);
     finite("a normal force", normal.iter().copied())?;
     finite("a tangential force", tang.iter().copied())?;
     finite("a friction limit mu f_n", limit.iter().copied())?;
     finite("sigma", series.iter().map(|s| (s.t, s.sigma)))?;
-    let soft: Vec<usize> = (0..m).filter(|&i| is_soft(&grasp.contacts[i])).collect();
+    let soft: Vec<usize> = (0..m).filter(|&i| is_soft(&grasp.contacts()[i])).collect();
     let torsion = |i: usize| series.iter().map(move |s| (s.t, s.forces[i].torsion.abs()));
     let torsion_limit = |i: usize| {
-        let mu_tau = grasp.contacts[i].torsional_friction;
+        let mu_tau = grasp.contacts()[i].torsional_friction();
         series
             .iter()
             .map(move |s| (s.t, mu_tau * s.forces[i].local[0]))
@@ -302,7 +302,7 @@ pub fn forces<DB: DrawingBackend>(
             .label(format!(
                 "contact {} (f_max {} {}, peak {})",
                 i + 1,
-                Num(grasp.contacts[i].max_force),
+                Num(grasp.contacts()[i].max_force()),
                 units.force,
                 short(highest)
             ))
@@ -327,13 +327,13 @@ pub fn forces<DB: DrawingBackend>(
         &y.desc(&format!("|f_t| [{}]", units.force)),
         &time_label,
     )?;
-    for (i, c) in grasp.contacts.iter().enumerate() {
+    for (i, c) in grasp.contacts().iter().enumerate() {
         let col = colour(i);
         chart
             .draw_series(DashedLineSeries::new(
                 series
                     .iter()
-                    .map(|s| (time.at(s.t), y.at(c.friction * s.forces[i].local[0]))),
+                    .map(|s| (time.at(s.t), y.at(c.friction() * s.forces[i].local[0]))),
                 6,
                 4,
                 col.mix(0.7).stroke_width(1),
@@ -461,9 +461,9 @@ pub fn views<DB: DrawingBackend>(
     let root = root.titled(title, ("sans-serif", 18)).map_err(err)?;
     let panels = root.split_evenly((1, 3));
     let spread = grasp
-        .contacts
+        .contacts()
         .iter()
-        .map(|c| c.position.iter().map(|x| x.abs()).fold(0.0, f64::max))
+        .map(|c| c.position().iter().map(|x| x.abs()).fold(0.0, f64::max))
         .fold(0.0f64, f64::max);
     // Both axes of every view in plotted units (a grasp 1e300 mm wide is still drawn).
     let axis = Axis::up_to(spread, 1.45);
@@ -479,8 +479,8 @@ pub fn views<DB: DrawingBackend>(
         ("top view (x right, y up)", 0, 1),
         ("side view (y right, z up)", 1, 2),
     ];
-    let labels: Vec<String> = (grasp.contacts.iter().enumerate())
-        .map(|(i, c)| match c.model.name() {
+    let labels: Vec<String> = (grasp.contacts().iter().enumerate())
+        .map(|(i, c)| match c.model().name() {
             "point" => format!("{}", i + 1),
             model => format!("{} {model}", i + 1),
         })
@@ -501,22 +501,23 @@ pub fn views<DB: DrawingBackend>(
             .light_line_style(WHITE.mix(0.0))
             .draw()
             .map_err(err)?;
-        for (i, c) in grasp.contacts.iter().enumerate() {
+        for (i, c) in grasp.contacts().iter().enumerate() {
             let col = colour(i);
-            let p = (axis.at(c.position[a]), axis.at(c.position[b]));
+            let p = (axis.at(c.position()[a]), axis.at(c.position()[b]));
             // Cone edges: n + mu (cos o + sin t) (eq. 5, with the contact's own sides and,
             // circumscribed, its scaled friction), scaled to the arrow length. A frictionless
             // contact has none: its one generator is the normal.
-            let n = match c.model.name() {
+            let n = match c.model().name() {
                 "frictionless" => 0,
                 _ => grasp.sides_of(i),
             };
-            let mu = c.friction * grasp.scale_of(i);
+            let mu = c.friction() * grasp.scale_of(i);
             for j in 1..=n {
                 let ang = std::f64::consts::TAU * j as f64 / n as f64;
                 let e: Vec<f64> = (0..3)
                     .map(|k| {
-                        c.normal[k] + mu * (ang.cos() * c.tangent[k] + ang.sin() * c.bitangent[k])
+                        c.normal()[k]
+                            + mu * (ang.cos() * c.tangent()[k] + ang.sin() * c.bitangent()[k])
                     })
                     .collect();
                 let len = (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]).sqrt();
@@ -528,7 +529,7 @@ pub fn views<DB: DrawingBackend>(
                     )))
                     .map_err(err)?;
             }
-            let tip = (p.0 + arrow * c.normal[a], p.1 + arrow * c.normal[b]);
+            let tip = (p.0 + arrow * c.normal()[a], p.1 + arrow * c.normal()[b]);
             chart
                 .draw_series(arrow_path(p, tip, BLACK.mix(0.55).stroke_width(1)))
                 .map_err(err)?;

@@ -40,7 +40,7 @@ pub(super) struct Columns {
 impl Columns {
     pub(super) fn of(grasp: &Grasp, exact: bool) -> Columns {
         Columns {
-            torsion: grasp.contacts.iter().map(is_soft).collect(),
+            torsion: grasp.contacts().iter().map(is_soft).collect(),
             exact,
         }
     }

@@ -76,13 +76,13 @@ impl Stats {
             over_max_force: 0,
             fallbacks: 0,
             unusual: BTreeMap::new(),
-            soft: grasp.contacts.iter().any(is_soft),
+            soft: grasp.contacts().iter().any(is_soft),
             exact: exact.then(|| ExactStats {
                 min: f64::INFINITY,
                 max: f64::NEG_INFINITY,
                 gap_min: f64::INFINITY,
                 gap_max: f64::NEG_INFINITY,
-                approximation: grasp.cone_approximation.name(),
+                approximation: grasp.cone_approximation().name(),
             }),
         }
     }
@@ -119,14 +119,14 @@ impl Stats {
         if violation > CONE_TOLERANCE {
             self.outside += 1;
         }
-        let contacts = &table.grasp().contacts;
+        let contacts = table.grasp().contacts();
         if sol.sigma > 1.0 {
             self.over_bound += 1;
             if sol
                 .forces
                 .iter()
                 .zip(contacts)
-                .any(|(f, c)| f.local[0] > c.max_force)
+                .any(|(f, c)| f.local[0] > c.max_force())
             {
                 self.over_max_force += 1;
             }
