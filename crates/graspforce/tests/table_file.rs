@@ -244,6 +244,35 @@ fn a_version_1_table_file_still_loads() {
     );
 }
 
+/// The version 1 fixture with its first contact's normal zeroed (the bytes edited, the
+/// checksum fixed) is refused: the loader checks what it decodes before it becomes a
+/// contact, and says which contact and field, what is valid, and to rebuild the table.
+#[test]
+fn a_version_1_table_file_with_a_zero_normal_is_refused() {
+    let bytes = std::fs::read(fixture("teapot_a_v1.gftab")).unwrap();
+    assert_eq!(format_version(&bytes), 1);
+    // The payload: the cone sides (one byte), the number of contacts (one byte), then the
+    // first contact's position and normal, three little-endian f64 each.
+    let mut payload = bytes[24..].to_vec();
+    let grasp = graspforce::Grasp::load(&fixture("teapot_a_4.toml")).unwrap();
+    let normal: Vec<f64> = payload[26..50]
+        .chunks(8)
+        .map(|b| f64::from_le_bytes(b.try_into().unwrap()))
+        .collect();
+    assert_eq!(normal, grasp.contacts()[0].normal(), "the fixture's layout");
+    payload[26..50].fill(0);
+    let mut forged = bytes[..20].to_vec();
+    forged.extend_from_slice(&crc32fast::hash(&payload).to_le_bytes());
+    forged.extend_from_slice(&payload);
+    let e = refused(&forged);
+    assert_eq!(
+        e,
+        "x.gft: the table file has inconsistent table data: contact 1: `normal` is [0.0, 0.0, \
+         0.0], of length 0; a contact frame's vectors are unit vectors (to 1e-9); rebuild it \
+         from its grasp"
+    );
+}
+
 /// A table of format version 2 of a grasp mixing the three models (with cones of their
 /// own sides, soft contacts, frictionless ones), inscribed and circumscribed: saved and
 /// loaded, it is the same table (saving it again gives the same bytes), and every method
