@@ -76,9 +76,9 @@ pub struct GraspSpec {
 /// A validated contact with its orthonormal frame `{n_i, o_i, t_i}`, `n_i = o_i × t_i`.
 ///
 /// Its fields are private: a contact comes from [`Grasp::from_spec`] (which validates a
-/// [`ContactSpec`]), from a grasp file through the std crate's strict reader, or from a
-/// table file through its loader, which validates what it decodes. The accessors return
-/// numbers, models and 3-vectors by value.
+/// [`ContactSpec`]) or [`Grasp::restore`], from a grasp file through the std crate's strict
+/// reader, or from a table file through its loader, which validates what it decodes. The
+/// accessors return numbers, models and 3-vectors by value.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Contact {
     position: [f64; 3],
@@ -149,10 +149,10 @@ impl Contact {
         self.friction_sides
     }
 
-    /// This contact with the frame `{n, o, t}` it was stored with (a table file, a
-    /// pickle), kept bit for bit: accepted when it is this, validated, frame to 1e-14 in
-    /// every component (validating a validated frame again moves it by a last bit at
-    /// most), so that what was written out reads back equal.
+    /// This contact, just validated, with the frame `{n, o, t}` it was stored with (in a
+    /// table file, a pickle) kept bit for bit: accepted when each stored vector lies within
+    /// 1e-14 of the validated one in every component (validating a validated frame again
+    /// moves it by a last bit at most), so that what was written out reads back equal.
     pub(crate) fn with_stored_frame(
         self,
         frame: [[f64; 3]; 3],
@@ -237,8 +237,8 @@ impl Contact {
 /// approximation.
 ///
 /// Its fields are private, so that nothing changes a grasp once validated: a grasp comes
-/// from [`Grasp::from_spec`], from a grasp file through the std crate's strict reader, or
-/// from a table file through its loader. To change one, change its [`Grasp::to_spec`] and
+/// from [`Grasp::from_spec`] (or [`Grasp::restore`]), from a grasp file through the std
+/// crate's strict reader, or from a table file through its loader. To change one, change its [`Grasp::to_spec`] and
 /// validate that again ([`Grasp::with_sides`] and [`Grasp::with_approximation`] do it for
 /// the cone sides and the approximation).
 ///
