@@ -129,7 +129,8 @@ fn check_model(c: &WireContact) -> Result<(), FieldProblem> {
 fn check_frame(c: &WireContact) -> Result<(), FieldProblem> {
     for (field, v) in [("normal", &c.normal), ("tangent", &c.tangent)] {
         let length = dot3(v, v).sqrt();
-        if !((length - 1.0).abs() <= FRAME) {
+        // The components are finite (checked first): the length is a number, perhaps infinite.
+        if (length - 1.0).abs() > FRAME {
             return Err((
                 field,
                 format!(
@@ -141,7 +142,7 @@ fn check_frame(c: &WireContact) -> Result<(), FieldProblem> {
         }
     }
     let no = dot3(&c.normal, &c.tangent);
-    if !(no.abs() <= FRAME) {
+    if no.abs() > FRAME {
         return Err((
             "tangent",
             format!(

@@ -463,6 +463,9 @@ fn forge_and_check(name: &str, positions: &[usize], changes: &[f64]) {
     );
 }
 
+/// A change to one decoded contact.
+type ForgeContact = fn(&mut WireContact);
+
 /// A decoded contact that is no valid contact is refused before it becomes one, the
 /// message naming the contact (from 1) and the field and saying what is valid; each forged
 /// table is otherwise the built one, so nothing else is what refuses it.
@@ -472,54 +475,54 @@ fn a_forged_contact_is_refused_naming_the_contact_and_the_field() {
         .unwrap()
         .to_bytes();
     let decoded = || -> TableData<'static> { postcard::from_bytes(&good[HEADER..]).unwrap() };
-    let refused = |at: usize, forge: &dyn Fn(&mut WireContact)| {
+    let refused = |at: usize, forge: ForgeContact| {
         let mut d = decoded();
         forge(&mut d.contacts.to_mut()[at]);
         ForceTable::from_bytes(&encode(&d), "forged.gft")
             .unwrap_err()
             .to_string()
     };
-    let cases: [(usize, &dyn Fn(&mut WireContact), &str); 9] = [
+    let cases: [(usize, ForgeContact, &str); 9] = [
         (
             1,
-            &|c| c.normal = [0.0; 3],
+            |c| c.normal = [0.0; 3],
             "contact 2: `normal` is [0.0, 0.0, 0.0], of length 0; a contact frame's vectors \
              are unit vectors (to 1e-9)",
         ),
         (
             0,
-            &|c| c.tangent = c.tangent.map(|x| 2.0 * x),
+            |c| c.tangent = c.tangent.map(|x| 2.0 * x),
             "contact 1: `tangent` is",
         ),
-        (0, &|c| c.tangent = c.normal, "contact 1: `tangent` is"),
+        (0, |c| c.tangent = c.normal, "contact 1: `tangent` is"),
         (
             2,
-            &|c| c.bitangent = c.bitangent.map(|x| -x),
+            |c| c.bitangent = c.bitangent.map(|x| -x),
             "contact 3: `bitangent` is",
         ),
         (
             0,
-            &|c| c.position[1] = f64::NAN,
+            |c| c.position[1] = f64::NAN,
             "contact 1: `position` is [",
         ),
         (
             0,
-            &|c| c.friction = -0.5,
+            |c| c.friction = -0.5,
             "contact 1: `friction` is -0.5; it must be a finite number >= 0",
         ),
         (
             0,
-            &|c| c.max_force = 0.0,
+            |c| c.max_force = 0.0,
             "contact 1: `max_force` is 0; it must be a finite number > 0",
         ),
         (
             3,
-            &|c| c.torsional_friction = 0.01,
+            |c| c.torsional_friction = 0.01,
             "contact 4: `torsional_friction` is 0.01, but this is a point contact",
         ),
         (
             0,
-            &|c| c.friction_sides = Some(2),
+            |c| c.friction_sides = Some(2),
             "contact 1: `friction_sides` is 2; a contact's own cone sides are from 3 to 4096",
         ),
     ];
