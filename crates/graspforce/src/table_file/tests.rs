@@ -12,7 +12,7 @@ use crate::polytope::{NO_NEIGHBOUR, Polytope};
 use crate::prelude::*;
 use crate::table::ForceTable;
 use graspforce_core::solution::Solution;
-use graspforce_core::table_file::forge::{TableData, encode};
+use graspforce_core::table_file::forge::{TableData, WireContact, encode};
 use microlp::{ComparisonOp, OptimizationDirection, Problem, SolveOptions};
 use std::borrow::Cow;
 use std::time::Duration;
@@ -108,19 +108,19 @@ impl Oracle {
                 );
                 let mut total = *w_ext;
                 let mut size = w_ext.iter().map(|x| x.abs()).sum::<f64>();
-                for (f, c) in sol.forces.iter().zip(&self.grasp.contacts) {
+                for (f, c) in sol.forces.iter().zip(self.grasp.contacts()) {
                     let wi = c.wrench_with_torsion(&f.object, f.torsion);
                     for (a, b) in total.iter_mut().zip(wi) {
                         *a += b;
                         size += b.abs();
                     }
                     let local = [
-                        dot3(&f.object, &c.normal),
-                        dot3(&f.object, &c.tangent),
-                        dot3(&f.object, &c.bitangent),
+                        dot3(&f.object, &c.normal()),
+                        dot3(&f.object, &c.tangent()),
+                        dot3(&f.object, &c.bitangent()),
                     ];
                     for (a, b) in local.iter().zip(&f.local) {
-                        assert!((a - b).abs() <= 1e-9 * c.max_force, "{what}, {kind}");
+                        assert!((a - b).abs() <= 1e-9 * c.max_force(), "{what}, {kind}");
                     }
                 }
                 // Forces then moments, each against its own size.
@@ -322,13 +322,10 @@ fn forgeries() -> Vec<(&'static str, Forge)> {
     ]
 }
 
-/// A table assembled without the loader's checks, as a defeated build could leave it.
-fn unchecked(d: TableData<'_>) -> ForceTable {
-    let grasp = Grasp {
-        contacts: d.contacts.into_owned(),
-        friction_sides: d.friction_sides as usize,
-        cone_approximation: d.cone_approximation,
-    };
+/// A table assembled without the loader's checks, as a defeated build could leave it; its
+/// contacts and cone sides, which the forgery left alone, are `grasp`'s.
+fn unchecked(d: TableData<'_>, grasp: &Grasp) -> ForceTable {
+    let grasp = grasp.clone();
     let wrenches = grasp.primitive_wrenches();
     let polytope = Polytope {
         whitening: d.whitening,
@@ -385,7 +382,7 @@ fn the_walk_refuses_an_answer_from_a_facet_its_bases_do_not_cover() {
         drop_basis(&mut d, at, 0.0);
         // The loader refuses it.
         assert!(ForceTable::from_bytes(&encode(&d), "x").is_err());
-        let t = unchecked(d);
+        let t = unchecked(d, &grasp);
         let mut solver = crate::Solver::new(&t);
         let mut sol = Solution::new(&t);
         for (w_ext, sigma) in &wrenches {
@@ -464,4 +461,81 @@ fn forge_and_check(name: &str, positions: &[usize], changes: &[f64]) {
         refused > 0 && loaded > 0,
         "{refused} refused, {loaded} loaded"
     );
+}
+
+/// A change to one decoded contact.
+type ForgeContact = fn(&mut WireContact);
+
+/// A decoded contact that is no valid contact is refused before it becomes one, the
+/// message naming the contact (from 1) and the field and saying what is valid; each forged
+/// table is otherwise the built one, so nothing else is what refuses it.
+#[test]
+fn a_forged_contact_is_refused_naming_the_contact_and_the_field() {
+    let good = ForceTable::build(&grasp("teapot_a.toml"))
+        .unwrap()
+        .to_bytes();
+    let decoded = || -> TableData<'static> { postcard::from_bytes(&good[HEADER..]).unwrap() };
+    let refused = |at: usize, forge: ForgeContact| {
+        let mut d = decoded();
+        forge(&mut d.contacts.to_mut()[at]);
+        ForceTable::from_bytes(&encode(&d), "forged.gft")
+            .unwrap_err()
+            .to_string()
+    };
+    let cases: [(usize, ForgeContact, &str); 9] = [
+        (
+            1,
+            |c| c.normal = [0.0; 3],
+            "contact 2: `normal` is [0.0, 0.0, 0.0], of length 0; a contact frame's vectors \
+             are unit vectors (to 1e-9)",
+        ),
+        (
+            0,
+            |c| c.tangent = c.tangent.map(|x| 2.0 * x),
+            "contact 1: `tangent` is",
+        ),
+        (0, |c| c.tangent = c.normal, "contact 1: `tangent` is"),
+        (
+            2,
+            |c| c.bitangent = c.bitangent.map(|x| -x),
+            "contact 3: `bitangent` is",
+        ),
+        (
+            0,
+            |c| c.position[1] = f64::NAN,
+            "contact 1: `position` is [",
+        ),
+        (
+            0,
+            |c| c.friction = -0.5,
+            "contact 1: `friction` is -0.5; it must be a finite number >= 0",
+        ),
+        (
+            0,
+            |c| c.max_force = 0.0,
+            "contact 1: `max_force` is 0; it must be a finite number > 0",
+        ),
+        (
+            3,
+            |c| c.torsional_friction = 0.01,
+            "contact 4: `torsional_friction` is 0.01, but this is a point contact",
+        ),
+        (
+            0,
+            |c| c.friction_sides = Some(2),
+            "contact 1: `friction_sides` is 2; a contact's own cone sides are from 3 to 4096",
+        ),
+    ];
+    for (at, forge, want) in cases {
+        let e = refused(at, forge);
+        assert!(
+            e.starts_with("forged.gft: the table file has inconsistent table data: contact ")
+                && e.contains(want)
+                && e.ends_with("; rebuild it from its grasp"),
+            "{want}: {e}"
+        );
+    }
+    // Unforged, it loads, its contacts bit for bit as built.
+    let t = ForceTable::from_bytes(&encode(&decoded()), "t").unwrap();
+    assert_eq!(t.grasp(), &grasp("teapot_a.toml"));
 }
