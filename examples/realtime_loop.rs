@@ -11,7 +11,7 @@
 //! loop on a dedicated core would.
 
 use graspforce::prelude::*;
-use graspforce::{ForceTable, Grasp, Solution, Solver, trajectory};
+use graspforce::{ForceTable, Grasp, Solution, Walk, trajectory};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
@@ -38,7 +38,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // Everything the loop needs is allocated here, before it starts.
     let period = Duration::from_millis(1);
     let ticks = 5000;
-    let mut solver = Solver::new(&table);
+    let mut solver = Walk::new(&table);
     let mut answer = Solution::new(&table);
     let mut solve_times = Vec::with_capacity(ticks);
     let mut worst_late = Duration::ZERO;

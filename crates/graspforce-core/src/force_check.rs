@@ -108,9 +108,9 @@ impl Solution {
     /// the cones, eq. 5–6). Allocates nothing.
     ///
     /// ```
-    /// # use graspforce_core::{ForceTable, Method, Solution, Solver};
+    /// # use graspforce_core::{ForceTable, Method, Solution, Walk};
     /// # fn row(table: &ForceTable, w_ext: &[f64; 6]) -> graspforce_core::Result<()> {
-    /// let mut walk = Solver::new(table);
+    /// let mut walk = Walk::new(table);
     /// let mut answer = Solution::new(table);
     /// walk.solve(w_ext, &mut answer)?;
     /// match answer.check(table, w_ext) {

@@ -17,7 +17,9 @@ pub mod walk;
 
 pub use all_vertices::AllVertices;
 pub use paper_walk::PaperWalk;
+#[allow(deprecated)]
 pub use walk::Solver;
+pub use walk::Walk;
 
 use crate::error::Result;
 use crate::linalg::Vec6;

@@ -222,7 +222,7 @@ pub fn solve_rows(
     mut cols: Columns<'_>,
 ) -> Result<(), (usize, graspforce::Error)> {
     let m = table.contacts();
-    let mut solver = graspforce::Solver::new(table);
+    let mut solver = graspforce::Walk::new(table);
     solver.set_warm_start(*warm);
     let mut out = graspforce::Solution::new(table);
     // Rows that report forces are checked as the command line checks them.
@@ -279,7 +279,7 @@ pub fn walk_only(
     warm: &mut Option<u32>,
     w_ext: &[f64],
 ) -> Result<(f64, f64), (usize, graspforce::Error)> {
-    let mut solver = graspforce::Solver::new(table);
+    let mut solver = graspforce::Walk::new(table);
     solver.set_warm_start(*warm);
     let mut out = graspforce::Solution::new(table);
     let mut total = 0.0;

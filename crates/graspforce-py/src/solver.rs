@@ -1,5 +1,5 @@
 //! `Solver`: the exact warm-started walk over simplicial bases (the library's
-//! `graspforce::Solver`), one instant or a batch.
+//! `graspforce::Walk`), one instant or a batch.
 //!
 //! The library's solver borrows its table; this one holds the table in an `Arc` and keeps
 //! only the warm start (the last solution basis) between calls, behind a mutex, and makes a
@@ -165,7 +165,7 @@ impl Solver {
         warm: &mut Option<u32>,
         w_ext: &Vec6,
     ) -> graspforce::Result<graspforce::Solution> {
-        let mut solver = graspforce::Solver::new(table);
+        let mut solver = graspforce::Walk::new(table);
         solver.set_warm_start(*warm);
         let mut out = graspforce::Solution::new(table);
         let result = solver

@@ -5,7 +5,7 @@
 use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
 use graspforce::prelude::*;
 use graspforce::{AllVertices, PaperWalk, Simplex};
-use graspforce::{ForceTable, Grasp, Method, Solution, Solver, Vec6, trajectory};
+use graspforce::{ForceTable, Grasp, Method, Solution, Vec6, Walk, trajectory};
 use std::hint::black_box;
 use std::path::PathBuf;
 use std::time::Duration;
@@ -30,7 +30,7 @@ fn online(c: &mut Criterion) {
         let mut out = Solution::new(&table);
         let mut group = c.benchmark_group(format!("online/{}", name.trim_end_matches(".toml")));
         group.throughput(Throughput::Elements(wrenches.len() as u64));
-        let mut walk = Solver::new(&table);
+        let mut walk = Walk::new(&table);
         group.bench_function("walk", |b| b.iter(|| pass(&mut walk, &wrenches, &mut out)));
         let mut paper = PaperWalk::new(&table);
         group.bench_function("paper", |b| {
@@ -54,7 +54,7 @@ fn online(c: &mut Criterion) {
         group.finish();
 
         let mut group = c.benchmark_group(format!("cold_start/{}", name.trim_end_matches(".toml")));
-        let mut walk = Solver::new(&table);
+        let mut walk = Walk::new(&table);
         let mut i = 0;
         group.bench_function("walk", |b| {
             b.iter_batched(
@@ -89,7 +89,7 @@ fn contact_models(c: &mut Criterion) {
     ] {
         let table = ForceTable::build(&g).expect("force-closure grasp");
         let mut out = Solution::new(&table);
-        let mut walk = Solver::new(&table);
+        let mut walk = Walk::new(&table);
         group.bench_function(label, |b| b.iter(|| pass(&mut walk, &wrenches, &mut out)));
     }
     group.finish();

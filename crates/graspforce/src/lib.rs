@@ -10,7 +10,7 @@
 //!
 //! - **Offline**, once per grasp ([`BuildTable::build`]): every vertex of the polar
 //!   polytope, its neighbours, and a split of each facet into simplicial bases;
-//! - **Online**, every tick ([`Solver::solve`]): from the previous answer, step to a better
+//! - **Online**, every tick ([`Walk::solve`]): from the previous answer, step to a better
 //!   basis until none is better (each step one table look-up), and read off the forces.
 //!
 //! The online step allocates nothing and answers exactly: every contact force inside its
@@ -21,7 +21,7 @@
 //!
 //! ```
 //! use graspforce::prelude::*;
-//! use graspforce::{ForceTable, Grasp, Solution, Solver};
+//! use graspforce::{ForceTable, Grasp, Solution, Walk};
 //!
 //! // A square prism held by four fingers; lengths in mm, forces in N.
 //! let grasp = Grasp::from_toml_str(
@@ -55,7 +55,7 @@
 //! let table = ForceTable::build(&grasp)?;
 //!
 //! // Before the loop: a solver (it keeps the warm start) and an answer buffer.
-//! let mut solver = Solver::new(&table);
+//! let mut solver = Walk::new(&table);
 //! let mut answer = Solution::new(&table);
 //!
 //! for tick in 0..1000 {
@@ -167,8 +167,6 @@ pub use error::{Error, GraspChange, Remedy, Result};
 pub use exact::{ExactSolution, ExactSolver};
 pub use facets::Facets;
 pub use grasp::{GraspFile, MAX_GRASP_BYTES};
-#[allow(deprecated)]
-pub use graspforce_core::Edge;
 /// The core's error, which the online methods and the grasp validation return (it
 /// converts into [`Error::Core`] with `?`, with the same message).
 pub use graspforce_core::Error as CoreError;
@@ -177,9 +175,11 @@ pub use graspforce_core::{
     AllVertices, CONE_TOLERANCE, Certificate, ConeApproximation, Contact, ContactForce,
     ContactModel, ContactSpec, EQUILIBRIUM_TOLERANCE, ForceFault, ForceMap, ForceTable, Generator,
     Grasp, GraspSpec, LARGEST_WRENCH, Mat6, Method, MethodKind, PaperWalk, PrimitiveWrenches,
-    RowCheck, SMALLEST_SCALE, Seed, Solution, Solver, Status, Vec6, check_forces, default_tangent,
+    RowCheck, SMALLEST_SCALE, Seed, Solution, Status, Vec6, Walk, check_forces, default_tangent,
     model,
 };
+#[allow(deprecated)]
+pub use graspforce_core::{Edge, Solver};
 pub use methods::MethodSolver;
 #[cfg(feature = "simplex")]
 pub use methods::Simplex;

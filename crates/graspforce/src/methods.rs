@@ -31,7 +31,7 @@ pub trait MethodSolver {
 impl MethodSolver for MethodKind {
     fn solver<'t>(self, table: &'t ForceTable) -> Box<dyn Method + 't> {
         match self {
-            MethodKind::Walk => Box::new(Solver::new(table)),
+            MethodKind::Walk => Box::new(Walk::new(table)),
             MethodKind::Paper => Box::new(PaperWalk::new(table)),
             MethodKind::AllVertices => Box::new(AllVertices::new(table)),
             #[cfg(feature = "simplex")]

@@ -13,7 +13,7 @@ use common::models::*;
 use common::table_hull::assert_table_matches_subset_search;
 use common::*;
 use graspforce::prelude::*;
-use graspforce::{Error, ForceTable, Grasp, GraspSpec, MethodKind, Solution, Solver};
+use graspforce::{Error, ForceTable, Grasp, GraspSpec, MethodKind, Solution, Walk};
 use rand::SeedableRng;
 use rand::rngs::StdRng;
 
@@ -157,7 +157,7 @@ fn check_grasp(
     let prim = model_wrenches(spec);
     let scale = oracle_scale(spec);
     let force = spec.contacts.iter().map(|c| c.max_force).sum::<f64>();
-    let mut walk = Solver::new(table);
+    let mut walk = Walk::new(table);
     let mut others = [MethodKind::Paper, MethodKind::AllVertices].map(|k| k.solver(table));
     let mut sol = Solution::new(table);
     for w_ext in random_wrenches(rng, count, force, grasp_length(spec)) {
@@ -383,7 +383,7 @@ fn walk_sigmas(name: &str, spec: &GraspSpec, wrenches: &[W6]) -> Vec<f64> {
     let table = ForceTable::build(&grasp).unwrap_or_else(|e| panic!("{name}: {e}"));
     let prim = model_wrenches(spec);
     let scale = oracle_scale(spec);
-    let mut walk = Solver::new(&table);
+    let mut walk = Walk::new(&table);
     let mut sol = Solution::new(&table);
     wrenches
         .iter()
@@ -638,7 +638,7 @@ fn the_checks_catch_wrong_answers() {
     let table = ForceTable::build(&grasp).unwrap();
     let mut sol = Solution::new(&table);
     let w_ext = [0.0, 0.0, -3.0, 10.0, 0.0, 0.0];
-    Solver::new(&table).solve(&w_ext, &mut sol).unwrap();
+    Walk::new(&table).solve(&w_ext, &mut sol).unwrap();
     let scale = oracle_scale(&spec);
     assert!(force_checks(&spec, &sol).max() <= 1e-9);
     assert!(model_residuals(&spec, &sol, &w_ext, &scale).0 <= 1e-9);

@@ -13,7 +13,7 @@ use graspforce::exact::LinearizedSolver;
 use graspforce::prelude::*;
 use graspforce::{ConeApproximation, ContactModel};
 use graspforce::{
-    ContactSpec, ExactSolution, ExactSolver, ForceTable, Grasp, GraspSpec, Solution, Solver,
+    ContactSpec, ExactSolution, ExactSolver, ForceTable, Grasp, GraspSpec, Solution, Walk,
     trajectory,
 };
 use nalgebra::Vector3;
@@ -58,7 +58,7 @@ fn circumscribed_sigmas(spec: &GraspSpec, wrenches: &[W6]) -> Vec<f64> {
 /// sigma of the walk with the inscribed pyramids of the grasp's own sides.
 fn inscribed_sigmas(grasp: &Grasp, wrenches: &[W6]) -> Vec<f64> {
     let table = ForceTable::build(grasp).unwrap();
-    let mut solver = Solver::new(&table);
+    let mut solver = Walk::new(&table);
     let mut sol = Solution::new(&table);
     wrenches
         .iter()

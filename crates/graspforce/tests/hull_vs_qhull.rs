@@ -207,7 +207,7 @@ fn epsilon_equals_the_least_facet_distance_from_qhull() {
             q.epsilon
         );
         // The hardest wrench to resist needs sigma = 1/epsilon per unit of it.
-        let mut solver = graspforce::Solver::new(&table);
+        let mut solver = graspforce::Walk::new(&table);
         let mut sol = graspforce::Solution::new(&table);
         solver.solve(&q.hardest_external_wrench, &mut sol).unwrap();
         assert!(

@@ -13,7 +13,7 @@ mod common;
 
 use common::*;
 use graspforce::prelude::*;
-use graspforce::{Error, ForceTable, Grasp, GraspChange, GraspSpec, Solution, Solver};
+use graspforce::{Error, ForceTable, Grasp, GraspChange, GraspSpec, Solution, Walk};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use std::collections::BTreeMap;
@@ -65,7 +65,7 @@ fn check(name: &str, spec: &GraspSpec, wrenches: usize, seed: u64) -> Outcome {
         .map(|c| c.max_force)
         .fold(0.0, f64::max);
     let scale = oracle_scale(spec);
-    let mut solver = Solver::new(&table);
+    let mut solver = Walk::new(&table);
     let mut sol = Solution::new(&table);
     let mut undecided = 0;
     for w_ext in random_wrenches(&mut rng, wrenches, f, grasp_length(spec)) {

@@ -3,7 +3,7 @@
 mod common;
 
 use graspforce::prelude::*;
-use graspforce::{ForceTable, Grasp, Solution, Solver, trajectory};
+use graspforce::{ForceTable, Grasp, Solution, Walk, trajectory};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
@@ -51,7 +51,7 @@ fn walk_solve_allocates_nothing() {
     for grasp in [common::paper_a(), common::paper_b(), soft] {
         let table = ForceTable::build(&grasp).unwrap();
         let traj = trajectory::teapot();
-        let mut solver = Solver::new(&table);
+        let mut solver = Walk::new(&table);
         let mut sol = Solution::new(&table);
         let mut sigma = 0.0;
         let before = allocations();

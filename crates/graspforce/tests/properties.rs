@@ -12,7 +12,7 @@ mod common;
 
 use common::*;
 use graspforce::prelude::*;
-use graspforce::{ContactSpec, Error, ForceTable, Grasp, GraspSpec, Solution, Solver, Status};
+use graspforce::{ContactSpec, Error, ForceTable, Grasp, GraspSpec, Solution, Status, Walk};
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
 
@@ -139,7 +139,7 @@ proptest! {
                 let valid = table.polytope().validate(&table.wrenches().wrench);
                 prop_assert!(valid.is_ok(), "{valid:?}");
                 let scale = oracle_scale(&c.spec);
-                let mut solver = Solver::new(&table);
+                let mut solver = Walk::new(&table);
                 let mut sol = Solution::new(&table);
                 for w_ext in &c.wrenches {
                     solver.solve(w_ext, &mut sol).unwrap();

@@ -5,7 +5,7 @@
 //! - the full build ([`ForceTable::build`]): the same outcome (both built, or both refused
 //!   with the same kind of error), the same vertices in the same order to 1e-12 relative,
 //!   the same [`Quality`] (epsilon to 1e-12 relative), and sigma of [`Facets::sigma`]
-//!   equal to the table's walk ([`Solver`]) to 1e-9;
+//!   equal to the table's walk ([`Walk`]) to 1e-9;
 //! - force closure by LPs (microlp, `common::lp_closure_cost` on the generators computed in
 //!   `common::models`): a grasp they find force-closure is built or refused as degenerate,
 //!   one they find not force-closure is refused, and the unresisted wrench of a refusal is
@@ -36,7 +36,7 @@ use common::{W6, grasp_length, lp_closure_cost, lp_options, lp_sigma, oracle_sca
 use common::{random_candidate, random_wrenches, rel};
 use graspforce::prelude::*;
 use graspforce::{Error, Facets, ForceTable, Grasp, GraspSpec, Quality, Solution};
-use graspforce::{Solver, Vec6};
+use graspforce::{Vec6, Walk};
 use microlp::{ComparisonOp, OptimizationDirection, Problem};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
@@ -379,7 +379,7 @@ fn check(name: &str, spec: &GraspSpec, rng: &mut StdRng, t: &mut Tally) {
     let sets = facet_sets(name, &prim, ours, &s);
 
     // sigma against the walk and the LP, for random wrenches.
-    let mut walk = Solver::new(&table);
+    let mut walk = Walk::new(&table);
     let mut sol = Solution::new(&table);
     let force = spec.contacts.iter().map(|c| c.max_force).sum::<f64>();
     for w_ext in random_wrenches(rng, 4, force, grasp_length(spec)) {

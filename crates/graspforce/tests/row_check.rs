@@ -11,7 +11,7 @@ use common::*;
 use graspforce::prelude::*;
 use graspforce::{
     AllVertices, Certificate, ForceFault, ForceTable, Grasp, GraspSpec, Method, PaperWalk,
-    Solution, Solver, Status, check_forces,
+    Solution, Status, Walk, check_forces,
 };
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
@@ -58,7 +58,7 @@ fn force_maps_keep_equilibrium_when_force_bounds_are_far_apart() {
             .iter()
             .map(|c| c.max_force)
             .fold(0.0, f64::max);
-        let mut walk = Solver::new(table);
+        let mut walk = Walk::new(table);
         let mut methods: Vec<Box<dyn Method>> = vec![
             Box::new(PaperWalk::new(table)),
             Box::new(AllVertices::new(table)),
@@ -115,7 +115,7 @@ fn force_maps_keep_equilibrium_when_force_bounds_are_far_apart() {
 fn the_check_refuses_unbalanced_forces_and_forces_outside_their_cones() {
     let grasp = paper_a();
     let table = ForceTable::build(&grasp).unwrap();
-    let mut solver = Solver::new(&table);
+    let mut solver = Walk::new(&table);
     let mut sol = Solution::new(&table);
     let w_ext = [1.0, -2.0, 0.5, 10.0, -30.0, 5.0];
     solver.solve(&w_ext, &mut sol).unwrap();
@@ -137,7 +137,7 @@ fn the_check_refuses_unbalanced_forces_and_forces_outside_their_cones() {
     // each other.
     let pinch = Grasp::load(&example("pinch_soft.toml")).unwrap();
     let table = ForceTable::build(&pinch).unwrap();
-    let mut solver = Solver::new(&table);
+    let mut solver = Walk::new(&table);
     let mut sol = Solution::new(&table);
     let w_ext = [0.0, 0.0, -1.0, 0.0, 0.0, 0.0];
     solver.solve(&w_ext, &mut sol).unwrap();
@@ -177,7 +177,7 @@ fn the_check_refuses_unbalanced_forces_and_forces_outside_their_cones() {
 #[test]
 fn the_check_and_the_certificate_hold_at_any_wrench_scale() {
     let table = ForceTable::build(&paper_a()).unwrap();
-    let mut solver = Solver::new(&table);
+    let mut solver = Walk::new(&table);
     let mut sol = Solution::new(&table);
     let unit = [0.3, -1.0, 0.7, 12.0, -20.0, 3.0];
     let mut rows = 0;
@@ -217,7 +217,7 @@ fn the_check_and_the_certificate_hold_at_any_wrench_scale() {
 #[test]
 fn subnormal_wrenches_pass_the_check_and_a_wrong_force_near_them_fails() {
     let table = ForceTable::build(&paper_a()).unwrap();
-    let mut solver = Solver::new(&table);
+    let mut solver = Walk::new(&table);
     let mut sol = Solution::new(&table);
     for k in [5e-324, 1e-320, 1e-315, 1e-310] {
         let w_ext = [0.3, -1.0, 0.7, 12.0, -20.0, 3.0].map(|x| x * k);

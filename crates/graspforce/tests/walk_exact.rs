@@ -8,7 +8,7 @@ mod common;
 use common::*;
 use graspforce::prelude::*;
 use graspforce::{
-    Certificate, ForceTable, Grasp, GraspSpec, MethodKind, Solution, Solver, Status, trajectory,
+    Certificate, ForceTable, Grasp, GraspSpec, MethodKind, Solution, Status, Walk, trajectory,
 };
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
@@ -18,7 +18,7 @@ fn check_walk(name: &str, spec: &GraspSpec, wrenches: &[W6]) -> usize {
     let table = ForceTable::build(&Grasp::from_spec(spec, name).unwrap()).unwrap();
     let prim = independent_wrenches(spec);
     let scale = oracle_scale(spec);
-    let mut solver = Solver::new(&table);
+    let mut solver = Walk::new(&table);
     let mut sol = Solution::new(&table);
     for w_ext in wrenches {
         solver.solve(w_ext, &mut sol).unwrap();
@@ -188,7 +188,7 @@ fn walk_is_exact_on_nearly_frictionless_contacts() {
     let scale = oracle_scale(&spec);
     let mut rng = StdRng::seed_from_u64(34);
     let f = spec.contacts.iter().map(|c| c.max_force).sum::<f64>();
-    let mut solver = Solver::new(&table);
+    let mut solver = Walk::new(&table);
     let mut sol = Solution::new(&table);
     for w_ext in random_wrenches(&mut rng, 300, f, grasp_length(&spec)) {
         solver.solve(&w_ext, &mut sol).unwrap();
@@ -272,7 +272,7 @@ fn the_walk_never_cycles_through_degenerate_facets() {
     for (name, spec) in symmetric_grasps().into_iter().take(2) {
         let table = ForceTable::build(&Grasp::from_spec(&spec, name).unwrap()).unwrap();
         let bound = table.bases().len() as u32;
-        let mut solver = Solver::new(&table);
+        let mut solver = Walk::new(&table);
         assert!(solver.max_steps() <= bound);
         let mut sol = Solution::new(&table);
         let (mut max_steps, mut degenerate) = (0, 0);
@@ -311,7 +311,7 @@ fn the_walk_never_cycles_through_degenerate_facets() {
 #[test]
 fn a_non_finite_wrench_is_an_error_and_keeps_the_warm_start() {
     let table = ForceTable::build(&paper_a()).unwrap();
-    let mut solver = Solver::new(&table);
+    let mut solver = Walk::new(&table);
     let mut sol = Solution::new(&table);
     solver
         .solve(&trajectory::teapot_wrench(0.0), &mut sol)

@@ -11,8 +11,8 @@ use crate::offline::BuildArgs;
 use crate::words::count;
 use graspforce::prelude::*;
 use graspforce::{
-    AllVertices, BuildOptions, ForceTable, Grasp, MethodKind, PaperWalk, Simplex, Solution, Solver,
-    Vec6,
+    AllVertices, BuildOptions, ForceTable, Grasp, MethodKind, PaperWalk, Simplex, Solution, Vec6,
+    Walk,
 };
 use machine::machine;
 use progress::progress;
@@ -165,7 +165,7 @@ impl Row {
 /// A method of `kind` over `table` whose warm start the harness can replay.
 fn replayable(kind: MethodKind, table: &ForceTable) -> Box<dyn Replay + '_> {
     match kind {
-        MethodKind::Walk => Box::new(Solver::new(table)),
+        MethodKind::Walk => Box::new(Walk::new(table)),
         MethodKind::Paper => Box::new(PaperWalk::new(table)),
         MethodKind::AllVertices => Box::new(AllVertices::new(table)),
         MethodKind::Simplex => Box::new(Simplex::new(table)),
@@ -298,7 +298,7 @@ fn measure(
         .iter()
         .map(|&kind| replayable(kind, &table))
         .collect();
-    let mut cold_walk = Solver::new(&table);
+    let mut cold_walk = Walk::new(&table);
     let mut workloads: Vec<Workload<'_, '_>> = methods
         .iter_mut()
         .map(|m| Workload {

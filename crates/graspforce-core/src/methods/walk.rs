@@ -22,9 +22,10 @@ use alloc::format;
 /// `λ_j` counts as negative below `−NEGATIVE · Σ|λ|`.
 const NEGATIVE: f64 = 1e-12;
 
-/// The exact online solver. Keeps the last solution basis for the next instant.
+/// The exact online walk (Section IV-B, stepping between simplicial bases of eq. 14): the
+/// default method. Keeps the last solution basis for the next instant.
 #[derive(Debug, Clone)]
-pub struct Solver<'t> {
+pub struct Walk<'t> {
     table: &'t ForceTable,
     current: Option<u32>,
     max_steps: u32,
@@ -34,10 +35,14 @@ pub struct Solver<'t> {
     wrench_limit: f64,
 }
 
-impl<'t> Solver<'t> {
+/// The former name of [`Walk`], kept for this release.
+#[deprecated(since = "0.2.0", note = "renamed `Walk`")]
+pub type Solver<'t> = Walk<'t>;
+
+impl<'t> Walk<'t> {
     /// A solver with no warm start yet.
-    pub fn new(table: &'t ForceTable) -> Solver<'t> {
-        Solver {
+    pub fn new(table: &'t ForceTable) -> Walk<'t> {
+        Walk {
             table,
             current: None,
             max_steps: default_step_bound(table),
@@ -67,7 +72,7 @@ impl<'t> Solver<'t> {
         self.current = None;
     }
 
-    /// Sets the basis the next instant starts from, as [`Solver::warm_start`] returned it
+    /// Sets the basis the next instant starts from, as [`Walk::warm_start`] returned it
     /// (`None`, or a basis the table does not have: a cold start).
     pub fn set_warm_start(&mut self, basis: Option<u32>) {
         self.current = basis.filter(|&b| (b as usize) < self.table.bases().len());
@@ -104,8 +109,8 @@ impl<'t> Solver<'t> {
     }
 }
 
-impl Solver<'_> {
-    /// [`Solver::solve`] for a wrench outside the table's bound: not finite, or large
+impl Walk<'_> {
+    /// [`Walk::solve`] for a wrench outside the table's bound: not finite, or large
     /// enough that the answer is tested after the walk (and rescaled if it overflowed).
     #[cold]
     #[inline(never)]
@@ -189,12 +194,12 @@ fn uncovered(lambda: &Vec6, w_ext: &Vec6) -> Result<()> {
     }
 }
 
-impl Method for Solver<'_> {
+impl Method for Walk<'_> {
     fn name(&self) -> &'static str {
         MethodKind::Walk.name()
     }
     fn solve(&mut self, w_ext: &Vec6, out: &mut Solution) -> Result<()> {
-        Solver::solve(self, w_ext, out)
+        Walk::solve(self, w_ext, out)
     }
     fn reset(&mut self) {
         self.reset_warm_start();

@@ -383,7 +383,7 @@ fn the_walk_refuses_an_answer_from_a_facet_its_bases_do_not_cover() {
         // The loader refuses it.
         assert!(ForceTable::from_bytes(&encode(&d), "x").is_err());
         let t = unchecked(d, &grasp);
-        let mut solver = crate::Solver::new(&t);
+        let mut solver = crate::Walk::new(&t);
         let mut sol = Solution::new(&t);
         for (w_ext, sigma) in &wrenches {
             // Every instant by the exact fallback, as after an unmatched face.

@@ -14,7 +14,7 @@ use crate::words::count;
 use graspforce::ConeApproximation;
 use graspforce::exact::{ExactSolver, LinearizedSolver};
 use graspforce::prelude::*;
-use graspforce::{BuildOptions, Error, ForceTable, Grasp, Solution, Solver, Vec6};
+use graspforce::{BuildOptions, Error, ForceTable, Grasp, Solution, Vec6, Walk};
 use serde_json::{Value, json};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -112,7 +112,7 @@ fn linearized(
     match ForceTable::build_with(grasp, options) {
         Ok(table) => {
             let build_ms = start.elapsed().as_secs_f64() * 1e3;
-            let mut solver = Solver::new(&table);
+            let mut solver = Walk::new(&table);
             let mut out = Solution::new(&table);
             let mut sigma = Vec::with_capacity(wrenches.len());
             for w in wrenches {

@@ -11,7 +11,7 @@
 //! sequential passes, timed as one, give the mean. Several methods are measured
 //! interleaved, round by round.
 
-use graspforce::{AllVertices, Method, PaperWalk, Result, Simplex, Solution, Solver, Vec6};
+use graspforce::{AllVertices, Method, PaperWalk, Result, Simplex, Solution, Vec6, Walk};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
@@ -24,7 +24,7 @@ pub trait Replay: Method {
     fn restore(&mut self, state: Option<u32>);
 }
 
-impl Replay for Solver<'_> {
+impl Replay for Walk<'_> {
     fn state(&self) -> Option<u32> {
         self.warm_start()
     }
